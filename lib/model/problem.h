@@ -1,0 +1,154 @@
+// A mathematical program written as named variable blocks, linear
+// constraints, quadratic costs and nonlinear terms (ifopt / Drake style),
+// built for MPC: the structure is declared once, values change every tick.
+//
+//   model::Problem p;
+//   auto u = p.AddVariables("zmp_velocity", C);
+//   p.AddQuadraticCost("effort", {u}, I, q);
+//   p.AddLinearConstraint("stability", {u}, a_row, rhs, rhs);
+//   ... each tick: p.linear_constraint("stability").SetBounds(b, b);
+//
+// Two views of the same problem serve the back-ends:
+//  * LowerToQp(): the standard sparse QP (qp_data.h), for LP/QP problems;
+//    rows = linear constraints in the order added, then the n variable bounds.
+//  * The NLP view (Nlp* methods): objective, gradient, constraints g(x) =
+//    [linear rows; nonlinear rows], sparse Jacobian and Lagrangian Hessian
+//    with fixed structure, for Ipopt and other NLP solvers.
+// Both allocate only when the structure changed since their last call.
+#ifndef STEPLAB_MODEL_PROBLEM_H_
+#define STEPLAB_MODEL_PROBLEM_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/linear_constraint.h"
+#include "model/nonlinear_term.h"
+#include "model/qp_data.h"
+#include "model/quadratic_cost.h"
+#include "model/solution.h"
+#include "model/variable_block.h"
+
+namespace steplab::model {
+
+enum class ProblemType { kLP, kQP, kNLP };
+const char* ToString(ProblemType type);
+
+class Problem {
+ public:
+  Problem();
+  ~Problem();
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
+
+  // ---- variables -------------------------------------------------------
+  // Bounds default to ±infinity and initial values to 0. Names are unique.
+  // Throws std::invalid_argument on a bad size, a duplicate name, NaN, or
+  // lower > upper.
+  BlockId AddVariables(const std::string& name, int size);
+  BlockId AddVariables(const std::string& name, int size,
+                       const Eigen::VectorXd& lower,
+                       const Eigen::VectorXd& upper,
+                       const Eigen::VectorXd& initial);
+  int num_blocks() const { return static_cast<int>(blocks_.size()); }
+  int num_variables() const { return num_variables_; }
+  const VariableBlock& block(BlockId id) const;
+  BlockId block_id(const std::string& name) const;  // throws if unknown
+  void SetVariableBounds(BlockId id, const Eigen::VectorXd& lower,
+                         const Eigen::VectorXd& upper);
+  void SetInitialValues(BlockId id, const Eigen::VectorXd& initial);
+
+  // ---- terms -----------------------------------------------------------
+  // A's columns (P's rows and columns, q's entries) follow the blocks in the
+  // order listed: the local space x_local = [x_b0; x_b1; ...].
+  LinearConstraint& AddLinearConstraint(const std::string& name,
+                                        const std::vector<BlockId>& blocks,
+                                        const SparseMatrix& A,
+                                        const Eigen::VectorXd& lower,
+                                        const Eigen::VectorXd& upper);
+  QuadraticCost& AddQuadraticCost(const std::string& name,
+                                  const std::vector<BlockId>& blocks,
+                                  const SparseMatrix& P_upper,
+                                  const Eigen::VectorXd& q, double c = 0.0);
+  void AddNonlinearConstraint(std::shared_ptr<NonlinearConstraint> term);
+  void AddNonlinearCost(std::shared_ptr<NonlinearCost> term);
+
+  LinearConstraint& linear_constraint(const std::string& name);
+  QuadraticCost& quadratic_cost(const std::string& name);
+  int num_linear_constraints() const { return static_cast<int>(linear_.size()); }
+  const LinearConstraint& linear_constraint(int i) const { return *linear_[i]; }
+  int num_quadratic_costs() const { return static_cast<int>(costs_.size()); }
+  const QuadraticCost& quadratic_cost(int i) const { return *costs_[i]; }
+  int num_nonlinear_constraints() const { return static_cast<int>(nl_constraints_.size()); }
+  const NonlinearConstraint& nonlinear_constraint(int i) const { return *nl_constraints_[i]; }
+  int num_nonlinear_costs() const { return static_cast<int>(nl_costs_.size()); }
+  const NonlinearCost& nonlinear_cost(int i) const { return *nl_costs_[i]; }
+
+  // First row of a linear constraint in the lowered A / NLP g, and in total.
+  int linear_row_offset(const std::string& name) const;
+  int num_linear_rows() const;
+  int num_nonlinear_rows() const;
+
+  ProblemType type() const;
+  // Incremented by every change of structure: a block or term added, a
+  // pattern changed. Solvers compare it to decide whether to set up again.
+  std::uint64_t structure_version() const { return structure_version_; }
+
+  // ---- the QP view (type() is kLP or kQP; throws std::logic_error else) --
+  const QpData& LowerToQp();
+
+  // ---- the NLP view (any type) -----------------------------------------
+  int nlp_num_rows() const { return num_linear_rows() + num_nonlinear_rows(); }
+  void NlpVariableBounds(double* lower, double* upper) const;
+  void NlpRowBounds(double* lower, double* upper) const;
+  void NlpInitialPoint(double* x) const;
+  double NlpObjective(const double* x);
+  void NlpGradient(const double* x, double* gradient);
+  void NlpConstraints(const double* x, double* g);
+  int NlpJacobianNonZeros();
+  void NlpJacobianStructure(int* rows, int* cols);
+  void NlpJacobianValues(const double* x, double* values);
+  // Exact Hessian available: no nonlinear term without one.
+  bool NlpHasExactHessian() const;
+  // Lower triangle (row ≥ col) of ∇²(σ f + Σ λ_i g_i), Ipopt's convention.
+  int NlpHessianNonZeros();
+  void NlpHessianStructure(int* rows, int* cols);
+  void NlpHessianValues(const double* x, double obj_factor,
+                        const double* lambda, double* values);
+
+ private:
+  struct NlpLayout;
+  void CheckBlocks(const std::vector<BlockId>& blocks,
+                   std::vector<int>* block_columns, int* local_size) const;
+  void BuildQpStructure();
+  void RefreshQpValues();
+  void BuildNlpLayout();
+  void GatherLocal(const double* x, const std::vector<BlockId>& blocks,
+                   Eigen::VectorXd* x_local) const;
+  std::uint64_t PatternVersion() const;
+
+  std::vector<VariableBlock> blocks_;
+  int num_variables_ = 0;
+  std::vector<std::unique_ptr<LinearConstraint>> linear_;
+  std::vector<std::unique_ptr<QuadraticCost>> costs_;
+  std::vector<std::shared_ptr<NonlinearConstraint>> nl_constraints_;
+  std::vector<std::shared_ptr<NonlinearCost>> nl_costs_;
+  std::uint64_t structure_version_ = 0;
+
+  // Lowered QP and the maps from term values to its value arrays.
+  QpData qp_;
+  std::uint64_t qp_version_ = ~std::uint64_t{0};
+  std::vector<int> qp_A_map_, qp_P_map_;  // term nonzero -> lowered nonzero
+
+  std::unique_ptr<NlpLayout> nlp_;
+};
+
+// The values of a named block in a solution (a view into solution.x).
+Eigen::Ref<const Eigen::VectorXd> BlockValue(const Problem& problem,
+                                             const Solution& solution,
+                                             const std::string& name);
+
+}  // namespace steplab::model
+
+#endif  // STEPLAB_MODEL_PROBLEM_H_

@@ -1,0 +1,53 @@
+// ½ x_localᵀ P x_local + qᵀ x_local + c over the blocks a term names.
+//
+// P is given as its UPPER triangle (entries with row > col are rejected), in
+// the local column space described in linear_constraint.h. Like constraints,
+// the pattern is structural and fixed at creation; values may change.
+// P must be positive semidefinite for the problem to be a convex QP; the QP
+// back-ends check that and reject a non-convex P.
+#ifndef STEPLAB_MODEL_QUADRATIC_COST_H_
+#define STEPLAB_MODEL_QUADRATIC_COST_H_
+
+#include <string>
+#include <vector>
+
+#include "model/qp_data.h"
+#include "model/variable_block.h"
+
+namespace steplab::model {
+
+class QuadraticCost {
+ public:
+  // Created through Problem::AddQuadraticCost.
+  QuadraticCost(std::string name, std::vector<BlockId> blocks,
+                std::vector<int> block_columns, SparseMatrix P_upper,
+                Eigen::VectorXd q, double c);
+
+  const std::string& name() const { return name_; }
+  int local_cols() const { return static_cast<int>(q_.size()); }
+  const std::vector<BlockId>& blocks() const { return blocks_; }
+  int block_column(int k) const { return block_columns_[k]; }
+
+  const SparseMatrix& P() const { return P_; }  // upper triangle
+  const Eigen::VectorXd& q() const { return q_; }
+  double c() const { return c_; }
+
+  // Same pattern, new values; throws std::invalid_argument otherwise.
+  void UpdateHessian(const SparseMatrix& P_upper);
+  double* mutable_hessian_values() { return P_.valuePtr(); }
+  void SetLinear(const Eigen::VectorXd& q, double c = 0.0);
+  Eigen::VectorXd& mutable_linear() { return q_; }
+  void set_constant(double c) { c_ = c; }
+
+ private:
+  std::string name_;
+  std::vector<BlockId> blocks_;
+  std::vector<int> block_columns_;
+  SparseMatrix P_;
+  Eigen::VectorXd q_;
+  double c_ = 0.0;
+};
+
+}  // namespace steplab::model
+
+#endif  // STEPLAB_MODEL_QUADRATIC_COST_H_

@@ -1,0 +1,54 @@
+// What a solver returns: status, primal and dual values, objective,
+// iterations and a time split. Reused across solves (vectors keep their
+// capacity), so a real-time loop allocates nothing after the first solve.
+#ifndef STEPLAB_MODEL_SOLUTION_H_
+#define STEPLAB_MODEL_SOLUTION_H_
+
+#include <Eigen/Dense>
+#include <string>
+
+namespace steplab::model {
+
+enum class SolveStatus {
+  kNotSolved,          // no solve has run yet
+  kSolved,             // converged to the requested tolerances
+  kSolvedInaccurate,   // converged to the solver's "acceptable" tolerances
+  kPrimalInfeasible,   // the constraints cannot be met
+  kDualInfeasible,     // the objective is unbounded below
+  kIterationLimit,
+  kTimeLimit,
+  kNumericalFailure,
+  kInvalidProblem,     // rejected before solving (non-convex P, NaN, ...)
+};
+
+const char* ToString(SolveStatus status);
+inline bool IsSuccess(SolveStatus s) {
+  return s == SolveStatus::kSolved || s == SolveStatus::kSolvedInaccurate;
+}
+
+struct SolveTiming {
+  double update_s = 0;      // refreshing the lowered problem from new values
+  double evaluation_s = 0;  // evaluating functions and derivatives
+  double solver_s = 0;      // inside the solver proper
+  double total_s = 0;
+};
+
+struct Solution {
+  SolveStatus status = SolveStatus::kNotSolved;
+  // The back-end's own status name (e.g. "Solve_Succeeded"); static storage.
+  const char* solver_status = "";
+  Eigen::VectorXd x;         // primal values, problem layout (use BlockValue)
+  // Duals. Sign convention: y > 0 when the upper side is active, y < 0 when
+  // the lower side is; stationarity reads ∇f + Jᵀ y_rows + y_bounds = 0.
+  Eigen::VectorXd y_rows;    // one per constraint row (linear rows first)
+  Eigen::VectorXd y_bounds;  // one per variable
+  double objective = 0;
+  int iterations = 0;
+  // Residuals of the returned point, absolute, infinity norm.
+  double primal_residual = 0, dual_residual = 0, duality_gap = 0;
+  SolveTiming timing;
+};
+
+}  // namespace steplab::model
+
+#endif  // STEPLAB_MODEL_SOLUTION_H_
