@@ -126,7 +126,6 @@ class Problem {
   void BuildNlpLayout();
   void GatherLocal(const double* x, const std::vector<BlockId>& blocks,
                    Eigen::VectorXd* x_local) const;
-  std::uint64_t PatternVersion() const;
 
   std::vector<VariableBlock> blocks_;
   int num_variables_ = 0;

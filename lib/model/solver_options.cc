@@ -1,0 +1,122 @@
+#include "model/solver_options.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace steplab::model {
+namespace {
+
+const char* TypeName(OptionType t) {
+  switch (t) {
+    case OptionType::kInt: return "int";
+    case OptionType::kDouble: return "double";
+    case OptionType::kString: return "string";
+  }
+  return "?";
+}
+
+std::string ValueText(const OptionValue& v) {
+  std::ostringstream s;
+  if (std::holds_alternative<int>(v)) s << std::get<int>(v);
+  else if (std::holds_alternative<double>(v)) s << std::get<double>(v);
+  else s << '"' << std::get<std::string>(v) << '"';
+  return s.str();
+}
+
+}  // namespace
+
+OptionTable& OptionTable::Add(OptionSpec spec) {
+  specs_.push_back(std::move(spec));
+  return *this;
+}
+
+SolverOptions OptionTable::Resolve(const SolverOptions& given) const {
+  SolverOptions out;
+  for (const auto& spec : specs_) out[spec.name] = spec.default_value;
+  for (const auto& [name, value] : given) {
+    const OptionSpec* spec = nullptr;
+    for (const auto& s : specs_)
+      if (s.name == name) spec = &s;
+    if (spec == nullptr) {
+      std::string known;
+      for (const auto& s : specs_) known += (known.empty() ? "" : ", ") + s.name;
+      throw std::invalid_argument(solver_ + ": unknown option '" + name + "' (known: " + known +
+                                  ")");
+    }
+    auto bad_type = [&] {
+      throw std::invalid_argument(solver_ + ": option '" + name + "' expects a " +
+                                  TypeName(spec->type) + ", got " + ValueText(value));
+    };
+    OptionValue v = value;
+    switch (spec->type) {
+      case OptionType::kInt:
+        if (!std::holds_alternative<int>(v)) bad_type();
+        break;
+      case OptionType::kDouble:
+        if (std::holds_alternative<int>(v)) v = static_cast<double>(std::get<int>(v));
+        if (!std::holds_alternative<double>(v)) bad_type();
+        break;
+      case OptionType::kString:
+        if (!std::holds_alternative<std::string>(v)) bad_type();
+        break;
+    }
+    if (spec->type != OptionType::kString) {
+      const double x = std::holds_alternative<int>(v) ? std::get<int>(v) : std::get<double>(v);
+      if (!std::isfinite(x) || x < spec->min || x > spec->max) {
+        std::ostringstream s;
+        s << solver_ << ": option '" << name << "' = " << ValueText(v) << " is out of range ["
+          << spec->min << ", " << spec->max << "]";
+        throw std::invalid_argument(s.str());
+      }
+    } else if (!spec->choices.empty()) {
+      bool ok = false;
+      for (const auto& c : spec->choices) ok = ok || c == std::get<std::string>(v);
+      if (!ok) {
+        std::string list;
+        for (const auto& c : spec->choices) list += (list.empty() ? "" : "|") + c;
+        throw std::invalid_argument(solver_ + ": option '" + name + "' = " + ValueText(v) +
+                                    ", expected one of " + list);
+      }
+    }
+    out[name] = v;
+  }
+  return out;
+}
+
+std::string OptionTable::Describe() const {
+  std::ostringstream s;
+  s << "| option | type | default | range | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& o : specs_) {
+    s << "| `" << o.name << "` | " << TypeName(o.type) << " | " << ValueText(o.default_value)
+      << " | ";
+    if (o.type == OptionType::kString) {
+      for (size_t i = 0; i < o.choices.size(); ++i) s << (i ? ", " : "") << o.choices[i];
+    } else {
+      s << "[" << o.min << ", " << o.max << "]";
+    }
+    s << " | " << o.doc << " |\n";
+  }
+  return s.str();
+}
+
+namespace {
+const OptionValue& Find(const SolverOptions& o, const std::string& name) {
+  auto it = o.find(name);
+  if (it == o.end()) throw std::invalid_argument("option '" + name + "' is not set");
+  return it->second;
+}
+}  // namespace
+
+int GetInt(const SolverOptions& o, const std::string& name) {
+  return std::get<int>(Find(o, name));
+}
+double GetDouble(const SolverOptions& o, const std::string& name) {
+  const auto& v = Find(o, name);
+  return std::holds_alternative<int>(v) ? std::get<int>(v) : std::get<double>(v);
+}
+const std::string& GetString(const SolverOptions& o, const std::string& name) {
+  return std::get<std::string>(Find(o, name));
+}
+
+}  // namespace steplab::model
