@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages steplab needs, if any are missing. Idempotent:
-# prints nothing when everything is there. Usage: ./setup.sh
+# steplab set-up: installs the Debian 12 packages steplab needs (only those
+# missing; quiet when all are there), then optionally builds and runs.
+#
+#   ./setup.sh          install missing packages only
+#   ./setup.sh build    ... and build (Release, in build/)
+#   ./setup.sh main     ... and run the main job (the push-recovery comparison)
+#   ./setup.sh test     ... and run the whole test suite, in Release and under
+#                       ASan+UBSan (build/ and build-asan/)
+#
+# Environment: JOBS (parallel build jobs, default: number of cores).
 set -euo pipefail
+cd "$(dirname "$0")"
+
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev coinor-libipopt-dev libsuitesparse-dev libceres-dev
@@ -10,17 +20,48 @@ packages=(
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev
 )
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-[ ${#missing[@]} -eq 0 ] && exit 0
-if [ "$(id -u)" -ne 0 ]; then
-  echo "setup.sh: missing Debian packages: ${missing[*]}" >&2
-  echo "setup.sh: run as root (or: sudo apt-get install ${missing[*]})" >&2
-  exit 1
-fi
-echo "setup.sh: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+
+install_missing() {
+  local missing=() p
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup.sh: missing Debian packages: ${missing[*]}" >&2
+    echo "setup.sh: run as root, or: sudo apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "setup.sh: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+jobs=${JOBS:-$(nproc)}
+
+build() {  # build DIR [extra cmake args...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" -j "$jobs" -- --no-print-directory 2>&1 | grep -vE '^\[ *[0-9]+%\]' || true
+  # grep swallowed the status: check the build really finished
+  cmake --build "$dir" -j "$jobs" >/dev/null
+}
+
+install_missing
+case "${1:-}" in
+  "") ;;
+  build) build build ;;
+  main)
+    build build
+    shift
+    exec ./build/lib/cli/steplab compare --out results "$@"
+    ;;
+  test)
+    build build
+    (cd build && ctest --output-on-failure -j "$jobs")
+    build build-asan -DCMAKE_BUILD_TYPE=Debug -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
+    (cd build-asan && ctest --output-on-failure -j "$jobs" -LE slow)
+    ;;
+  *) echo "usage: ./setup.sh [build|main|test]" >&2; exit 2 ;;
+esac
