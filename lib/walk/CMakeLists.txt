@@ -1,0 +1,3 @@
+steplab_add_library(NAME walk ROOT lib
+  SOURCES robot.cc footstep_plan.cc support_polygon.cc
+  DEPS Eigen3::Eigen)
