@@ -42,10 +42,15 @@ jobs=${JOBS:-$(nproc)}
 
 build() {  # build DIR [extra cmake args...]
   local dir=$1; shift
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-  cmake --build "$dir" -j "$jobs" -- --no-print-directory 2>&1 | grep -vE '^\[ *[0-9]+%\]' || true
-  # grep swallowed the status: check the build really finished
-  cmake --build "$dir" -j "$jobs" >/dev/null
+  mkdir -p "$dir"
+  echo "setup.sh: building $dir (log: $dir/build.log)" >&2
+  if ! { cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" &&
+         cmake --build "$dir" -j "$jobs"; } >"$dir/build.log" 2>&1; then
+    grep -E 'error|Error' "$dir/build.log" | head -40 >&2
+    tail -20 "$dir/build.log" >&2
+    echo "setup.sh: build of $dir failed (full log: $dir/build.log)" >&2
+    exit 1
+  fi
 }
 
 install_missing
