@@ -47,6 +47,9 @@ class YamlReader {
                              int size, double min, double max);
   // A sub-mapping (absent → empty reader whose getters return defaults).
   YamlReader Child(const std::string& key);
+  // The raw node of a key, marked as known (a null node when absent); for
+  // values parsed elsewhere, e.g. lists of mappings.
+  YAML::Node Raw(const std::string& key);
   // Throws for the first key of the mapping that no getter asked for.
   void Finish() const;
 

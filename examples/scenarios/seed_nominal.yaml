@@ -1,0 +1,15 @@
+# The seed report's walk (§4.2, Table 3; formulations.md §4): HRP-4 walking
+# 9 steps from the origin along +x, no push. Format: docs/plant-and-scenarios.md.
+description: seed walk, nominal (no push)
+robot:
+  preset: hrp4_seed        # 39 kg, h = 0.75 m, T in [0.2, 0.65] s, feet 0.08 x 0.08 m
+walk:
+  start: [0.0, 0.0, 0.0]   # midpoint of the initial feet: x [m], y [m], yaw [rad]
+  goal: [2.0, 0.0, 0.0]    # where the unicycle heads: x [m], y [m], yaw [rad]
+  steps: 9                 # after the two initial feet (Table 3's footsteps 2..10)
+planner: {}                # the seed's planner settings (formulations/footsteps defaults)
+controller: {}             # each controller's defaults (seed / IS-MPC paper values)
+plant: ideal               # the seed's simulation: the commanded ZMP is applied as is
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0
