@@ -1,6 +1,7 @@
 #include "model/problem.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -18,6 +19,16 @@ const char* ToString(ProblemType type) {
   }
   return "?";
 }
+
+namespace {
+// Structure versions are drawn from one process-wide counter, so two problems
+// never share one: (problem address, version) identifies a structure even
+// when a problem is destroyed and another is created at the same address.
+std::uint64_t NextStructureVersion() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+}  // namespace
 
 // Everything the NLP view precomputes when the structure changes.
 struct Problem::NlpLayout {
@@ -67,7 +78,7 @@ BlockId Problem::AddVariables(const std::string& name, int size, const Eigen::Ve
   VariableBlock b{name, num_variables_, size, lower, upper, initial};
   blocks_.push_back(std::move(b));
   num_variables_ += size;
-  ++structure_version_;
+  structure_version_ = NextStructureVersion();
   return static_cast<BlockId>(blocks_.size() - 1);
 }
 
@@ -137,7 +148,7 @@ LinearConstraint& Problem::AddLinearConstraint(const std::string& name,
                                 ", expected ≥1 rows and " + std::to_string(local) +
                                 " columns (the touched blocks' sizes)");
   linear_.push_back(std::make_unique<LinearConstraint>(name, blocks, cols, A, lower, upper));
-  ++structure_version_;
+  structure_version_ = NextStructureVersion();
   return *linear_.back();
 }
 
@@ -156,9 +167,22 @@ QuadraticCost& Problem::AddQuadraticCost(const std::string& name,
                                 std::to_string(q.size()) + " entries, expected " +
                                 std::to_string(local) + " (the touched blocks' sizes)");
   costs_.push_back(std::make_unique<QuadraticCost>(name, blocks, cols, P_upper, q, c));
-  ++structure_version_;
+  structure_version_ = NextStructureVersion();
   return *costs_.back();
 }
+
+namespace {
+// A declared Hessian pattern lies in the local space and in the upper
+// triangle (row ≤ col), so that no entry is counted twice.
+void CheckHessianPattern(const std::vector<SparsityEntry>& pattern, int local,
+                         const std::string& what) {
+  for (const auto& [r, c] : pattern)
+    if (r < 0 || c < 0 || r >= local || c >= local || r > c)
+      throw std::invalid_argument(what + ": Hessian pattern entry (" + std::to_string(r) + "," +
+                                  std::to_string(c) + ") is out of range or below the diagonal, "
+                                  "expected 0 ≤ row ≤ col < " + std::to_string(local));
+}
+}  // namespace
 
 void Problem::AddNonlinearConstraint(std::shared_ptr<NonlinearConstraint> term) {
   if (!term) throw std::invalid_argument("AddNonlinearConstraint: null term");
@@ -172,8 +196,11 @@ void Problem::AddNonlinearConstraint(std::shared_ptr<NonlinearConstraint> term) 
       throw std::invalid_argument("nonlinear constraint '" + term->name() +
                                   "': Jacobian pattern entry (" + std::to_string(r) + "," +
                                   std::to_string(c) + ") out of range");
+  if (term->HasHessian())
+    CheckHessianPattern(term->HessianPattern(), local,
+                        "nonlinear constraint '" + term->name() + "'");
   nl_constraints_.push_back(std::move(term));
-  ++structure_version_;
+  structure_version_ = NextStructureVersion();
 }
 
 void Problem::AddNonlinearCost(std::shared_ptr<NonlinearCost> term) {
@@ -181,8 +208,10 @@ void Problem::AddNonlinearCost(std::shared_ptr<NonlinearCost> term) {
   std::vector<int> cols;
   int local = 0;
   CheckBlocks(term->blocks(), &cols, &local);
+  if (term->HasHessian())
+    CheckHessianPattern(term->HessianPattern(), local, "nonlinear cost '" + term->name() + "'");
   nl_costs_.push_back(std::move(term));
-  ++structure_version_;
+  structure_version_ = NextStructureVersion();
 }
 
 LinearConstraint& Problem::linear_constraint(const std::string& name) {
@@ -491,11 +520,18 @@ void Problem::NlpRowBounds(double* lower, double* upper) const {
       lower[row] = c->lower()[i];
       upper[row] = c->upper()[i];
     }
-  for (const auto& c : nl_constraints_)
+  for (const auto& c : nl_constraints_) {
+    // lower/upper are public members: check they still have the declared size.
+    if (c->lower.size() != c->rows() || c->upper.size() != c->rows())
+      throw std::invalid_argument("nonlinear constraint '" + c->name() + "': bounds have sizes " +
+                                  std::to_string(c->lower.size()) + " and " +
+                                  std::to_string(c->upper.size()) + ", expected " +
+                                  std::to_string(c->rows()));
     for (int i = 0; i < c->rows(); ++i, ++row) {
       lower[row] = c->lower[i];
       upper[row] = c->upper[i];
     }
+  }
 }
 
 void Problem::NlpInitialPoint(double* x) const {

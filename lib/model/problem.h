@@ -91,8 +91,9 @@ class Problem {
   int num_nonlinear_rows() const;
 
   ProblemType type() const;
-  // Incremented by every change of structure: a block or term added, a
-  // pattern changed. Solvers compare it to decide whether to set up again.
+  // Changes (increases) with every change of structure: a block or term
+  // added. Values are drawn from a process-wide counter, so no two problems
+  // share a version. Solvers compare it to decide whether to set up again.
   std::uint64_t structure_version() const { return structure_version_; }
 
   // ---- the QP view (type() is kLP or kQP; throws std::logic_error else) --

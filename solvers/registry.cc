@@ -1,0 +1,74 @@
+#include "solvers/registry.h"
+
+#include <stdexcept>
+
+#include "ipopt/ipopt_solver.h"
+#ifdef STEPLAB_HAVE_QP
+#include "qp/dense_active_set_solver.h"
+#include "qp/sparse_ipm_solver.h"
+#endif
+
+namespace steplab::solvers {
+namespace {
+
+std::unique_ptr<model::Solver> MakeConcrete(const std::string& name,
+                                            const model::SolverOptions& options) {
+  if (name == "ipopt") return std::make_unique<ipopt::IpoptSolver>(options);
+#ifdef STEPLAB_HAVE_QP
+  if (name == "sparse") return qp::MakeSparseSolver(options);
+  if (name == "dense") return qp::MakeDenseSolver(options);
+#endif
+  return nullptr;
+}
+
+// "auto": one back-end per kind, created on first use with the same options.
+class AutoSolver : public model::Solver {
+ public:
+  explicit AutoSolver(model::SolverOptions options) : options_(std::move(options)) {}
+  const char* name() const override { return "auto"; }
+  bool Supports(model::ProblemType) const override { return true; }
+  model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
+    return Pick(problem).Solve(problem, solution);
+  }
+
+ private:
+  model::Solver& Pick(const model::Problem& problem) {
+    std::unique_ptr<model::Solver>* slot = &ipopt_;
+    const char* name = "ipopt";
+#ifdef STEPLAB_HAVE_QP
+    if (problem.type() != model::ProblemType::kNLP) {
+      const bool dense = problem.num_variables() <= kAutoDenseMaxVariables;
+      slot = dense ? &dense_ : &sparse_;
+      name = dense ? "dense" : "sparse";
+    }
+#else
+    (void)problem;
+#endif
+    if (!*slot) *slot = MakeConcrete(name, options_);
+    return **slot;
+  }
+
+  model::SolverOptions options_;
+  std::unique_ptr<model::Solver> ipopt_, dense_, sparse_;
+};
+
+}  // namespace
+
+std::vector<std::string> SolverNames() {
+#ifdef STEPLAB_HAVE_QP
+  return {"ipopt", "sparse", "dense", "auto"};
+#else
+  return {"ipopt", "auto"};
+#endif
+}
+
+std::unique_ptr<model::Solver> MakeSolver(const std::string& name,
+                                          const model::SolverOptions& options) {
+  if (name == "auto") return std::make_unique<AutoSolver>(options);
+  if (auto solver = MakeConcrete(name, options)) return solver;
+  std::string known;
+  for (const auto& n : SolverNames()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown solver '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace steplab::solvers

@@ -1,0 +1,39 @@
+// Back-ends by name, so that formulations, the CLI and benchmarks choose a
+// solver from a string (a scenario file, a command-line flag):
+//
+//   auto solver = solvers::MakeSolver("ipopt", {{"tol", 1e-9}});
+//   solver->Solve(problem, &solution);
+//
+// Names: "ipopt" (solvers/ipopt, any problem); "sparse" and "dense" (steplab's
+// own QP solvers, solvers/qp, LP/QP only; present when steplab::qp is built);
+// "auto" picks per problem at Solve time:
+//   LP/QP with n ≤ 60 variables -> dense, larger LP/QP -> sparse, NLP -> ipopt
+// (without the qp solvers, "auto" always uses ipopt). "auto" passes its
+// options to the back-end it picks, which checks them (so options meant for
+// one back-end may be rejected by another; use a concrete name then).
+#ifndef STEPLAB_SOLVERS_REGISTRY_H_
+#define STEPLAB_SOLVERS_REGISTRY_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/solver.h"
+#include "model/solver_options.h"
+
+namespace steplab::solvers {
+
+// Largest LP/QP (number of variables) that "auto" gives to the dense solver.
+inline constexpr int kAutoDenseMaxVariables = 60;
+
+// Throws std::invalid_argument for an unknown name (the message lists the
+// known names) and whatever the back-end throws for bad options.
+std::unique_ptr<model::Solver> MakeSolver(const std::string& name,
+                                          const model::SolverOptions& options = {});
+
+// The known names, "auto" last.
+std::vector<std::string> SolverNames();
+
+}  // namespace steplab::solvers
+
+#endif  // STEPLAB_SOLVERS_REGISTRY_H_
