@@ -1,0 +1,81 @@
+#include "qp/qp_kernels.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace steplab::qp {
+
+void SymmetricUpperProduct(const model::SparseMatrix& P, const double* values, const double* x,
+                           double* out) {
+  const int n = static_cast<int>(P.cols());
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  for (int j = 0; j < n; ++j) out[j] = 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      const int i = inner[k];
+      out[i] += values[k] * x[j];
+      if (i != j) out[j] += values[k] * x[i];
+    }
+}
+
+void SparseProduct(const model::SparseMatrix& A, const double* values, const double* x,
+                   double* out) {
+  const int m = static_cast<int>(A.rows()), n = static_cast<int>(A.cols());
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  for (int i = 0; i < m; ++i) out[i] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double xj = x[j];
+    for (int k = outer[j]; k < outer[j + 1]; ++k) out[inner[k]] += values[k] * xj;
+  }
+}
+
+void SparseTransposeProduct(const model::SparseMatrix& A, const double* values, const double* y,
+                            double* out) {
+  const int n = static_cast<int>(A.cols());
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  for (int j = 0; j < n; ++j) {
+    double s = 0.0;
+    for (int k = outer[j]; k < outer[j + 1]; ++k) s += values[k] * y[inner[k]];
+    out[j] = s;
+  }
+}
+
+model::QpResiduals ComputeResiduals(const model::QpData& qp, const Eigen::VectorXd& x,
+                                    const Eigen::VectorXd& y, Eigen::VectorXd* Ax,
+                                    Eigen::VectorXd* Px, Eigen::VectorXd* Aty,
+                                    ResidualScales* scales) {
+  const int n = qp.n(), m = qp.m();
+  SparseProduct(qp.A, qp.A.valuePtr(), x.data(), Ax->data());
+  SymmetricUpperProduct(qp.P, qp.P.valuePtr(), x.data(), Px->data());
+  SparseTransposeProduct(qp.A, qp.A.valuePtr(), y.data(), Aty->data());
+  model::QpResiduals res;
+  ResidualScales sc;
+  double support = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double ax = (*Ax)[i];
+    double proj = ax;
+    if (!model::IsInfiniteBound(qp.u[i]) && ax > qp.u[i]) proj = qp.u[i];
+    if (!model::IsInfiniteBound(qp.l[i]) && ax < qp.l[i]) proj = qp.l[i];
+    res.primal = std::max(res.primal, std::abs(ax - proj));
+    sc.primal = std::max({sc.primal, std::abs(ax), std::abs(proj)});
+    if (y[i] > 0 && !model::IsInfiniteBound(qp.u[i])) support += qp.u[i] * y[i];
+    if (y[i] < 0 && !model::IsInfiniteBound(qp.l[i])) support += qp.l[i] * y[i];
+  }
+  double xPx = 0.0, qx = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double g = (*Px)[j] + qp.q[j] + (*Aty)[j];
+    res.dual = std::max(res.dual, std::abs(g));
+    sc.dual = std::max({sc.dual, std::abs((*Px)[j]), std::abs((*Aty)[j]), std::abs(qp.q[j])});
+    xPx += x[j] * (*Px)[j];
+    qx += qp.q[j] * x[j];
+  }
+  res.gap = std::abs(xPx + qx + support);
+  sc.gap = std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
+  if (scales) *scales = sc;
+  return res;
+}
+
+}  // namespace steplab::qp

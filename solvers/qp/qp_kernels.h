@@ -1,0 +1,45 @@
+// Small allocation-free kernels on model::QpData shared by the QP solvers:
+// sparse products with P stored as its upper triangle, and the qpbenchmark
+// residuals written into caller-owned work vectors.
+#ifndef STEPLAB_QP_QP_KERNELS_H_
+#define STEPLAB_QP_QP_KERNELS_H_
+
+#include <Eigen/Dense>
+
+#include "model/qp_data.h"
+
+namespace steplab::qp {
+
+// out = P x with P symmetric, `values` over the pattern of P_upper.
+void SymmetricUpperProduct(const model::SparseMatrix& P_upper, const double* values,
+                           const double* x, double* out);
+// out = A x, `values` over the pattern of A.
+void SparseProduct(const model::SparseMatrix& A, const double* values, const double* x,
+                   double* out);
+// out = Aᵀ y.
+void SparseTransposeProduct(const model::SparseMatrix& A, const double* values, const double* y,
+                            double* out);
+
+// Norms the relative tolerances refer to, next to the residuals.
+struct ResidualScales {
+  double primal = 0;  // max(‖Ax‖∞, ‖Π(Ax)‖∞)
+  double dual = 0;    // max(‖Px‖∞, ‖Aᵀy‖∞, ‖q‖∞)
+  double gap = 0;     // max(|xᵀPx|, |qᵀx|, |Σ u y⁺ − l y⁻|)
+};
+
+// The residuals of model::ComputeQpResiduals, without allocating: Ax (m),
+// Px (n) and Aty (n) are work vectors, left holding those products.
+model::QpResiduals ComputeResiduals(const model::QpData& qp, const Eigen::VectorXd& x,
+                                    const Eigen::VectorXd& y, Eigen::VectorXd* Ax,
+                                    Eigen::VectorXd* Px, Eigen::VectorXd* Aty,
+                                    ResidualScales* scales);
+
+// ½xᵀPx + qᵀx + r given Px.
+inline double ObjectiveFromProduct(const model::QpData& qp, const Eigen::VectorXd& x,
+                                   const Eigen::VectorXd& Px) {
+  return 0.5 * x.dot(Px) + qp.q.dot(x) + qp.r;
+}
+
+}  // namespace steplab::qp
+
+#endif  // STEPLAB_QP_QP_KERNELS_H_

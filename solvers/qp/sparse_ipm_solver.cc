@@ -1,0 +1,650 @@
+#include "qp/sparse_ipm_solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "qp/qp_kernels.h"
+
+namespace steplab::qp {
+namespace {
+
+using model::IsInfiniteBound;
+using model::SolveStatus;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kMinScaling = 1e-4, kMaxScaling = 1e4;
+constexpr double kStepFraction = 0.99;
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double ClipNorm(double v) {
+  if (v < kMinScaling) return 1.0;
+  return std::min(v, kMaxScaling);
+}
+
+}  // namespace
+
+void SparseIpmSolver::Setup(const model::QpData& qp) {
+  model::ValidateQpData(qp, "SparseIpmSolver::Setup");
+  if (!qp.P.isCompressed() || !qp.A.isCompressed())
+    throw std::invalid_argument("SparseIpmSolver::Setup: P and A must be compressed (makeCompressed)");
+  const int n = qp.n(), m = qp.m(), N = n + m;
+  n_ = n;
+  m_ = m;
+  P_outer_.assign(qp.P.outerIndexPtr(), qp.P.outerIndexPtr() + n + 1);
+  P_inner_.assign(qp.P.innerIndexPtr(), qp.P.innerIndexPtr() + qp.P.nonZeros());
+  A_outer_.assign(qp.A.outerIndexPtr(), qp.A.outerIndexPtr() + n + 1);
+  A_inner_.assign(qp.A.innerIndexPtr(), qp.A.innerIndexPtr() + qp.A.nonZeros());
+  Pw_ = qp.P;
+  Aw_ = qp.A;
+
+  // KKT upper triangle: columns j < n hold P(:, j) and the diagonal; column
+  // n + i holds row i of A (entries (j, n + i)) and the diagonal.
+  const int nnzP = static_cast<int>(P_inner_.size()), nnzA = static_cast<int>(A_inner_.size());
+  K_ptr_.assign(N + 1, 0);
+  K_idx_.clear();
+  K_idx_.reserve(nnzP + nnzA + N);
+  K_of_P_.assign(nnzP, 0);
+  K_of_A_.assign(nnzA, 0);
+  K_diag_.assign(N, -1);
+  for (int j = 0; j < n; ++j) {
+    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+      const int i = P_inner_[k];
+      if (i == j && K_diag_[j] >= 0) {  // duplicate diagonal (uncompressed input)
+        K_of_P_[k] = K_diag_[j];
+        continue;
+      }
+      K_of_P_[k] = static_cast<int>(K_idx_.size());
+      if (i == j) K_diag_[j] = K_of_P_[k];
+      K_idx_.push_back(i);
+    }
+    if (K_diag_[j] < 0) {
+      K_diag_[j] = static_cast<int>(K_idx_.size());
+      K_idx_.push_back(j);
+    }
+    K_ptr_[j + 1] = static_cast<int>(K_idx_.size());
+  }
+  // Rows of A: CSR positions of every CSC entry.
+  std::vector<int> row_ptr(m + 1, 0);
+  for (int k = 0; k < nnzA; ++k) ++row_ptr[A_inner_[k] + 1];
+  for (int i = 0; i < m; ++i) row_ptr[i + 1] += row_ptr[i];
+  const int base = static_cast<int>(K_idx_.size());
+  K_idx_.resize(base + nnzA + m);
+  std::vector<int> next(m);
+  for (int i = 0; i < m; ++i) next[i] = base + row_ptr[i] + i;  // i diagonals before row i
+  for (int j = 0; j < n; ++j)
+    for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
+      const int i = A_inner_[k];
+      K_of_A_[k] = next[i];
+      K_idx_[next[i]++] = j;
+    }
+  for (int i = 0; i < m; ++i) {
+    K_diag_[n + i] = next[i];
+    K_idx_[next[i]] = n + i;
+    K_ptr_[n + i + 1] = next[i] + 1;
+  }
+  K_val_.assign(K_idx_.size(), 0.0);
+  kkt_.Analyze(N, K_ptr_, K_idx_);
+
+  // P + ρ_c I for the convexity check.
+  C_ptr_.assign(n + 1, 0);
+  C_idx_.clear();
+  C_of_P_.assign(nnzP, 0);
+  C_diag_.assign(n, -1);
+  for (int j = 0; j < n; ++j) {
+    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+      const int i = P_inner_[k];
+      if (i == j && C_diag_[j] >= 0) {
+        C_of_P_[k] = C_diag_[j];
+        continue;
+      }
+      C_of_P_[k] = static_cast<int>(C_idx_.size());
+      if (i == j) C_diag_[j] = C_of_P_[k];
+      C_idx_.push_back(i);
+    }
+    if (C_diag_[j] < 0) {
+      C_diag_[j] = static_cast<int>(C_idx_.size());
+      C_idx_.push_back(j);
+    }
+    C_ptr_[j + 1] = static_cast<int>(C_idx_.size());
+  }
+  C_val_.assign(C_idx_.size(), 0.0);
+  if (nnzP > 0) psd_.Analyze(n, C_ptr_, C_idx_);
+
+  for (Eigen::VectorXd* v : {&D_, &col_norm_, &qs_, &x_, &dx_, &px_, &aty_, &rd_, &xu_, &pxu_,
+                             &atyu_, &x_prev_})
+    v->setZero(n);
+  for (Eigen::VectorXd* v : {&E_, &row_norm_, &ls_, &us_, &row_on_, &y_, &sl_, &zl_, &su_, &zu_,
+                             &dy_, &dsl_, &dzl_, &dsu_, &dzu_, &ax_, &adx_, &rl_, &ru_, &w_,
+                             &kdiag_true_, &rcl_, &rcu_, &yu_, &axu_, &y_prev_, &tmp_m_})
+    v->setZero(m);
+  for (Eigen::VectorXd* v : {&rhs_, &sol_, &res_, &corr_, &kv_}) v->setZero(N);
+  type_.assign(m, kFree);
+}
+
+bool SparseIpmSolver::PatternMatches(const model::QpData& qp) const {
+  if (qp.n() != n_ || qp.m() != m_ || qp.P.rows() != n_ || qp.P.cols() != n_ ||
+      qp.A.rows() != m_ || qp.A.cols() != n_ || qp.u.size() != m_ || !qp.P.isCompressed() ||
+      !qp.A.isCompressed() || qp.P.nonZeros() != static_cast<long>(P_inner_.size()) ||
+      qp.A.nonZeros() != static_cast<long>(A_inner_.size()))
+    return false;
+  return std::equal(P_outer_.begin(), P_outer_.end(), qp.P.outerIndexPtr()) &&
+         std::equal(P_inner_.begin(), P_inner_.end(), qp.P.innerIndexPtr()) &&
+         std::equal(A_outer_.begin(), A_outer_.end(), qp.A.outerIndexPtr()) &&
+         std::equal(A_inner_.begin(), A_inner_.end(), qp.A.innerIndexPtr());
+}
+
+bool SparseIpmSolver::CheckValues(const model::QpData& qp, QpResult* result) {
+  auto reject = [&](const std::string& what) {
+    result->status = SolveStatus::kInvalidProblem;
+    result->detail = "invalid values";
+    result->message = what;
+    return false;
+  };
+  const double* pv = qp.P.valuePtr();
+  for (long k = 0; k < qp.P.nonZeros(); ++k)
+    if (!std::isfinite(pv[k])) return reject("P has a non-finite value");
+  const double* av = qp.A.valuePtr();
+  for (long k = 0; k < qp.A.nonZeros(); ++k)
+    if (!std::isfinite(av[k])) return reject("A has a non-finite value");
+  if (!qp.q.allFinite() || !std::isfinite(qp.r)) return reject("q or r has a non-finite value");
+  for (int i = 0; i < m_; ++i) {
+    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]))
+      return reject("l(" + std::to_string(i) + ") or u(" + std::to_string(i) + ") is NaN");
+    if (qp.l[i] > qp.u[i]) {
+      std::ostringstream s;
+      s << "l(" << i << ") = " << qp.l[i] << " > u(" << i << ") = " << qp.u[i];
+      return reject(s.str());
+    }
+  }
+  return true;
+}
+
+void SparseIpmSolver::Scale(const model::QpData& qp) {
+  const int n = n_, m = m_;
+  double* pv = Pw_.valuePtr();
+  double* av = Aw_.valuePtr();
+  std::copy(qp.P.valuePtr(), qp.P.valuePtr() + P_inner_.size(), pv);
+  std::copy(qp.A.valuePtr(), qp.A.valuePtr() + A_inner_.size(), av);
+  D_.setOnes();
+  E_.setOnes();
+  for (int it = 0; it < settings_.scaling_iterations; ++it) {
+    col_norm_.setZero();
+    row_norm_.setZero();
+    for (int j = 0; j < n; ++j) {
+      for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+        const double a = std::abs(pv[k]);
+        col_norm_[j] = std::max(col_norm_[j], a);
+        col_norm_[P_inner_[k]] = std::max(col_norm_[P_inner_[k]], a);
+      }
+      for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
+        const double a = std::abs(av[k]);
+        col_norm_[j] = std::max(col_norm_[j], a);
+        row_norm_[A_inner_[k]] = std::max(row_norm_[A_inner_[k]], a);
+      }
+    }
+    for (int j = 0; j < n; ++j) col_norm_[j] = 1.0 / std::sqrt(ClipNorm(col_norm_[j]));
+    for (int i = 0; i < m; ++i) row_norm_[i] = 1.0 / std::sqrt(ClipNorm(row_norm_[i]));
+    for (int j = 0; j < n; ++j) {
+      for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
+        pv[k] *= col_norm_[P_inner_[k]] * col_norm_[j];
+      for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k)
+        av[k] *= row_norm_[A_inner_[k]] * col_norm_[j];
+    }
+    D_.array() *= col_norm_.array();
+    E_.array() *= row_norm_.array();
+  }
+  // Cost scaling: 1 / max(mean column norm of P, ‖Dq‖∞).
+  cost_scale_ = 1.0;
+  if (settings_.scaling_iterations > 0) {
+    col_norm_.setZero();
+    for (int j = 0; j < n; ++j)
+      for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+        const double a = std::abs(pv[k]);
+        col_norm_[j] = std::max(col_norm_[j], a);
+        col_norm_[P_inner_[k]] = std::max(col_norm_[P_inner_[k]], a);
+      }
+    double qmax = 0.0;
+    for (int j = 0; j < n; ++j) qmax = std::max(qmax, std::abs(D_[j] * qp.q[j]));
+    const double s = std::max(col_norm_.mean(), qmax);
+    cost_scale_ = 1.0 / ClipNorm(s);
+  }
+  for (std::size_t k = 0; k < P_inner_.size(); ++k) pv[k] *= cost_scale_;
+  qs_ = cost_scale_ * D_.cwiseProduct(qp.q);
+
+  num_pairs_ = 0;
+  for (int i = 0; i < m; ++i) {
+    const bool lo = !IsInfiniteBound(qp.l[i]), up = !IsInfiniteBound(qp.u[i]);
+    ls_[i] = lo ? E_[i] * qp.l[i] : 0.0;
+    us_[i] = up ? E_[i] * qp.u[i] : 0.0;
+    if (lo && up && qp.l[i] == qp.u[i]) {
+      type_[i] = kEqual;
+    } else if (lo && up) {
+      type_[i] = kBoth;
+      num_pairs_ += 2;
+    } else if (lo) {
+      type_[i] = kLower;
+      ++num_pairs_;
+    } else if (up) {
+      type_[i] = kUpper;
+      ++num_pairs_;
+    } else {
+      type_[i] = kFree;
+    }
+    row_on_[i] = type_[i] == kFree ? 0.0 : 1.0;
+  }
+}
+
+bool SparseIpmSolver::CheckConvexity(QpResult* result) {
+  if (P_inner_.empty()) return true;
+  const double* pv = Pw_.valuePtr();
+  double diag_max = 1e-300;
+  for (int j = 0; j < n_; ++j)
+    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
+      if (P_inner_[k] == j) diag_max = std::max(diag_max, std::abs(pv[k]));
+  const double rho = 1e-7 * std::max(diag_max, 1e-8);
+  std::fill(C_val_.begin(), C_val_.end(), 0.0);
+  for (std::size_t k = 0; k < P_inner_.size(); ++k) C_val_[C_of_P_[k]] += pv[k];
+  for (int j = 0; j < n_; ++j) C_val_[C_diag_[j]] += rho;
+  bool ok = psd_.Factor(C_val_.data());
+  int bad = -1;
+  for (int j = 0; ok && j < n_; ++j)
+    if (!(psd_.Pivot(j) > 0)) {
+      ok = false;
+      bad = j;
+    }
+  if (ok) return true;
+  std::ostringstream s;
+  s << "P is not positive semidefinite: the LDL' factorisation of P + rho*I (scaled data, rho = "
+    << rho << ") has a non-positive pivot";
+  if (bad >= 0) s << " at variable " << bad;
+  s << "; the sparse solver accepts convex QPs only";
+  result->status = SolveStatus::kInvalidProblem;
+  result->detail = "non-convex P";
+  result->message = s.str();
+  return false;
+}
+
+bool SparseIpmSolver::FactorKkt(double reg) {
+  const double* pv = Pw_.valuePtr();
+  const double* av = Aw_.valuePtr();
+  std::fill(K_val_.begin(), K_val_.end(), 0.0);
+  for (std::size_t k = 0; k < P_inner_.size(); ++k) K_val_[K_of_P_[k]] += pv[k];
+  for (std::size_t k = 0; k < A_inner_.size(); ++k)
+    K_val_[K_of_A_[k]] += av[k] * row_on_[A_inner_[k]];
+  for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
+  for (int i = 0; i < m_; ++i) K_val_[K_diag_[n_ + i]] += kdiag_true_[i] - reg;
+  if (!kkt_.Factor(K_val_.data())) return false;
+  for (int j = 0; j < n_; ++j)
+    if (!(kkt_.Pivot(j) > 0)) return false;
+  for (int i = 0; i < m_; ++i)
+    if (!(kkt_.Pivot(n_ + i) < 0)) return false;
+  reg_used_ = reg;
+  return true;
+}
+
+void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
+  const int N = n_ + m_;
+  std::copy(rhs, rhs + N, sol);
+  kkt_.Solve(sol);
+  // Residual norm with row n + i divided by max(1, |K_ii|): rows of inactive
+  // constraints (huge s/z) must not hide the error in the other rows.
+  auto weight = [&](int k) { return k < n_ ? 1.0 : 1.0 / std::max(1.0, -kdiag_true_[k - n_]); };
+  double rhs_norm = 0;
+  for (int k = 0; k < N; ++k) rhs_norm = std::max(rhs_norm, std::abs(rhs[k]) * weight(k));
+  double last = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < settings_.refinement_iterations; ++it) {
+    // kv = K_true sol.
+    SymmetricUpperProduct(Pw_, Pw_.valuePtr(), sol, kv_.data());
+    for (int i = 0; i < m_; ++i) tmp_m_[i] = row_on_[i] * sol[n_ + i];
+    SparseTransposeProduct(Aw_, Aw_.valuePtr(), tmp_m_.data(), res_.data());
+    for (int j = 0; j < n_; ++j) kv_[j] += res_[j];
+    SparseProduct(Aw_, Aw_.valuePtr(), sol, tmp_m_.data());
+    for (int i = 0; i < m_; ++i)
+      kv_[n_ + i] = row_on_[i] * tmp_m_[i] + kdiag_true_[i] * sol[n_ + i];
+    double norm = 0;
+    for (int k = 0; k < N; ++k) {
+      res_[k] = rhs[k] - kv_[k];
+      norm = std::max(norm, std::abs(res_[k]) * weight(k));
+    }
+    if (settings_.verbose >= 2) std::printf("   refine %d: %.3e (rhs %.3e)\n", it, norm, rhs_norm);
+    if (norm <= 1e-15 * (1.0 + rhs_norm) || norm >= 0.5 * last) break;
+    last = norm;
+    corr_ = res_;
+    kkt_.Solve(corr_.data());
+    for (int k = 0; k < N; ++k) sol[k] += corr_[k];
+  }
+}
+
+void SparseIpmSolver::Residuals() {
+  for (int i = 0; i < m_; ++i)
+    if (type_[i] != kEqual) y_[i] = zu_[i] - zl_[i];
+  SparseProduct(Aw_, Aw_.valuePtr(), x_.data(), ax_.data());
+  SymmetricUpperProduct(Pw_, Pw_.valuePtr(), x_.data(), px_.data());
+  SparseTransposeProduct(Aw_, Aw_.valuePtr(), y_.data(), aty_.data());
+  rd_ = px_ + qs_ + aty_;
+  double comp = 0;
+  for (int i = 0; i < m_; ++i) {
+    rl_[i] = ru_[i] = 0;
+    switch (type_[i]) {
+      case kEqual: rl_[i] = ax_[i] - ls_[i]; break;
+      case kLower: rl_[i] = ax_[i] - ls_[i] - sl_[i]; break;
+      case kUpper: ru_[i] = us_[i] - ax_[i] - su_[i]; break;
+      case kBoth:
+        rl_[i] = ax_[i] - ls_[i] - sl_[i];
+        ru_[i] = us_[i] - ax_[i] - su_[i];
+        break;
+      default: break;
+    }
+    comp += sl_[i] * zl_[i] + su_[i] * zu_[i];
+  }
+  mu_ = num_pairs_ > 0 ? comp / num_pairs_ : 0.0;
+}
+
+void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
+  const int n = n_;
+  for (int j = 0; j < n; ++j) rhs_[j] = -rd_[j];
+  for (int i = 0; i < m_; ++i) {
+    const unsigned char t = type_[i];
+    double r = 0;
+    if (t == kEqual) {
+      r = -rl_[i];
+    } else if (t != kFree) {
+      double g = 0;
+      if (t == kUpper || t == kBoth) g += (rcu_[i] - zu_[i] * ru_[i]) / su_[i];
+      if (t == kLower || t == kBoth) g -= (rcl_[i] - zl_[i] * rl_[i]) / sl_[i];
+      r = -g / w_[i];
+    }
+    rhs_[n + i] = r;
+  }
+  SolveKkt(rhs_.data(), sol_.data());
+  for (int j = 0; j < n; ++j) dx_[j] = sol_[j];
+  SparseProduct(Aw_, Aw_.valuePtr(), dx_.data(), adx_.data());
+  // Δy from the KKT solution keeps P Δx + Aᵀ Δy = −r_d exact; the multiplier
+  // steps follow from it (for a two-sided row, the side with the larger slack
+  // from its complementarity equation, the other from Δy): the formula
+  // (r_c − z Δs) / s alone loses all accuracy on active sides, where s → 0.
+  for (int i = 0; i < m_; ++i) {
+    const unsigned char t = type_[i];
+    const double dy = sol_[n + i];
+    dsl_[i] = dzl_[i] = dsu_[i] = dzu_[i] = 0;
+    if (t == kLower || t == kBoth) dsl_[i] = adx_[i] + rl_[i];
+    if (t == kUpper || t == kBoth) dsu_[i] = ru_[i] - adx_[i];
+    switch (t) {
+      case kLower: dzl_[i] = -dy; break;
+      case kUpper: dzu_[i] = dy; break;
+      case kBoth:
+        if (sl_[i] >= su_[i]) {
+          dzl_[i] = (rcl_[i] - zl_[i] * dsl_[i]) / sl_[i];
+          dzu_[i] = dy + dzl_[i];
+        } else {
+          dzu_[i] = (rcu_[i] - zu_[i] * dsu_[i]) / su_[i];
+          dzl_[i] = dzu_[i] - dy;
+        }
+        break;
+      default: break;
+    }
+    dy_[i] = t == kFree ? 0.0 : dy;
+  }
+}
+
+double SparseIpmSolver::StepToBoundary() const {
+  double alpha = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < m_; ++i) {
+    const unsigned char t = type_[i];
+    if (t == kLower || t == kBoth) {
+      if (dsl_[i] < 0) alpha = std::min(alpha, -sl_[i] / dsl_[i]);
+      if (dzl_[i] < 0) alpha = std::min(alpha, -zl_[i] / dzl_[i]);
+    }
+    if (t == kUpper || t == kBoth) {
+      if (dsu_[i] < 0) alpha = std::min(alpha, -su_[i] / dsu_[i]);
+      if (dzu_[i] < 0) alpha = std::min(alpha, -zu_[i] / dzu_[i]);
+    }
+  }
+  return alpha;
+}
+
+void SparseIpmSolver::Unscale(const model::QpData& qp) {
+  xu_ = D_.cwiseProduct(x_);
+  yu_ = E_.cwiseProduct(y_) / cost_scale_;
+  (void)qp;
+}
+
+// Farkas certificate for l ≤ Ax ≤ u in the scaled data: Āᵀȳ ≈ 0 and the
+// support ūᵀȳ⁺ − l̄ᵀȳ⁻ < 0, for the iterate ȳ and for the last dual step.
+bool SparseIpmSolver::PrimalInfeasible(const model::QpData& /*qp*/) const {
+  const double eps = settings_.eps_infeasible;
+  auto test = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& atv) {
+    const double nv = v.lpNorm<Eigen::Infinity>();
+    if (!(nv > 0)) return false;
+    double support = 0;
+    for (int i = 0; i < m_; ++i) {
+      const unsigned char t = type_[i];
+      if (v[i] > 0) {
+        if (t == kUpper || t == kBoth || t == kEqual) support += us_[i] * v[i];
+        else return false;
+      } else if (v[i] < 0) {
+        if (t == kLower || t == kBoth || t == kEqual) support += ls_[i] * v[i];
+        else return false;
+      }
+    }
+    return atv.lpNorm<Eigen::Infinity>() <= eps * nv && support < -eps * nv;
+  };
+  return test(y_, aty_);
+}
+
+// Recession direction of the scaled problem: P̄d ≈ 0, q̄ᵀd < 0, Ād in the
+// recession cone of [l̄, ū], for the last primal step d.
+bool SparseIpmSolver::DualInfeasible(const model::QpData& /*qp*/) {
+  const double eps = settings_.eps_infeasible;
+  const double nd = dx_.lpNorm<Eigen::Infinity>();
+  if (!(nd > 0)) return false;
+  if (qs_.dot(dx_) >= -eps * nd) return false;
+  for (int i = 0; i < m_; ++i) {
+    const unsigned char t = type_[i];
+    if ((t == kUpper || t == kBoth || t == kEqual) && adx_[i] > eps * nd) return false;
+    if ((t == kLower || t == kBoth || t == kEqual) && adx_[i] < -eps * nd) return false;
+  }
+  SymmetricUpperProduct(Pw_, Pw_.valuePtr(), dx_.data(), kv_.data());
+  for (int j = 0; j < n_; ++j)
+    if (std::abs(kv_[j]) > eps * nd) return false;
+  return true;
+}
+
+SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
+  const auto start = Clock::now();
+  if (!is_setup()) throw std::invalid_argument("SparseIpmSolver::Solve: call Setup first");
+  if (!PatternMatches(qp))
+    throw std::invalid_argument(
+        "SparseIpmSolver::Solve: the QP's dimensions or sparsity pattern differ from Setup's");
+  result->iterations = 0;
+  result->message.clear();
+  result->x.resize(n_);
+  result->y.resize(m_);
+  auto finish = [&](SolveStatus status, const char* detail) {
+    result->status = status;
+    result->detail = detail;
+    result->solve_s = Seconds(start);
+    return status;
+  };
+  if (!CheckValues(qp, result)) return finish(result->status, result->detail);
+  Scale(qp);
+  if (settings_.check_convexity && !CheckConvexity(result))
+    return finish(result->status, result->detail);
+
+  const SparseIpmSettings& s = settings_;
+  const double reg0 = s.regularisation;
+  auto factor = [&]() {
+    double reg = reg0;
+    for (int attempt = 0; attempt < 6; ++attempt, reg *= 100)
+      if (FactorKkt(reg)) return true;
+    return false;
+  };
+
+  // Initial point: minimise ½xᵀPx + qᵀx + ½‖A_I x − t‖² s.t. A_E x = b,
+  // t the finite bound or the middle of a two-sided row; then push the
+  // slacks and multipliers to at least 1.
+  for (int i = 0; i < m_; ++i) kdiag_true_[i] = type_[i] == kEqual ? 0.0 : -1.0;
+  if (!factor()) {
+    result->x.setZero();
+    result->y.setZero();
+    return finish(SolveStatus::kNumericalFailure, "KKT factorisation failed at the start");
+  }
+  rhs_.head(n_) = -qs_;
+  for (int i = 0; i < m_; ++i) {
+    double t = 0;
+    switch (type_[i]) {
+      case kEqual: case kLower: t = ls_[i]; break;
+      case kUpper: t = us_[i]; break;
+      case kBoth: t = 0.5 * (ls_[i] + us_[i]); break;
+      default: break;
+    }
+    rhs_[n_ + i] = t;
+  }
+  SolveKkt(rhs_.data(), sol_.data());
+  x_ = sol_.head(n_);
+  SparseProduct(Aw_, Aw_.valuePtr(), x_.data(), ax_.data());
+  for (int i = 0; i < m_; ++i) {
+    const unsigned char t = type_[i];
+    sl_[i] = zl_[i] = su_[i] = zu_[i] = 0;
+    y_[i] = t == kEqual ? sol_[n_ + i] : 0.0;
+    if (t == kLower || t == kBoth) {
+      sl_[i] = std::max(ax_[i] - ls_[i], 1.0);
+      zl_[i] = 1.0;
+    }
+    if (t == kUpper || t == kBoth) {
+      su_[i] = std::max(us_[i] - ax_[i], 1.0);
+      zu_[i] = 1.0;
+    }
+  }
+
+  SolveStatus status = SolveStatus::kIterationLimit;
+  const char* detail = "iteration limit reached";
+  int stalled = 0;
+  model::QpResiduals res;
+  ResidualScales scales;
+  int iter = 0;
+  for (;; ++iter) {
+    Residuals();
+    Unscale(qp);
+    res = ComputeResiduals(qp, xu_, yu_, &axu_, &pxu_, &atyu_, &scales);
+    if (s.verbose)
+      std::printf("ipm %3d  mu %.2e  prim %.2e  dual %.2e  gap %.2e  reg %.0e  |rd| %.1e |rp| %.1e\n",
+                  iter, mu_, res.primal, res.dual, res.gap, reg_used_,
+                  rd_.lpNorm<Eigen::Infinity>(),
+                  std::max(rl_.lpNorm<Eigen::Infinity>(), ru_.lpNorm<Eigen::Infinity>()));
+    if (res.primal <= s.eps_abs + s.eps_rel * scales.primal &&
+        res.dual <= s.eps_abs + s.eps_rel * scales.dual &&
+        res.gap <= s.eps_abs + s.eps_rel * scales.gap) {
+      status = SolveStatus::kSolved;
+      detail = "converged";
+      break;
+    }
+    if (iter > 0 && PrimalInfeasible(qp)) {
+      status = SolveStatus::kPrimalInfeasible;
+      detail = "primal infeasibility certificate found";
+      break;
+    }
+    if (iter > 0 && DualInfeasible(qp)) {
+      status = SolveStatus::kDualInfeasible;
+      detail = "dual infeasibility (recession direction) found";
+      break;
+    }
+    if (iter >= s.max_iter) break;
+    if (s.time_limit_s > 0 && Seconds(start) > s.time_limit_s) {
+      status = SolveStatus::kTimeLimit;
+      detail = "time limit reached";
+      break;
+    }
+    // Newton matrix for this iterate.
+    for (int i = 0; i < m_; ++i) {
+      const unsigned char t = type_[i];
+      double w = 0;
+      if (t == kLower || t == kBoth) w += zl_[i] / sl_[i];
+      if (t == kUpper || t == kBoth) w += zu_[i] / su_[i];
+      w_[i] = w;
+      kdiag_true_[i] = t == kEqual ? 0.0 : (t == kFree ? -1.0 : -1.0 / w);
+    }
+    if (!factor()) {
+      status = SolveStatus::kNumericalFailure;
+      detail = "KKT factorisation failed";
+      break;
+    }
+    double alpha = 1.0;
+    if (num_pairs_ == 0) {
+      rcl_.setZero();
+      rcu_.setZero();
+      NewtonDirection(false, 0);
+    } else {
+      // Predictor (affine scaling) direction.
+      rcl_ = -sl_.cwiseProduct(zl_);
+      rcu_ = -su_.cwiseProduct(zu_);
+      NewtonDirection(false, 0);
+      const double a_aff = std::min(1.0, StepToBoundary());
+      double comp = 0;
+      for (int i = 0; i < m_; ++i)
+        comp += (sl_[i] + a_aff * dsl_[i]) * (zl_[i] + a_aff * dzl_[i]) +
+                (su_[i] + a_aff * dsu_[i]) * (zu_[i] + a_aff * dzu_[i]);
+      const double mu_aff = comp / num_pairs_;
+      const double ratio = mu_ > 0 ? std::max(0.0, mu_aff / mu_) : 0.0;
+      const double sigma = std::min(1.0, ratio * ratio * ratio);
+      // Corrector: centring plus the second-order term.
+      for (int i = 0; i < m_; ++i) {
+        const unsigned char t = type_[i];
+        rcl_[i] = (t == kLower || t == kBoth)
+                      ? sigma * mu_ - sl_[i] * zl_[i] - dsl_[i] * dzl_[i] : 0.0;
+        rcu_[i] = (t == kUpper || t == kBoth)
+                      ? sigma * mu_ - su_[i] * zu_[i] - dsu_[i] * dzu_[i] : 0.0;
+      }
+      NewtonDirection(true, sigma * mu_);
+      alpha = std::min(1.0, kStepFraction * StepToBoundary());
+    }
+    x_ += alpha * dx_;
+    sl_ += alpha * dsl_;
+    zl_ += alpha * dzl_;
+    su_ += alpha * dsu_;
+    zu_ += alpha * dzu_;
+    for (int i = 0; i < m_; ++i)
+      if (type_[i] == kEqual) y_[i] += alpha * dy_[i];
+    stalled = alpha < 1e-10 ? stalled + 1 : 0;
+    if (stalled >= 5) {
+      status = SolveStatus::kNumericalFailure;
+      detail = "no progress (step length below 1e-10)";
+      break;
+    }
+  }
+  result->iterations = iter;
+  if (status == SolveStatus::kIterationLimit || status == SolveStatus::kNumericalFailure ||
+      status == SolveStatus::kTimeLimit) {
+    const double loose = 1e3;
+    if (res.primal <= loose * (s.eps_abs + s.eps_rel * scales.primal) &&
+        res.dual <= loose * (s.eps_abs + s.eps_rel * scales.dual) &&
+        res.gap <= loose * (s.eps_abs + s.eps_rel * scales.gap)) {
+      detail = status == SolveStatus::kTimeLimit ? "time limit; acceptable accuracy"
+                                                 : "stopped early; acceptable accuracy";
+      status = SolveStatus::kSolvedInaccurate;
+    }
+  }
+  result->x = xu_;
+  result->y = yu_;
+  if (status == SolveStatus::kPrimalInfeasible) {
+    const double ny = result->y.lpNorm<Eigen::Infinity>();
+    if (ny > 0) result->y /= ny;
+  } else if (status == SolveStatus::kDualInfeasible) {
+    result->x = D_.cwiseProduct(dx_);
+    const double nx = result->x.lpNorm<Eigen::Infinity>();
+    if (nx > 0) result->x /= nx;
+  }
+  result->residuals = res;
+  result->objective = ObjectiveFromProduct(qp, xu_, pxu_);
+  return finish(status, detail);
+}
+
+}  // namespace steplab::qp

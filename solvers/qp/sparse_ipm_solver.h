@@ -1,0 +1,125 @@
+// steplab's sparse convex QP solver: a primal-dual interior-point method
+// (Mehrotra predictor-corrector, Mehrotra 1992; Wright, "Primal-Dual
+// Interior-Point Methods", SIAM 1997, ch. 10 and 11 for the QP form) for
+//
+//   minimise ½xᵀPx + qᵀx + r   subject to   l ≤ Ax ≤ u
+//
+// with P ⪰ 0 given as its upper triangle (model::QpData). Each row is free
+// (both sides infinite: ignored), an equality (l = u), or one- or two-sided
+// with a slack and a multiplier per finite side. Every iteration solves the
+// regularised quasi-definite KKT system
+//
+//   [ P + ρI        Aᵀ        ] [Δx]   [r_x]
+//   [ A       −(W⁻¹ + δI)     ] [Δy] = [r_y]
+//
+// by sparse LDLᵀ (sparse_ldl.h: AMD ordering and symbolic analysis once in
+// Setup, numeric refactorisation per iteration), with iterative refinement
+// against the unregularised system. The data are equilibrated by Ruiz
+// scaling (Ruiz 2001, as in OSQP, Stellato et al. 2020) plus a cost scaling;
+// tolerances are checked on the unscaled residuals of qp_kernels.h.
+// Infeasibility is detected from the iterates (Farkas certificates, as in
+// OSQP / Banjac et al. 2019): a y with Aᵀy ≈ 0 and uᵀy⁺ − lᵀy⁻ < 0 proves
+// primal infeasibility, an x with Px ≈ 0, qᵀx < 0 and Ax in the recession cone
+// of [l, u] dual infeasibility (unbounded objective).
+//
+// Real time: after Setup, Solve allocates no heap memory (tests/qp prove it
+// with a counting allocator) unless the problem is rejected.
+#ifndef STEPLAB_QP_SPARSE_IPM_SOLVER_H_
+#define STEPLAB_QP_SPARSE_IPM_SOLVER_H_
+
+#include <vector>
+
+#include "model/qp_data.h"
+#include "qp/qp_result.h"
+#include "qp/sparse_ldl.h"
+
+namespace steplab::qp {
+
+struct SparseIpmSettings {
+  double eps_abs = 1e-6;         // absolute tolerance on primal, dual residual and gap
+  double eps_rel = 0.0;          // relative tolerance (times the ResidualScales)
+  double eps_infeasible = 1e-9;  // tolerance of the infeasibility certificates
+  int max_iter = 200;
+  double time_limit_s = 0.0;     // 0: no limit
+  double regularisation = 1e-9;  // static ρ and δ of the KKT system (scaled data)
+  int scaling_iterations = 10;   // Ruiz iterations, 0: no scaling
+  int refinement_iterations = 5;
+  bool check_convexity = true;   // LDLᵀ of P + ρ_c I before solving
+  int verbose = 0;               // 1: one line per iteration on stdout
+};
+
+class SparseIpmSolver {
+ public:
+  SparseIpmSolver() = default;
+  explicit SparseIpmSolver(const SparseIpmSettings& settings) : settings_(settings) {}
+
+  void set_settings(const SparseIpmSettings& s) { settings_ = s; }
+  const SparseIpmSettings& settings() const { return settings_; }
+
+  // Symbolic work for the sparsity pattern of `qp` (P, A), sizes the
+  // workspace. Throws std::invalid_argument on inconsistent dimensions or a
+  // P that is not an upper triangle (model::ValidateQpData).
+  void Setup(const model::QpData& qp);
+  bool is_setup() const { return n_ >= 0; }
+
+  // Solves `qp`, which must have the pattern given to Setup (else
+  // std::invalid_argument). A non-convex P gives kInvalidProblem with
+  // result->message saying so; NaN in the values gives kInvalidProblem too.
+  model::SolveStatus Solve(const model::QpData& qp, QpResult* result);
+
+  long kkt_factor_nonzeros() const { return kkt_.factor_nonzeros(); }
+
+ private:
+  enum RowType : unsigned char { kFree, kLower, kUpper, kBoth, kEqual };
+
+  bool PatternMatches(const model::QpData& qp) const;
+  bool CheckValues(const model::QpData& qp, QpResult* result);
+  void Scale(const model::QpData& qp);
+  bool CheckConvexity(QpResult* result);
+  void Residuals();
+  bool FactorKkt(double reg);
+  void SolveKkt(const double* rhs, double* sol);
+  void NewtonDirection(bool corrector, double sigma_mu);
+  double StepToBoundary() const;
+  void Unscale(const model::QpData& qp);
+  bool PrimalInfeasible(const model::QpData& qp) const;
+  bool DualInfeasible(const model::QpData& qp);
+
+  SparseIpmSettings settings_;
+  int n_ = -1, m_ = 0;
+  // Pattern seen at Setup.
+  std::vector<int> P_outer_, P_inner_, A_outer_, A_inner_;
+  model::SparseMatrix Pw_, Aw_;  // scaled copies (same pattern as the input)
+
+  // KKT pattern (upper triangle) and where each input value goes.
+  std::vector<int> K_ptr_, K_idx_, K_of_P_, K_of_A_, K_diag_;
+  std::vector<double> K_val_;
+  SparseLdl kkt_;
+  double reg_used_ = 0;
+  // P + ρ_c I for the convexity check.
+  std::vector<int> C_ptr_, C_idx_, C_of_P_, C_diag_;
+  std::vector<double> C_val_;
+  SparseLdl psd_;
+
+  // Scaling: x = D x̄, y = E ȳ / c.
+  Eigen::VectorXd D_, E_, col_norm_, row_norm_;
+  double cost_scale_ = 1;
+  Eigen::VectorXd qs_, ls_, us_;
+  std::vector<unsigned char> type_;
+  Eigen::VectorXd row_on_;  // 0 for free rows (their A entries are masked)
+  int num_pairs_ = 0;       // complementarity pairs
+
+  // Iterate (scaled) and its direction.
+  Eigen::VectorXd x_, y_, sl_, zl_, su_, zu_;
+  Eigen::VectorXd dx_, dy_, dsl_, dzl_, dsu_, dzu_;
+  Eigen::VectorXd ax_, adx_, px_, aty_, rd_, rl_, ru_, w_, kdiag_true_;
+  Eigen::VectorXd rcl_, rcu_, rhs_, sol_, res_, corr_, kv_, tmp_m_;
+  double mu_ = 0;
+  // Unscaled point and products.
+  Eigen::VectorXd xu_, yu_, axu_, pxu_, atyu_;
+  Eigen::VectorXd x_prev_, y_prev_;
+};
+
+}  // namespace steplab::qp
+
+#endif  // STEPLAB_QP_SPARSE_IPM_SOLVER_H_

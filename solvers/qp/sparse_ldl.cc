@@ -1,0 +1,118 @@
+#include "qp/sparse_ldl.h"
+
+#include <amd.h>
+extern "C" {  // ldl.h has no C++ guard
+#include <ldl.h>
+}
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace steplab::qp {
+
+void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx) {
+  if (N < 0 || static_cast<int>(col_ptr.size()) != N + 1 ||
+      static_cast<int>(row_idx.size()) < col_ptr[N])
+    throw std::invalid_argument("SparseLdl::Analyze: inconsistent CSC pattern");
+  N_ = N;
+  const int nnz = col_ptr[N];
+  std::vector<char> has_diag(N, 0);
+  for (int j = 0; j < N; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int i = row_idx[k];
+      if (i < 0 || i > j)
+        throw std::invalid_argument("SparseLdl::Analyze: entry (" + std::to_string(i) + "," +
+                                    std::to_string(j) + ") is not in the upper triangle");
+      if (i == j) has_diag[j] = 1;
+    }
+  for (int j = 0; j < N; ++j)
+    if (!has_diag[j])
+      throw std::invalid_argument("SparseLdl::Analyze: diagonal entry " + std::to_string(j) + " missing");
+
+  // AMD ordering of the symmetric pattern (AMD symmetrises the upper pattern).
+  perm_.assign(N, 0);
+  pinv_.assign(N, 0);
+  if (N > 0) {
+    double control[AMD_CONTROL], info[AMD_INFO];
+    amd_defaults(control);
+    const int status = amd_order(N, col_ptr.data(), row_idx.data(), perm_.data(), control, info);
+    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
+      throw std::invalid_argument("SparseLdl::Analyze: AMD ordering failed (status " +
+                                  std::to_string(status) + ")");
+  }
+  for (int k = 0; k < N; ++k) pinv_[perm_[k]] = k;
+
+  // Upper triangle of C = A(perm, perm): entry (i, j) goes to (min, max) of
+  // (pinv[i], pinv[j]); count, place, then sort each column.
+  Cp_.assign(N + 1, 0);
+  for (int j = 0; j < N; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k)
+      ++Cp_[std::max(pinv_[row_idx[k]], pinv_[j]) + 1];
+  for (int j = 0; j < N; ++j) Cp_[j + 1] += Cp_[j];
+  std::vector<int> next(Cp_.begin(), Cp_.end() - 1);
+  Ci_.assign(nnz, 0);
+  map_.assign(nnz, 0);
+  std::vector<int> origin(nnz);
+  for (int j = 0; j < N; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int a = pinv_[row_idx[k]], b = pinv_[j];
+      const int pos = next[std::max(a, b)]++;
+      Ci_[pos] = std::min(a, b);
+      origin[pos] = k;
+    }
+  std::vector<int> order;
+  for (int j = 0; j < N; ++j) {
+    const int begin = Cp_[j], end = Cp_[j + 1];
+    order.resize(end - begin);
+    for (int t = 0; t < end - begin; ++t) order[t] = begin + t;
+    std::sort(order.begin(), order.end(), [&](int x, int y) { return Ci_[x] < Ci_[y]; });
+    std::vector<int> rows(end - begin), orig(end - begin);
+    for (int t = 0; t < end - begin; ++t) {
+      rows[t] = Ci_[order[t]];
+      orig[t] = origin[order[t]];
+    }
+    for (int t = 0; t < end - begin; ++t) {
+      Ci_[begin + t] = rows[t];
+      map_[orig[t]] = begin + t;
+    }
+  }
+  Cx_.assign(nnz, 0.0);
+
+  // Symbolic factorisation (elimination tree, column counts) of C.
+  Lp_.assign(N + 1, 0);
+  Parent_.assign(N, 0);
+  Lnz_.assign(N, 0);
+  Flag_.assign(N, 0);
+  Pattern_.assign(N, 0);
+  ldl_symbolic(N, Cp_.data(), Ci_.data(), Lp_.data(), Parent_.data(), Lnz_.data(), Flag_.data(),
+               nullptr, nullptr);
+  Li_.assign(std::max(1, Lp_[N]), 0);
+  Lx_.assign(std::max(1, Lp_[N]), 0.0);
+  D_.assign(N, 0.0);
+  Y_.assign(N, 0.0);
+  work_.assign(N, 0.0);
+}
+
+bool SparseLdl::Factor(const double* values) {
+  const int nnz = static_cast<int>(map_.size());
+  for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
+  const int done = ldl_numeric(N_, Cp_.data(), Ci_.data(), Cx_.data(), Lp_.data(), Parent_.data(),
+                               Lnz_.data(), Li_.data(), Lx_.data(), D_.data(), Y_.data(),
+                               Pattern_.data(), Flag_.data(), nullptr, nullptr);
+  if (done != N_) return false;
+  for (int j = 0; j < N_; ++j)
+    if (!std::isfinite(D_[j])) return false;
+  return true;
+}
+
+void SparseLdl::Solve(double* b) {
+  for (int j = 0; j < N_; ++j) work_[pinv_[j]] = b[j];
+  ldl_lsolve(N_, work_.data(), Lp_.data(), Li_.data(), Lx_.data());
+  ldl_dsolve(N_, work_.data(), D_.data());
+  ldl_ltsolve(N_, work_.data(), Lp_.data(), Li_.data(), Lx_.data());
+  for (int j = 0; j < N_; ++j) b[j] = work_[pinv_[j]];
+}
+
+}  // namespace steplab::qp

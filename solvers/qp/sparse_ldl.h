@@ -1,0 +1,52 @@
+// LDLᵀ factorisation of a sparse symmetric matrix without pivoting, for
+// quasi-definite matrices (the regularised KKT systems of sparse_ipm_solver.h)
+// and for positive-definiteness checks.
+//
+// Analyze() runs once per sparsity pattern: AMD fill-reducing ordering
+// (SuiteSparse AMD, Amestoy–Davis–Duff), the permuted upper-triangular pattern
+// and the elimination tree / column counts (SuiteSparse LDL, Davis 2005).
+// Factor() is the numeric factorisation, repeated as values change; it and
+// Solve() allocate nothing. A quasi-definite matrix [H Aᵀ; A −D] with H, D
+// positive definite has an LDLᵀ factorisation for every symmetric permutation
+// (Vanderbei 1995), so no pivoting is needed; the signs of the pivots give the
+// inertia (Sylvester), which callers use to detect a non-convex Hessian.
+#ifndef STEPLAB_QP_SPARSE_LDL_H_
+#define STEPLAB_QP_SPARSE_LDL_H_
+
+#include <vector>
+
+namespace steplab::qp {
+
+class SparseLdl {
+ public:
+  // The pattern of the UPPER triangle of an N×N symmetric matrix in CSC
+  // (col_ptr has N + 1 entries); every diagonal entry must be present.
+  // Throws std::invalid_argument otherwise.
+  void Analyze(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx);
+
+  // Numeric factorisation from values in the order of Analyze's row_idx.
+  // Returns false on a zero (or non-finite) pivot.
+  bool Factor(const double* values);
+
+  // Sign of the pivot that belongs to row/column j of the original ordering
+  // (+1, -1; valid after a successful Factor) and the pivot itself.
+  double Pivot(int j) const { return D_[pinv_[j]]; }
+
+  // Solves L D Lᵀ x = b in place (b in the original ordering).
+  void Solve(double* b);
+
+  int size() const { return N_; }
+  long factor_nonzeros() const { return N_ > 0 ? Lp_[N_] : 0; }
+
+ private:
+  int N_ = 0;
+  std::vector<int> perm_, pinv_;          // AMD ordering and its inverse
+  std::vector<int> Cp_, Ci_, map_;        // permuted upper pattern; value k -> C index
+  std::vector<double> Cx_;
+  std::vector<int> Lp_, Parent_, Lnz_, Li_, Pattern_, Flag_;
+  std::vector<double> Lx_, D_, Y_, work_;
+};
+
+}  // namespace steplab::qp
+
+#endif  // STEPLAB_QP_SPARSE_LDL_H_
