@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "ipopt/ipopt_nlp.h"
 
@@ -24,12 +27,6 @@ using Clock = std::chrono::steady_clock;
 // steplab options that are also Ipopt options of the same name and meaning.
 const char* const kForwarded[] = {"tol", "max_iter", "max_cpu_time", "print_level",
                                   "linear_solver", "sb"};
-
-bool IsForwarded(const std::string& name) {
-  for (const char* f : kForwarded)
-    if (name == f) return true;
-  return false;
-}
 
 // Ipopt options steplab sets itself, and what to use instead.
 struct Managed {
@@ -125,6 +122,43 @@ void SetIpoptOption(Ipopt::IpoptApplication& app, const std::string& name,
 
 const char* YesNo(bool b) { return b ? "yes" : "no"; }
 
+// Reads an Ipopt options file as Ipopt does: whitespace-separated name/value
+// pairs, '#' starts a comment to the end of the line, "..." quotes a value.
+std::vector<std::pair<std::string, std::string>> ReadOptionFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in.good()) throw std::invalid_argument("ipopt: option_file '" + path + "' cannot be read");
+  std::vector<std::string> tokens;
+  std::string token;
+  bool quoted = false;
+  char c;
+  auto flush = [&] {
+    if (!token.empty()) tokens.push_back(token);
+    token.clear();
+  };
+  while (in.get(c)) {
+    if (quoted) {
+      token += c;
+      if (c == '"') quoted = false;
+    } else if (c == '#') {
+      flush();
+      while (in.get(c) && c != '\n') {
+      }
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      flush();
+    } else {
+      token += c;
+      if (c == '"') quoted = true;
+    }
+  }
+  flush();
+  if (tokens.size() % 2 != 0)
+    throw std::invalid_argument("ipopt: option_file '" + path + "': option '" + tokens.back() +
+                                "' has no value");
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (size_t i = 0; i < tokens.size(); i += 2) pairs.emplace_back(tokens[i], tokens[i + 1]);
+  return pairs;
+}
+
 }  // namespace
 
 const model::OptionTable& IpoptSolver::Options() {
@@ -205,17 +239,27 @@ IpoptSolver::IpoptSolver(const model::SolverOptions& options) : impl_(std::make_
   }
 
   // ipopt.opt policy: Initialize("") reads no file at all. Only an explicit
-  // option_file is read; options given explicitly to steplab win over it.
+  // option_file is read. Its values win over steplab's defaults (set above,
+  // before the file), options given explicitly to steplab win over the file
+  // (their lines are dropped: Ipopt 3.11 would let the file win), and the
+  // options steplab manages may not appear in it.
   Ipopt::ApplicationReturnStatus init;
   if (option_file.empty()) {
     init = app.Initialize("");
   } else {
-    std::ifstream probe(option_file);
-    if (!probe.good())
-      throw std::invalid_argument("ipopt: option_file '" + option_file + "' cannot be read");
-    init = app.Initialize(option_file);
-    for (const auto& [name, value] : options)
-      if (IsForwarded(name) || passthrough.count(name)) SetIpoptOption(app, name, value);
+    std::ostringstream kept;
+    for (const auto& [name, value] : ReadOptionFile(option_file)) {
+      for (const auto& m : kManaged)
+        if (name == m.name)
+          throw std::invalid_argument("ipopt: option_file '" + option_file + "' sets '" + name +
+                                      "', which steplab sets for each solve; use " + m.instead);
+      if (name == "hessian_approximation")
+        throw std::invalid_argument("ipopt: option_file '" + option_file +
+                                    "' sets 'hessian_approximation'; use the steplab option");
+      if (options.count(name) == 0) kept << name << ' ' << value << '\n';
+    }
+    std::istringstream stream(kept.str());
+    init = app.Initialize(stream);
   }
   if (init != Ipopt::Solve_Succeeded)
     throw std::invalid_argument("ipopt: initialisation failed (" + std::string(IpoptStatusName(init)) +

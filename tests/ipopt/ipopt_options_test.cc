@@ -1,0 +1,169 @@
+// Option checking of IpoptSolver (unknown name, wrong type, out of range,
+// options steplab manages) and the ipopt.opt policy.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "hs071.h"
+#include "ipopt/ipopt_solver.h"
+#include "model/problem.h"
+
+namespace steplab::ipopt {
+namespace {
+
+using model::SolveStatus;
+using model::SolverOptions;
+
+// Expects std::invalid_argument whose message contains `needle`.
+void ExpectRejected(const SolverOptions& options, const std::string& needle) {
+  try {
+    IpoptSolver solver(options);
+    ADD_FAILURE() << "accepted; expected an error mentioning '" << needle << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(IpoptOptions, DefaultsAreSteplabsTable) {
+  IpoptSolver solver;
+  const SolverOptions& o = solver.options();
+  EXPECT_EQ(model::GetDouble(o, "tol"), 1e-8);
+  EXPECT_EQ(model::GetInt(o, "max_iter"), 3000);
+  EXPECT_EQ(model::GetInt(o, "print_level"), 0);
+  EXPECT_EQ(model::GetString(o, "linear_solver"), "mumps");
+  EXPECT_EQ(model::GetString(o, "sb"), "yes");
+  EXPECT_EQ(model::GetString(o, "warm_start"), "no");
+  EXPECT_EQ(model::GetString(o, "option_file"), "");
+  EXPECT_EQ(model::GetString(o, "hessian_approximation"), "auto");
+  // Describe() produces the table pasted into docs/ipopt.md.
+  const std::string table = IpoptSolver::Options().Describe();
+  EXPECT_NE(table.find("| `tol` | double | 1e-08 |"), std::string::npos) << table;
+}
+
+TEST(IpoptOptions, UnknownNameIsAnError) {
+  ExpectRejected({{"tolerance", 1e-6}}, "unknown option 'tolerance'");
+  ExpectRejected({{"max_iterations", 10}}, "unknown option 'max_iterations'");
+}
+
+TEST(IpoptOptions, WrongTypeIsAnError) {
+  ExpectRejected({{"tol", std::string("small")}}, "'tol' expects a double");
+  ExpectRejected({{"max_iter", 2.5}}, "'max_iter' expects a int");
+  ExpectRejected({{"warm_start", 1}}, "'warm_start' expects a string");
+  // Pass-through Ipopt options are checked against Ipopt's registry.
+  ExpectRejected({{"mu_init", std::string("big")}}, "'mu_init' expects a number");
+  ExpectRejected({{"max_soc", 1.5}}, "'max_soc' expects an int");
+  ExpectRejected({{"mu_strategy", 3}}, "'mu_strategy' expects a string");
+}
+
+TEST(IpoptOptions, OutOfRangeIsAnError) {
+  ExpectRejected({{"print_level", 13}}, "out of range");
+  ExpectRejected({{"max_iter", -1}}, "out of range");
+  ExpectRejected({{"tol", 0.0}}, "out of Ipopt's range");  // Ipopt: tol > 0
+  ExpectRejected({{"mu_init", -1.0}}, "out of Ipopt's range");
+  ExpectRejected({{"warm_start", std::string("maybe")}}, "expected one of yes|no");
+  ExpectRejected({{"mu_strategy", std::string("fast")}}, "expected one of monotone|adaptive");
+  ExpectRejected({{"linear_solver", std::string("umfpack")}}, "'linear_solver'");
+}
+
+TEST(IpoptOptions, OptionsSteplabManagesAreErrors) {
+  for (const std::string& name : IpoptSolver::ManagedIpoptOptions())
+    ExpectRejected({{name, std::string("yes")}}, "is set by steplab");
+  ExpectRejected({{"option_file_name", std::string("ipopt.opt")}}, "'option_file'");
+  ExpectRejected({{"warm_start_init_point", std::string("yes")}}, "'warm_start'");
+}
+
+TEST(IpoptOptions, ValidPassThroughOptionsAreAccepted) {
+  IpoptSolver solver({{"mu_strategy", std::string("adaptive")},
+                      {"acceptable_tol", 1e-5},
+                      {"mu_init", 1},  // an int is accepted where Ipopt expects a number
+                      {"max_soc", 2}});
+  EXPECT_EQ(model::GetString(solver.options(), "mu_strategy"), "adaptive");
+  model::Problem p;
+  examples::hs071::AddHs071(&p);
+  model::Solution s;
+  EXPECT_EQ(solver.Solve(p, &s), SolveStatus::kSolved);
+}
+
+// Runs the test body in a fresh temporary working directory.
+class InTempDir : public testing::Test {
+ protected:
+  void SetUp() override {
+    old_ = std::filesystem::current_path();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("steplab_ipopt_opt_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    std::filesystem::current_path(dir_);
+  }
+  void TearDown() override {
+    std::filesystem::current_path(old_);
+    std::filesystem::remove_all(dir_);
+  }
+  void Write(const std::string& name, const std::string& text) { std::ofstream(name) << text; }
+  std::filesystem::path old_, dir_;
+};
+
+// A bogus ipopt.opt in the working directory: tol 0.5 and one iteration.
+const char* const kBogus = "tol 0.5\nmax_iter 1\nprint_level 5\n";
+
+TEST_F(InTempDir, IpoptOptInTheWorkingDirectoryIsIgnored) {
+  Write("ipopt.opt", kBogus);
+  model::Problem p;
+  examples::hs071::AddHs071(&p);
+  model::Solution s;
+  testing::internal::CaptureStdout();
+  IpoptSolver solver;
+  solver.Solve(p, &s);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(s.status, SolveStatus::kSolved);
+  EXPECT_EQ(s.iterations, 8);  // as without the file (it would stop after 1)
+  EXPECT_NEAR(s.objective, 17.0140171, 1e-6);
+  EXPECT_EQ(out, "");  // print_level 5 from the file would print the log
+}
+
+TEST_F(InTempDir, AnExplicitOptionFileIsRead) {
+  Write("ipopt.opt", kBogus);
+  model::Problem p;
+  examples::hs071::AddHs071(&p);
+  model::Solution s;
+  testing::internal::CaptureStdout();
+  IpoptSolver solver({{"option_file", std::string("ipopt.opt")}});
+  solver.Solve(p, &s);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(s.status, SolveStatus::kIterationLimit);  // max_iter 1 from the file
+  EXPECT_EQ(s.iterations, 1);
+  EXPECT_NE(out.find("iter"), std::string::npos);  // print_level 5 from the file
+}
+
+TEST_F(InTempDir, ExplicitOptionsWinOverTheOptionFile) {
+  Write("my.opt", kBogus);
+  model::Problem p;
+  examples::hs071::AddHs071(&p);
+  model::Solution s;
+  IpoptSolver solver({{"option_file", std::string("my.opt")},
+                      {"max_iter", 100},
+                      {"tol", 1e-8},
+                      {"print_level", 0}});
+  testing::internal::CaptureStdout();
+  solver.Solve(p, &s);
+  testing::internal::GetCapturedStdout();
+  EXPECT_EQ(s.status, SolveStatus::kSolved);
+  EXPECT_EQ(s.iterations, 8);
+}
+
+TEST_F(InTempDir, UnreadableOrInvalidOptionFileIsAnError) {
+  ExpectRejected({{"option_file", std::string("missing.opt")}}, "cannot be read");
+  Write("bad.opt", "no_such_ipopt_option 3\n");
+  ExpectRejected({{"option_file", std::string("bad.opt")}}, "bad.opt");
+  Write("managed.opt", "# a comment\nhessian_constant yes  # constant for an NLP?\n");
+  ExpectRejected({{"option_file", std::string("managed.opt")}}, "sets 'hessian_constant'");
+  Write("odd.opt", "tol\n");
+  ExpectRejected({{"option_file", std::string("odd.opt")}}, "has no value");
+}
+
+}  // namespace
+}  // namespace steplab::ipopt

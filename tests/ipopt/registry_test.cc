@@ -1,0 +1,60 @@
+#include "solvers/registry.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "model/problem.h"
+
+namespace steplab::solvers {
+namespace {
+
+model::SparseMatrix Identity(int n) {
+  model::SparseMatrix I(n, n);
+  I.setIdentity();
+  I.makeCompressed();
+  return I;
+}
+
+TEST(Registry, KnowsIpoptAndAuto) {
+  const auto names = SolverNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "ipopt"), names.end());
+  EXPECT_EQ(names.back(), "auto");
+  auto s = MakeSolver("ipopt");
+  EXPECT_STREQ(s->name(), "ipopt");
+  EXPECT_TRUE(s->Supports(model::ProblemType::kNLP));
+}
+
+TEST(Registry, UnknownNameListsTheKnownOnes) {
+  try {
+    MakeSolver("gurobi");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("unknown solver 'gurobi'"), std::string::npos) << msg;
+    for (const auto& n : SolverNames()) EXPECT_NE(msg.find(n), std::string::npos) << msg;
+  }
+}
+
+TEST(Registry, OptionsReachTheBackEnd) {
+  EXPECT_THROW(MakeSolver("ipopt", {{"no_such_option", 1}}), std::invalid_argument);
+}
+
+TEST(Registry, EveryNameSolvesAQp) {
+  // min ½‖x − (1, 2)‖² s.t. x0 + x1 = 1 -> x = (0, 1).
+  model::Problem p;
+  const auto x = p.AddVariables("x", 2);
+  p.AddQuadraticCost("distance", {x}, Identity(2), -Eigen::Vector2d(1, 2));
+  model::SparseMatrix a = Eigen::RowVector2d(1, 1).sparseView();
+  p.AddLinearConstraint("sum", {x}, a, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1));
+  for (const auto& name : SolverNames()) {
+    auto solver = MakeSolver(name);
+    model::Solution s;
+    EXPECT_EQ(solver->Solve(p, &s), model::SolveStatus::kSolved) << name;
+    EXPECT_LE((s.x - Eigen::Vector2d(0, 1)).norm(), 1e-6) << name;
+  }
+}
+
+}  // namespace
+}  // namespace steplab::solvers
