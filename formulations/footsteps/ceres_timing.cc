@@ -130,6 +130,29 @@ TimingSolution OptimizeTimingCeres(const TimingProblem& problem,
     if (!usable) break;
     if (problem.Violation(times_of()).Largest() <= options.tolerance) break;
   }
+  // Ceres projects its steps onto the box, and the trust region collapses
+  // when a step pushes against a bound (seen on the turning walk, 1e-5 of the
+  // cost short of Ipopt's optimum). Polish: hold the durations at a bound
+  // fixed and solve for the others, then once more with all free (Ceres only
+  // accepts decreases, so neither pass can make the solution worse).
+  if (usable) {
+    std::vector<int> held;
+    for (int j = 0; j < m; ++j) {
+      const double d = durations[j];
+      if (d - s.t_min_s < 1e-10 || s.t_max_s - d < 1e-10) held.push_back(j);
+    }
+    if (!held.empty() && static_cast<int>(held.size()) < m) {
+      for (int j : held) cp.SetParameterBlockConstant(&durations[j]);
+      for (int pass = 0; pass < 2 && usable; ++pass) {
+        ceres::Solver::Summary summary;
+        ceres::Solve(so, &cp, &summary);
+        out.iterations += static_cast<int>(summary.iterations.size());
+        usable = summary.IsSolutionUsable();
+        status = ceres::TerminationTypeToString(summary.termination_type);
+        for (int j : held) cp.SetParameterBlockVariable(&durations[j]);
+      }
+    }
+  }
   out.impact_times_s = times_of();
   out.status = status;
   out.converged = usable && problem.Violation(out.impact_times_s).Largest() <= options.tolerance;

@@ -12,8 +12,13 @@ TimingSolution OptimizeTimingIpopt(const TimingProblem& problem,
                                    const std::vector<double>& initial_times) {
   const auto start = std::chrono::steady_clock::now();
   model::Problem nlp;
-  BuildTimingNlp(&problem, initial_times, &nlp);
-  ipopt::IpoptSolver solver({{"tol", 1e-10}});
+  // Limits tightened by 1e-9 and Ipopt's bound relaxation off, so that the
+  // optimum meets the true limits (the planner checks at 1e-9).
+  BuildTimingNlp(&problem, initial_times, &nlp, /*margin=*/1e-9);
+  ipopt::IpoptSolver solver({{"tol", 1e-10},
+                             {"bound_relax_factor", 0.0},
+                             {"honor_original_bounds", std::string("yes")},
+                             {"constr_viol_tol", 1e-10}});
   model::Solution solution;
   solver.Solve(nlp, &solution);
   TimingSolution out;

@@ -43,12 +43,6 @@ std::vector<double> RestoreTowards(const TimingProblem& problem,
 
 }  // namespace
 
-#ifdef STEPLAB_FOOTSTEPS_NO_IPOPT
-TimingSolution OptimizeTimingIpopt(const TimingProblem&, const std::vector<double>&) {
-  throw std::runtime_error("footsteps: built without solvers/ipopt");
-}
-#endif
-
 FootstepPlanner::FootstepPlanner(const PlannerSettings& settings) : settings_(settings) {
   ValidatePlannerSettings(settings_);
 }

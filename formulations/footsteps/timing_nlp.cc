@@ -77,7 +77,8 @@ void StepCostTerm::FillHessian(const Eigen::VectorXd& x, double* values) const {
   }
 }
 
-StepLimitTerm::StepLimitTerm(const TimingProblem* problem, model::BlockId times, Kind kind)
+StepLimitTerm::StepLimitTerm(const TimingProblem* problem, model::BlockId times, Kind kind,
+                             double margin)
     : NonlinearConstraint(kind == Kind::kTurn ? "step_turn" : "step_distance", {times},
                           problem->num_free()),
       problem_(problem),
@@ -85,11 +86,11 @@ StepLimitTerm::StepLimitTerm(const TimingProblem* problem, model::BlockId times,
   const int m = problem->num_free();
   const PlannerSettings& s = problem->settings;
   if (kind == Kind::kTurn) {
-    lower = Eigen::VectorXd::Constant(m, -s.theta_max_rad);
-    upper = Eigen::VectorXd::Constant(m, s.theta_max_rad);
+    lower = Eigen::VectorXd::Constant(m, -s.theta_max_rad + margin);
+    upper = Eigen::VectorXd::Constant(m, s.theta_max_rad - margin);
   } else {
     lower = Eigen::VectorXd::Constant(m, -model::kInfinity);
-    upper = Eigen::VectorXd::Constant(m, s.d_max_m * s.d_max_m);
+    upper = Eigen::VectorXd::Constant(m, s.d_max_m * s.d_max_m - margin);
   }
 }
 
@@ -144,7 +145,7 @@ void StepLimitTerm::FillHessian(const Eigen::VectorXd& x, const Eigen::VectorXd&
 }
 
 void BuildTimingNlp(const TimingProblem* problem, const std::vector<double>& initial,
-                    model::Problem* nlp) {
+                    model::Problem* nlp, double margin) {
   CheckTimingProblem(*problem, initial);
   if (nlp->num_blocks() != 0) throw std::invalid_argument("BuildTimingNlp: problem not empty");
   const int m = problem->num_free();
@@ -152,8 +153,8 @@ void BuildTimingNlp(const TimingProblem* problem, const std::vector<double>& ini
   const double t_a = problem->anchor.t_impact_s;
   Eigen::VectorXd lo(m), hi(m), x0(m);
   for (int j = 0; j < m; ++j) {
-    lo[j] = t_a + (j + 1) * s.t_min_s;
-    hi[j] = t_a + (j + 1) * s.t_max_s;
+    lo[j] = t_a + (j + 1) * (s.t_min_s + margin);
+    hi[j] = t_a + (j + 1) * (s.t_max_s - margin);
     x0[j] = initial[j];
   }
   const model::BlockId t = nlp->AddVariables("impact_times", m, lo, hi, x0);
@@ -163,8 +164,8 @@ void BuildTimingNlp(const TimingProblem* problem, const std::vector<double>& ini
   for (int j = 0; j < m; ++j) {
     entries.emplace_back(j, j, 1.0);
     if (j > 0) entries.emplace_back(j, j - 1, -1.0);
-    d_lo[j] = s.t_min_s + (j == 0 ? t_a : 0.0);
-    d_hi[j] = s.t_max_s + (j == 0 ? t_a : 0.0);
+    d_lo[j] = s.t_min_s + margin + (j == 0 ? t_a : 0.0);
+    d_hi[j] = s.t_max_s - margin + (j == 0 ? t_a : 0.0);
   }
   model::SparseMatrix A(m, m);
   A.setFromTriplets(entries.begin(), entries.end());
@@ -174,14 +175,14 @@ void BuildTimingNlp(const TimingProblem* problem, const std::vector<double>& ini
     a.insert(0, std::max(0, m - 2)) = 1.0;
     a.makeCompressed();
     nlp->AddLinearConstraint("arrival", {t}, a,
-                             Eigen::VectorXd::Constant(1, problem->arrival_time_s),
+                             Eigen::VectorXd::Constant(1, problem->arrival_time_s + margin),
                              Eigen::VectorXd::Constant(1, model::kInfinity));
   }
   nlp->AddNonlinearCost(std::make_shared<StepCostTerm>(problem, t));
   nlp->AddNonlinearConstraint(
-      std::make_shared<StepLimitTerm>(problem, t, StepLimitTerm::Kind::kDistanceSquared));
+      std::make_shared<StepLimitTerm>(problem, t, StepLimitTerm::Kind::kDistanceSquared, margin));
   nlp->AddNonlinearConstraint(
-      std::make_shared<StepLimitTerm>(problem, t, StepLimitTerm::Kind::kTurn));
+      std::make_shared<StepLimitTerm>(problem, t, StepLimitTerm::Kind::kTurn, margin));
 }
 
 }  // namespace steplab::footsteps

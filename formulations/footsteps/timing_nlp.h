@@ -43,7 +43,8 @@ class StepCostTerm : public model::NonlinearCost {
 class StepLimitTerm : public model::NonlinearConstraint {
  public:
   enum class Kind { kDistanceSquared, kTurn };
-  StepLimitTerm(const TimingProblem* problem, model::BlockId times, Kind kind);
+  StepLimitTerm(const TimingProblem* problem, model::BlockId times, Kind kind,
+                double margin = 0.0);
   void Evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> g) const override;
   std::vector<model::SparsityEntry> JacobianPattern() const override;
   void FillJacobian(const Eigen::VectorXd& x, double* values) const override;
@@ -58,8 +59,10 @@ class StepLimitTerm : public model::NonlinearConstraint {
 };
 
 // Builds the NLP above into `nlp` (empty), started at `initial_times_s`.
+// Every limit is tightened by `margin` (in its own unit: s, m², rad) so that
+// a solution within the solver's tolerance still meets the true limits.
 void BuildTimingNlp(const TimingProblem* problem, const std::vector<double>& initial_times_s,
-                    model::Problem* nlp);
+                    model::Problem* nlp, double margin = 0.0);
 
 }  // namespace steplab::footsteps
 
