@@ -10,6 +10,12 @@
 
 namespace steplab::qp {
 
+// The solvers treat bounds of magnitude at least 1e19 as infinite (looser
+// than model::kInfinity = 1e20: the Maros–Meszaros files store some infinite
+// bounds as 9.99…e19). Residuals are still measured as the layer defines them.
+inline constexpr double kSolverInfinity = 1e19;
+inline bool IsInfiniteBound(double v) { return !(v > -kSolverInfinity && v < kSolverInfinity); }
+
 // out = P x with P symmetric, `values` over the pattern of P_upper.
 void SymmetricUpperProduct(const model::SparseMatrix& P_upper, const double* values,
                            const double* x, double* out);

@@ -13,8 +13,9 @@
 namespace steplab::qp {
 namespace {
 
-using model::IsInfiniteBound;
 using model::SolveStatus;
+
+using qp::IsInfiniteBound;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kMinScaling = 1e-4, kMaxScaling = 1e4;
@@ -119,13 +120,15 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   if (nnzP > 0) psd_.Analyze(n, C_ptr_, C_idx_);
 
   for (Eigen::VectorXd* v : {&D_, &col_norm_, &qs_, &x_, &dx_, &px_, &aty_, &rd_, &xu_, &pxu_,
-                             &atyu_, &x_prev_})
+                             &atyu_, &best_x_})
     v->setZero(n);
   for (Eigen::VectorXd* v : {&E_, &row_norm_, &ls_, &us_, &row_on_, &y_, &sl_, &zl_, &su_, &zu_,
                              &dy_, &dsl_, &dzl_, &dsu_, &dzu_, &ax_, &adx_, &rl_, &ru_, &w_,
-                             &kdiag_true_, &rcl_, &rcu_, &yu_, &axu_, &y_prev_, &tmp_m_})
+                             &kdiag_true_, &rcl_, &rcu_, &yu_, &axu_, &best_y_, &tmp_m_})
     v->setZero(m);
   for (Eigen::VectorXd* v : {&rhs_, &sol_, &res_, &corr_, &kv_}) v->setZero(N);
+  kkt_sign_.assign(N, -1);
+  std::fill(kkt_sign_.begin(), kkt_sign_.begin() + n, 1);
   type_.assign(m, kFree);
 }
 
@@ -281,11 +284,8 @@ bool SparseIpmSolver::FactorKkt(double reg) {
     K_val_[K_of_A_[k]] += av[k] * row_on_[A_inner_[k]];
   for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
   for (int i = 0; i < m_; ++i) K_val_[K_diag_[n_ + i]] += kdiag_true_[i] - reg;
-  if (!kkt_.Factor(K_val_.data())) return false;
-  for (int j = 0; j < n_; ++j)
-    if (!(kkt_.Pivot(j) > 0)) return false;
-  for (int i = 0; i < m_; ++i)
-    if (!(kkt_.Pivot(n_ + i) < 0)) return false;
+  const int replaced = kkt_.FactorSigned(K_val_.data(), kkt_sign_.data(), 1e-13, 1e-7);
+  if (replaced < 0) return false;
   reg_used_ = reg;
   return true;
 }
@@ -315,7 +315,7 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
       norm = std::max(norm, std::abs(res_[k]) * weight(k));
     }
     if (settings_.verbose >= 2) std::printf("   refine %d: %.3e (rhs %.3e)\n", it, norm, rhs_norm);
-    if (norm <= 1e-15 * (1.0 + rhs_norm) || norm >= 0.5 * last) break;
+    if (norm <= 1e-15 * (1.0 + rhs_norm) || norm >= 0.9 * last) break;
     last = norm;
     corr_ = res_;
     kkt_.Solve(corr_.data());
@@ -367,31 +367,37 @@ void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
   SolveKkt(rhs_.data(), sol_.data());
   for (int j = 0; j < n; ++j) dx_[j] = sol_[j];
   SparseProduct(Aw_, Aw_.valuePtr(), dx_.data(), adx_.data());
-  // Δy from the KKT solution keeps P Δx + Aᵀ Δy = −r_d exact; the multiplier
-  // steps follow from it (for a two-sided row, the side with the larger slack
-  // from its complementarity equation, the other from Δy): the formula
-  // (r_c − z Δs) / s alone loses all accuracy on active sides, where s → 0.
+  // Each side's (Δs, Δz) comes from the better-conditioned pair of its two
+  // equations: an inactive side (s ≥ z) takes Δs = ±(AΔx) + r from the
+  // primal row and Δz from complementarity z Δs + s Δz = r_c; an active side
+  // (s < z, s → 0) takes Δz from the KKT solution's Δy (which keeps
+  // P Δx + Aᵀ Δy = −r_d exact) and Δs = (r_c − s Δz) / z. Dividing by a
+  // vanishing s, or taking Δs of a vanishing s from AΔx, would lose all
+  // accuracy and block the step.
   for (int i = 0; i < m_; ++i) {
     const unsigned char t = type_[i];
     const double dy = sol_[n + i];
     dsl_[i] = dzl_[i] = dsu_[i] = dzu_[i] = 0;
-    if (t == kLower || t == kBoth) dsl_[i] = adx_[i] + rl_[i];
-    if (t == kUpper || t == kBoth) dsu_[i] = ru_[i] - adx_[i];
-    switch (t) {
-      case kLower: dzl_[i] = -dy; break;
-      case kUpper: dzu_[i] = dy; break;
-      case kBoth:
-        if (sl_[i] >= su_[i]) {
-          dzl_[i] = (rcl_[i] - zl_[i] * dsl_[i]) / sl_[i];
-          dzu_[i] = dy + dzl_[i];
-        } else {
-          dzu_[i] = (rcu_[i] - zu_[i] * dsu_[i]) / su_[i];
-          dzl_[i] = dzu_[i] - dy;
-        }
-        break;
-      default: break;
+    const bool has_l = t == kLower || t == kBoth, has_u = t == kUpper || t == kBoth;
+    const bool inactive_l = has_l && sl_[i] >= zl_[i];
+    const bool inactive_u = has_u && su_[i] >= zu_[i];
+    if (inactive_l) {
+      dsl_[i] = adx_[i] + rl_[i];
+      dzl_[i] = (rcl_[i] - zl_[i] * dsl_[i]) / sl_[i];
     }
-    dy_[i] = t == kFree ? 0.0 : dy;
+    if (inactive_u) {
+      dsu_[i] = ru_[i] - adx_[i];
+      dzu_[i] = (rcu_[i] - zu_[i] * dsu_[i]) / su_[i];
+    }
+    if (has_l && !inactive_l) {  // Δy = Δzu − Δzl
+      dzl_[i] = dzu_[i] - dy;
+      dsl_[i] = (rcl_[i] - sl_[i] * dzl_[i]) / zl_[i];
+    }
+    if (has_u && !inactive_u) {
+      dzu_[i] = dy + dzl_[i];
+      dsu_[i] = (rcu_[i] - su_[i] * dzu_[i]) / zu_[i];
+    }
+    dy_[i] = t == kFree ? 0.0 : (t == kEqual ? dy : dzu_[i] - dzl_[i]);
   }
 }
 
@@ -531,10 +537,30 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   model::QpResiduals res;
   ResidualScales scales;
   int iter = 0;
+  double best_merit = std::numeric_limits<double>::infinity();
+  model::QpResiduals best_res;
+  ResidualScales best_scales;
+  best_x_ = xu_;  // sized; overwritten at the first iterate
+  best_y_ = yu_;
   for (;; ++iter) {
     Residuals();
     Unscale(qp);
     res = ComputeResiduals(qp, xu_, yu_, &axu_, &pxu_, &atyu_, &scales);
+    const double merit = std::max({res.primal / (s.eps_abs + s.eps_rel * scales.primal),
+                                   res.dual / (s.eps_abs + s.eps_rel * scales.dual),
+                                   res.gap / (s.eps_abs + s.eps_rel * scales.gap)});
+    if (!std::isfinite(merit)) {
+      status = SolveStatus::kNumericalFailure;
+      detail = "non-finite iterate";
+      break;
+    }
+    if (merit < best_merit) {  // the point returned if the method fails later
+      best_merit = merit;
+      best_x_ = xu_;
+      best_y_ = yu_;
+      best_res = res;
+      best_scales = scales;
+    }
     if (s.verbose)
       std::printf("ipm %3d  mu %.2e  prim %.2e  dual %.2e  gap %.2e  reg %.0e  |rd| %.1e |rp| %.1e\n",
                   iter, mu_, res.primal, res.dual, res.gap, reg_used_,
@@ -613,6 +639,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     zu_ += alpha * dzu_;
     for (int i = 0; i < m_; ++i)
       if (type_[i] == kEqual) y_[i] += alpha * dy_[i];
+    if (s.verbose) std::printf("    alpha %.3e  sigma-step\n", alpha);
     stalled = alpha < 1e-10 ? stalled + 1 : 0;
     if (stalled >= 5) {
       status = SolveStatus::kNumericalFailure;
@@ -621,6 +648,15 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     }
   }
   result->iterations = iter;
+  const bool failed = status == SolveStatus::kIterationLimit ||
+                      status == SolveStatus::kNumericalFailure || status == SolveStatus::kTimeLimit;
+  if (failed && best_merit < std::numeric_limits<double>::infinity()) {
+    xu_ = best_x_;
+    yu_ = best_y_;
+    res = best_res;
+    scales = best_scales;
+    SymmetricUpperProduct(qp.P, qp.P.valuePtr(), xu_.data(), pxu_.data());
+  }
   if (status == SolveStatus::kIterationLimit || status == SolveStatus::kNumericalFailure ||
       status == SolveStatus::kTimeLimit) {
     const double loose = 1e3;

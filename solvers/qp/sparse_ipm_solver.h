@@ -43,7 +43,7 @@ struct SparseIpmSettings {
   double time_limit_s = 0.0;     // 0: no limit
   double regularisation = 1e-9;  // static ρ and δ of the KKT system (scaled data)
   int scaling_iterations = 10;   // Ruiz iterations, 0: no scaling
-  int refinement_iterations = 5;
+  int refinement_iterations = 10;
   bool check_convexity = true;   // LDLᵀ of P + ρ_c I before solving
   int verbose = 0;               // 1: one line per iteration on stdout
 };
@@ -95,6 +95,7 @@ class SparseIpmSolver {
   std::vector<int> K_ptr_, K_idx_, K_of_P_, K_of_A_, K_diag_;
   std::vector<double> K_val_;
   SparseLdl kkt_;
+  std::vector<signed char> kkt_sign_;  // +1 for x, −1 for y pivots
   double reg_used_ = 0;
   // P + ρ_c I for the convexity check.
   std::vector<int> C_ptr_, C_idx_, C_of_P_, C_diag_;
@@ -117,7 +118,7 @@ class SparseIpmSolver {
   double mu_ = 0;
   // Unscaled point and products.
   Eigen::VectorXd xu_, yu_, axu_, pxu_, atyu_;
-  Eigen::VectorXd x_prev_, y_prev_;
+  Eigen::VectorXd best_x_, best_y_;
 };
 
 }  // namespace steplab::qp

@@ -93,6 +93,7 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   D_.assign(N, 0.0);
   Y_.assign(N, 0.0);
   work_.assign(N, 0.0);
+  sign_perm_.assign(N, 1);
 }
 
 bool SparseLdl::Factor(const double* values) {
@@ -105,6 +106,54 @@ bool SparseLdl::Factor(const double* values) {
   for (int j = 0; j < N_; ++j)
     if (!std::isfinite(D_[j])) return false;
   return true;
+}
+
+// Up-looking LDLᵀ (Davis, "Direct Methods for Sparse Linear Systems", SIAM
+// 2006, §4.7; the algorithm of the LDL package) with a pivot safeguard.
+int SparseLdl::FactorSigned(const double* values, const signed char* sign, double eps,
+                            double delta) {
+  const int N = N_;
+  const int nnz = static_cast<int>(map_.size());
+  for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
+  for (int j = 0; j < N; ++j) sign_perm_[pinv_[j]] = sign[j];
+  int replaced = 0;
+  for (int k = 0; k < N; ++k) {
+    Y_[k] = 0.0;
+    int top = N;
+    Flag_[k] = k;
+    Lnz_[k] = 0;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      int i = Ci_[p];
+      Y_[i] += Cx_[p];
+      int len = 0;
+      for (; Flag_[i] != k; i = Parent_[i]) {
+        Pattern_[len++] = i;
+        Flag_[i] = k;
+      }
+      while (len > 0) Pattern_[--top] = Pattern_[--len];
+    }
+    double dk = Y_[k];
+    Y_[k] = 0.0;
+    for (; top < N; ++top) {
+      const int i = Pattern_[top];
+      const double yi = Y_[i];
+      Y_[i] = 0.0;
+      const int p2 = Lp_[i] + Lnz_[i];
+      for (int p = Lp_[i]; p < p2; ++p) Y_[Li_[p]] -= Lx_[p] * yi;
+      const double lki = yi / D_[i];
+      dk -= lki * yi;
+      Li_[p2] = k;
+      Lx_[p2] = lki;
+      ++Lnz_[i];
+    }
+    if (!std::isfinite(dk)) return -1;
+    if (sign_perm_[k] * dk < eps) {
+      dk = sign_perm_[k] * delta;
+      ++replaced;
+    }
+    D_[k] = dk;
+  }
+  return replaced;
 }
 
 void SparseLdl::Solve(double* b) {

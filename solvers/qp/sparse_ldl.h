@@ -28,6 +28,13 @@ class SparseLdl {
   // Returns false on a zero (or non-finite) pivot.
   bool Factor(const double* values);
 
+  // Numeric factorisation with dynamic regularisation for quasi-definite
+  // matrices: sign[j] (original ordering) is the expected sign of pivot j;
+  // a pivot with sign[j]·d < eps is replaced by sign[j]·delta (as in
+  // Clarabel's and QDLDL's signed factorisations). Returns the number of
+  // pivots replaced, or −1 on a non-finite pivot.
+  int FactorSigned(const double* values, const signed char* sign, double eps, double delta);
+
   // Sign of the pivot that belongs to row/column j of the original ordering
   // (+1, -1; valid after a successful Factor) and the pivot itself.
   double Pivot(int j) const { return D_[pinv_[j]]; }
@@ -45,6 +52,7 @@ class SparseLdl {
   std::vector<double> Cx_;
   std::vector<int> Lp_, Parent_, Lnz_, Li_, Pattern_, Flag_;
   std::vector<double> Lx_, D_, Y_, work_;
+  std::vector<signed char> sign_perm_;
 };
 
 }  // namespace steplab::qp
