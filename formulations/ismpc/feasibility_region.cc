@@ -1,0 +1,39 @@
+#include "ismpc/feasibility_region.h"
+
+#include <cmath>
+
+namespace steplab::ismpc {
+
+Eigen::Vector2d BoxHalfExtent(double yaw_rad, double d_x_m, double d_y_m) {
+  const double c = std::abs(std::cos(yaw_rad)), s = std::abs(std::sin(yaw_rad));
+  return {0.5 * (c * d_x_m + s * d_y_m), 0.5 * (s * d_x_m + c * d_y_m)};
+}
+
+FeasibilityRegion ComputeFeasibilityRegion(const HorizonLayout& layout,
+                                           const walk::FootstepPlan& plan,
+                                           const StabilityConstraint& stability,
+                                           const Eigen::Vector2d& zmp, double d_zx_m,
+                                           double d_zy_m) {
+  const int C = layout.control_samples();
+  const double delta = layout.delta_s();
+  const Eigen::VectorXd& c = stability.coefficients();
+  Eigen::Vector2d upper = -c[0] * zmp / delta + stability.tail_sum().b;
+  Eigen::Vector2d lower = upper;
+  for (int i = 1; i <= C; ++i) {
+    const double w = (c[i - 1] - (i < C ? c[i] : 0.0)) / delta;
+    const SampleSupport& s = layout.sample(i);
+    const Eigen::Vector2d centre = SupportCentre(plan, s);
+    const Eigen::Vector2d h = BoxHalfExtent(s.yaw_rad, d_zx_m, d_zy_m);
+    // w_i ≥ 0 for the tails of this library; the sign test keeps it general.
+    const Eigen::Vector2d hi = centre + (w >= 0 ? h : Eigen::Vector2d(-h));
+    const Eigen::Vector2d lo = centre - (w >= 0 ? h : Eigen::Vector2d(-h));
+    upper += w * hi;
+    lower += w * lo;
+  }
+  FeasibilityRegion region;
+  region.max = zmp + upper / stability.gain();
+  region.min = zmp + lower / stability.gain();
+  return region;
+}
+
+}  // namespace steplab::ismpc

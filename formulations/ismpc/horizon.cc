@@ -1,0 +1,97 @@
+#include "ismpc/horizon.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace steplab::ismpc {
+namespace {
+
+// Grid points of step d at or after / at or before t (tolerant to rounding).
+double GridCeil(double t, double d) { return d * std::ceil(t / d - 1e-6); }
+double GridFloor(double t, double d) { return d * std::floor(t / d + 1e-6); }
+
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+// λ ∈ [0, 1] from the first grid point at or after t_begin to the last one at
+// or before t_end.
+double GridLambda(double t, double t_begin, double t_end, double d) {
+  const double t0 = GridCeil(t_begin, d), t1 = GridFloor(t_end, d);
+  if (t1 <= t0) return t >= t0 - 1e-9 ? 1.0 : 0.0;
+  return std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+}
+
+}  // namespace
+
+SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s) {
+  const walk::SupportPhase phase = walk::PhaseAt(plan, t_s);
+  SampleSupport s;
+  if (!phase.double_support) {
+    s.foot_a = s.foot_b = phase.stance;
+    s.weight_a = 1.0;
+    s.weight_b = 0.0;
+    s.yaw_rad = plan.steps[phase.stance].yaw_rad;
+    return s;
+  }
+  s.double_support = true;
+  s.foot_a = phase.from;
+  s.foot_b = phase.to;
+  const int n = plan.size();
+  const bool final_ds = std::isinf(phase.t_end_s);
+  if (final_ds && n == 2) {  // standing on the two initial feet for ever
+    s.weight_a = s.weight_b = 0.5;
+  } else if (final_ds) {
+    const double f = plan.double_support_fraction;
+    const double dur = 2.0 * f * (plan.steps[n - 1].t_impact_s - plan.steps[n - 2].t_impact_s);
+    const double lambda = GridLambda(t_s, phase.t_begin_s, phase.t_begin_s + dur, delta_s);
+    s.weight_b = 0.5 * lambda;
+    s.weight_a = 1.0 - s.weight_b;
+  } else if (phase.from == 0) {  // initial double support: midpoint → foot 1
+    const double lambda = GridLambda(t_s, phase.t_begin_s, phase.t_end_s, delta_s);
+    s.weight_a = 0.5 * (1.0 - lambda);
+    s.weight_b = 0.5 * (1.0 + lambda);
+  } else {
+    const double lambda = GridLambda(t_s, phase.t_begin_s, phase.t_end_s, delta_s);
+    s.weight_a = 1.0 - lambda;
+    s.weight_b = lambda;
+  }
+  const double yaw_a = plan.steps[s.foot_a].yaw_rad, yaw_b = plan.steps[s.foot_b].yaw_rad;
+  s.yaw_rad = yaw_a + s.weight_b * WrapAngle(yaw_b - yaw_a);
+  return s;
+}
+
+Eigen::Vector2d SupportCentre(const walk::FootstepPlan& plan, const SampleSupport& s) {
+  return s.weight_a * plan.steps[s.foot_a].position + s.weight_b * plan.steps[s.foot_b].position;
+}
+
+HorizonLayout::HorizonLayout(int control_samples, int preview_samples, int max_adaptable,
+                             double delta_s)
+    : C_(control_samples), P_(preview_samples), max_adaptable_(max_adaptable), delta_(delta_s) {
+  if (C_ < 1 || P_ < C_ || max_adaptable_ < 1 || !(delta_s > 0)) {
+    throw std::invalid_argument(
+        "HorizonLayout: need C >= 1, P >= C, max_adaptable >= 1 and delta > 0");
+  }
+  samples_.resize(P_ + 1);
+}
+
+void HorizonLayout::Update(const walk::FootstepPlan& plan, double t_k_s) {
+  t_k_ = t_k_s;
+  for (int i = 0; i <= P_; ++i) samples_[i] = SupportAt(plan, t_k_s + i * delta_, delta_);
+  last_fixed_ = std::max(samples_[0].foot_a, samples_[0].foot_b);
+  int last_in_horizon = last_fixed_;
+  for (int i = 1; i <= C_; ++i) last_in_horizon = std::max(last_in_horizon, samples_[i].foot_b);
+  num_adaptable_ = std::clamp(last_in_horizon - last_fixed_, 0, max_adaptable_);
+}
+
+int HorizonLayout::slot(int j) const {
+  const int s = j - first_adaptable();
+  return (s >= 0 && s < num_adaptable_) ? s : -1;
+}
+
+int MaxAdaptableFootsteps(double horizon_s, double t_min_s, const walk::FootstepPlan& plan) {
+  if (!(t_min_s > 0)) throw std::invalid_argument("MaxAdaptableFootsteps: t_min must be > 0");
+  const int bound = static_cast<int>(std::floor(horizon_s / t_min_s + 1e-9)) + 2;
+  return std::max(1, std::min(bound, plan.size() - 2));
+}
+
+}  // namespace steplab::ismpc

@@ -1,0 +1,88 @@
+// The horizon layout of IS-MPC at t_k [IS-MPC §IV] (formulations.md §2): for
+// every sample i = 0..P of the preview horizon, the ZMP box that must hold
+// the ZMP at t_k + iδ, and which footsteps of the plan are decision
+// variables (the F' adaptable ones inside the control horizon T_c).
+//
+// Support at a sample (walk/footstep_plan.h convention):
+//  * single support of foot j: the box of foot j;
+//  * double support from j to j+1: the "moving constraint", the box centred
+//    at (1−λ) p_j + λ p_{j+1} with yaw (1−λ)θ_j + λθ_{j+1}. λ runs from 0 to
+//    1 between the first and the last sample inside the double support, so
+//    that the ZMP, linear between samples, never leaves the support polygon
+//    between two samples (a box moving across a phase boundary between two
+//    samples would let it do so);
+//  * the initial double support moves the box from the midpoint of the two
+//    initial feet to foot 1; the final (unending) one moves it from foot N−2
+//    to the midpoint of the last two feet over one ordinary double support.
+// The box centre is written w_a p_a + w_b p_b with weights on two feet.
+//
+// Fixed and adaptable footsteps: a foot that is already part of the support
+// at t_k (the stance foot; both feet in double support) is data. The
+// following feet that enter the support at some sample 1..C are the
+// adaptable ones, in slots 0..F'−1 (slot s = plan index first_adaptable + s),
+// at most max_adaptable of them (later ones stay data).
+#ifndef STEPLAB_ISMPC_HORIZON_H_
+#define STEPLAB_ISMPC_HORIZON_H_
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "walk/footstep_plan.h"
+
+namespace steplab::ismpc {
+
+struct SampleSupport {
+  int foot_a = 0, foot_b = 0;         // plan indices (equal in single support)
+  double weight_a = 1, weight_b = 0;  // box centre = w_a p_a + w_b p_b
+  double yaw_rad = 0;                 // box yaw
+  bool double_support = false;
+};
+
+// The support box at time t_s (on the sample grid of step delta_s).
+SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s);
+
+// Centre of a sample's box with the feet at the plan's positions.
+Eigen::Vector2d SupportCentre(const walk::FootstepPlan& plan, const SampleSupport& s);
+
+class HorizonLayout {
+ public:
+  // C control samples, P ≥ C preview samples, at most max_adaptable
+  // footstep variables. Throws std::invalid_argument on bad sizes.
+  HorizonLayout(int control_samples, int preview_samples, int max_adaptable,
+                double delta_s);
+
+  // Recomputes the layout at t_k from the plan's timings. No allocation.
+  void Update(const walk::FootstepPlan& plan, double t_k_s);
+
+  int control_samples() const { return C_; }
+  int preview_samples() const { return P_; }
+  int max_adaptable() const { return max_adaptable_; }
+  double delta_s() const { return delta_; }
+  double t_k_s() const { return t_k_; }
+
+  // Sample i = 0..P (time t_k + iδ).
+  const SampleSupport& sample(int i) const { return samples_[i]; }
+  // Last foot that is data because it supports the robot at t_k.
+  int last_fixed() const { return last_fixed_; }
+  // Plan index of slot 0 and the number of adaptable feet this tick.
+  int first_adaptable() const { return last_fixed_ + 1; }
+  int num_adaptable() const { return num_adaptable_; }
+  // Slot of plan index j, or −1 when foot j is data this tick.
+  int slot(int j) const;
+
+ private:
+  int C_, P_, max_adaptable_;
+  double delta_;
+  double t_k_ = 0;
+  std::vector<SampleSupport> samples_;
+  int last_fixed_ = 1;
+  int num_adaptable_ = 0;
+};
+
+// The most footsteps that can be adaptable at once for steps no shorter than
+// t_min_s (floor(T_c / T_min) + 2), capped by the plan's own count.
+int MaxAdaptableFootsteps(double horizon_s, double t_min_s, const walk::FootstepPlan& plan);
+
+}  // namespace steplab::ismpc
+
+#endif  // STEPLAB_ISMPC_HORIZON_H_

@@ -1,0 +1,184 @@
+#include "ismpc/ismpc_controller.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace steplab::ismpc {
+namespace {
+
+const walk::FootstepPlan& CheckedPlan(const walk::FootstepPlan& plan) {
+  if (plan.size() < 2) throw std::invalid_argument("IsmpcController: the plan needs >= 2 steps");
+  return plan;
+}
+
+const IsmpcSettings& Checked(const IsmpcSettings& s) {
+  ValidateIsmpcSettings(s, "controller.ismpc");
+  return s;
+}
+
+IsmpcProblemConfig ProblemConfig(const IsmpcSettings& s, const walk::RobotParams& robot,
+                                 const walk::FootstepPlan& plan) {
+  IsmpcProblemConfig c;
+  c.control_samples = s.control_samples();
+  c.max_footsteps = MaxAdaptableFootsteps(s.horizon_s, robot.t_min_s, plan);
+  c.delta_s = s.sampling_s;
+  c.beta = s.beta;
+  c.formulation = s.formulation;
+  c.robot = robot;
+  return c;
+}
+
+enum Column {
+  kXuX, kXuY, kXuMinX, kXuMaxX, kXuMinY, kXuMaxY, kRegionInside, kTimingShift, kTimingStep,
+  kNextImpact, kNextFootX, kNextFootY, kAdaptable, kIterations, kNumColumns
+};
+
+}  // namespace
+
+IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::RobotParams& robot,
+                                 const walk::FootstepPlan& nominal,
+                                 std::unique_ptr<model::Solver> solver)
+    : settings_(Checked(settings)),
+      robot_(robot),
+      nominal_(CheckedPlan(nominal)),
+      plan_(nominal),
+      solver_(std::move(solver)),
+      layout_(settings_.control_samples(), settings_.preview_samples(),
+              MaxAdaptableFootsteps(settings_.horizon_s, robot.t_min_s, nominal),
+              settings_.sampling_s),
+      stability_(MakeTail(settings_.tail, settings_.residual), settings_.control_samples(),
+                 robot.eta(), settings_.sampling_s),
+      qp_(ProblemConfig(settings_, robot, nominal)) {
+  if (!solver_) throw std::invalid_argument("IsmpcController: null solver");
+  if (!solver_->Supports(model::ProblemType::kQP)) {
+    throw std::invalid_argument(std::string("IsmpcController: solver '") + solver_->name() +
+                                "' does not solve QPs");
+  }
+  timing_.t_min_s = robot.t_min_s;
+  timing_.t_max_s = robot.t_max_s;
+  timing_.margin_m = settings_.timing_margin_m;
+  timing_.eta = robot.eta();
+  timing_.delta_s = settings_.sampling_s;
+  timing_.d_zx_m = robot.d_zx_m;
+  timing_.d_zy_m = robot.d_zy_m;
+  const int C = settings_.control_samples();
+  ux_ = Eigen::VectorXd::Zero(C);
+  uy_ = Eigen::VectorXd::Zero(C);
+  guess_x_ = Eigen::VectorXd::Zero(C);
+  guess_y_ = Eigen::VectorXd::Zero(C);
+  tail_context_.layout = &layout_;
+  tail_context_.plan = &plan_;
+  tail_context_.eta = robot.eta();
+  tick_.layout = &layout_;
+  tick_.plan = &plan_;
+  tick_.nominal = &nominal_;
+  tick_.stability = &stability_;
+}
+
+std::vector<std::string> IsmpcController::LogColumns() const {
+  return {"xu_x",        "xu_y",          "xu_min_x",        "xu_max_x",
+          "xu_min_y",    "xu_max_y",      "xu_inside",       "timing_shift_s",
+          "timing_step", "next_impact_s", "next_footstep_x", "next_footstep_y",
+          "adaptable_footsteps", "qp_iterations"};
+}
+
+void IsmpcController::PrepareTick(const sim::PlantState& state) {
+  layout_.Update(plan_, state.t_s);
+  tail_context_.zmp = state.zmp;
+  stability_.Update(tail_context_, state.dcm);
+  region_ = ComputeFeasibilityRegion(layout_, plan_, stability_, state.zmp, robot_.d_zx_m,
+                                     robot_.d_zy_m);
+}
+
+void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* command,
+                           double* log_values) {
+  state_ = state;
+  const Eigen::Vector2d x_u = state.dcm;
+  PrepareTick(state);
+  const bool inside = region_.Contains(x_u);
+  if (!inside) ++num_region_exits_;
+
+  // [TIMING]: shorten the current step if x_u left (or nears) the region.
+  TimingDecision timing;
+  if (settings_.timing_adaptation) {
+    timing = DecideStepTiming(timing_, plan_, state.t_s, x_u, region_);
+    if (timing.change) {
+      ApplyStepTiming(timing, &plan_);
+      ++num_timing_changes_;
+      PrepareTick(state);
+    }
+  }
+
+  // The QP.
+  tick_.zmp = state.zmp;
+  qp_.Update(tick_);
+  const int C = settings_.control_samples();
+  if (have_previous_) {  // warm start: the previous solution shifted by one sample
+    for (int i = 0; i < C; ++i) {
+      const int src = std::min(i + 1, C - 1);
+      guess_x_[i] = ux_[src];
+      guess_y_[i] = uy_[src];
+    }
+  }
+  qp_.SetInitialGuess(tick_, guess_x_, guess_y_);
+  if (hook_) hook_(*this, qp_.problem());
+  const auto t0 = std::chrono::steady_clock::now();
+  const model::SolveStatus status = solver_->Solve(qp_.problem(), &solution_);
+  const double solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  ++num_solves_;
+
+  command->zmp = state.zmp;
+  command->status = status;
+  command->solver_status = solution_.solver_status;
+  command->solve_time_us = solve_us;
+  command->fallback = false;
+  const IsmpcBlocks& b = qp_.blocks();
+  if (model::IsSuccess(status)) {
+    const model::Problem& p = qp_.problem();
+    ux_ = solution_.x.segment(p.block(b.zmp_velocity_x).offset, C);
+    uy_ = solution_.x.segment(p.block(b.zmp_velocity_y).offset, C);
+    const int fx = p.block(b.footstep_x).offset, fy = p.block(b.footstep_y).offset;
+    for (int s = 0; s < layout_.num_adaptable(); ++s) {
+      plan_.steps[layout_.first_adaptable() + s].position = {solution_.x[fx + s],
+                                                             solution_.x[fy + s]};
+    }
+    have_previous_ = true;
+    previous_age_ = 0;
+    command->zmp_velocity = {ux_[0], uy_[0]};
+  } else {
+    ++num_failures_;
+    ++num_fallbacks_;
+    command->fallback = true;
+    if (have_previous_ && previous_age_ + 1 < C) {
+      ++previous_age_;
+      command->zmp_velocity = {ux_[previous_age_], uy_[previous_age_]};
+    } else {
+      const Eigen::Vector2d target = SupportCentre(plan_, layout_.sample(1));
+      command->zmp_velocity = (target - state.zmp) / settings_.sampling_s;
+    }
+  }
+
+  if (log_values) {
+    double* v = log_values;
+    v[kXuX] = x_u.x();
+    v[kXuY] = x_u.y();
+    v[kXuMinX] = region_.min.x();
+    v[kXuMaxX] = region_.max.x();
+    v[kXuMinY] = region_.min.y();
+    v[kXuMaxY] = region_.max.y();
+    v[kRegionInside] = inside ? 1.0 : 0.0;
+    v[kTimingShift] = timing.change ? timing.shift_s : 0.0;
+    v[kTimingStep] = timing.change ? timing.step : -1;
+    const int next = layout_.first_adaptable();
+    const bool has_next = next < plan_.size();
+    v[kNextImpact] = has_next ? plan_.steps[next].t_impact_s : std::nan("");
+    v[kNextFootX] = has_next ? plan_.steps[next].position.x() : std::nan("");
+    v[kNextFootY] = has_next ? plan_.steps[next].position.y() : std::nan("");
+    v[kAdaptable] = layout_.num_adaptable();
+    v[kIterations] = solution_.iterations;
+  }
+}
+
+}  // namespace steplab::ismpc

@@ -1,0 +1,72 @@
+// Settings of the IS-MPC gait generator [IS-MPC] (formulations.md §2, §4),
+// read from a scenario's `controller.ismpc:` section. Defaults follow the
+// IS-MPC paper's HRP-4 set-up (δ = 0.01 s, T_c = 1.6 s, T_p = 3.2 s,
+// anticipative tail) with β chosen so that the nominal walk keeps the
+// footsteps on the plan (docs/ismpc.md).
+#ifndef STEPLAB_ISMPC_ISMPC_SETTINGS_H_
+#define STEPLAB_ISMPC_ISMPC_SETTINGS_H_
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "model/solver_options.h"
+#include "scenario/yaml_reader.h"
+
+namespace steplab::ismpc {
+
+// The conjectured ZMP velocities beyond the control horizon (tail.h).
+enum class TailKind { kTruncated, kPeriodic, kAnticipative };
+// How the QP is written (ismpc_problem.h): condensed = ZMP velocities and
+// footsteps only, as in the paper; sparse = the ZMP samples are variables
+// too and the ZMP integration is an equality constraint.
+enum class Formulation { kCondensed, kSparse };
+// What the anticipative tail assumes after the preview horizon T_p.
+enum class Residual { kTruncated, kPeriodic };
+
+const char* ToString(TailKind tail);
+const char* ToString(Formulation formulation);
+const char* ToString(Residual residual);
+// Throw std::invalid_argument naming the accepted values.
+TailKind ParseTailKind(const std::string& text);
+Formulation ParseFormulation(const std::string& text);
+Residual ParseResidual(const std::string& text);
+
+struct IsmpcSettings {
+  TailKind tail = TailKind::kAnticipative;
+  double horizon_s = 1.6;    // T_c, control horizon
+  double preview_s = 3.2;    // T_p ≥ T_c, preview horizon (anticipative tail)
+  double sampling_s = 0.01;  // δ; must equal the plant's control period
+  // Weight of the footstep deviation in the cost (β, [1/s²]: the effort term
+  // is in (m/s)², the footstep term in m²).
+  double beta = 1e7;
+  Formulation formulation = Formulation::kCondensed;
+  Residual residual = Residual::kTruncated;
+  // [TIMING]: shorten the current step when x_u leaves the feasibility
+  // region or comes within timing_margin_m of its bounds.
+  bool timing_adaptation = true;
+  double timing_margin_m = 0.005;
+  std::string solver = "ipopt";            // solvers/registry.h name
+  model::SolverOptions solver_options;     // passed to the solver as given
+
+  int control_samples() const;  // C = round(T_c / δ)
+  int preview_samples() const;  // P = round(T_p / δ)
+};
+
+// Throws scenario::InputError ("<where>: <key>: expected ...") when a value
+// is out of range or T_p < T_c, or the horizons are not multiples of δ.
+void ValidateIsmpcSettings(const IsmpcSettings& settings, const std::string& where);
+
+// Reads `controller.ismpc:` (all keys optional):
+//   tail: truncated|periodic|anticipative   horizon: T_c [s]   preview: T_p [s]
+//   sampling_time: δ [s]   beta: β   formulation: condensed|sparse
+//   residual: truncated|periodic   timing_adaptation: bool   timing_margin: [m]
+//   solver: name   solver_options: {name: value, ...}
+// `section` is the raw mapping the reader reads (for solver_options, whose
+// names belong to the solver and are checked by it). Calls reader.Finish().
+IsmpcSettings ParseIsmpcSettings(scenario::YamlReader& reader,
+                                 const YAML::Node& section = YAML::Node());
+
+}  // namespace steplab::ismpc
+
+#endif  // STEPLAB_ISMPC_ISMPC_SETTINGS_H_
