@@ -1,0 +1,155 @@
+#include "sim/output_files.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/run.h"
+
+namespace steplab::sim {
+namespace {
+
+void PutNumber(std::ostream& out, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.10g", v);
+  out << buf;
+}
+
+template <typename T>
+nlohmann::ordered_json OrNull(const std::optional<T>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+void WriteLogCsv(std::ostream& out, const SimulationLog& log) {
+  using L = SimulationLog;
+  const L::Column before_labels[] = {L::kT,       L::kComX,    L::kComY,    L::kComdotX,
+                                     L::kComdotY, L::kDcmX,    L::kDcmY,    L::kZmpCmdX,
+                                     L::kZmpCmdY, L::kZmpX,    L::kZmpY};
+  const L::Column after_support[] = {L::kZmpViolationM, L::kPushX, L::kPushY, L::kSolveTimeUs};
+  for (L::Column c : before_labels) out << L::ColumnName(c) << ',';
+  out << "support";
+  for (L::Column c : after_support) out << ',' << L::ColumnName(c);
+  out << ",solver_status,solver_detail,fallback";
+  for (const std::string& c : log.controller_columns()) out << ',' << c;
+  out << '\n';
+  for (int r = 0; r < log.rows(); ++r) {
+    for (L::Column c : before_labels) {
+      PutNumber(out, log.value(r, c));
+      out << ',';
+    }
+    out << log.support(r);
+    for (L::Column c : after_support) {
+      out << ',';
+      PutNumber(out, log.value(r, c));
+    }
+    out << ',' << log.solver_status(r) << ',' << log.solver_detail(r) << ','
+        << (log.fallback(r) ? 1 : 0);
+    for (int c = L::kNumColumns; c < log.width(); ++c) {
+      out << ',';
+      PutNumber(out, log.value(r, c));
+    }
+    out << '\n';
+  }
+}
+
+void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
+                       const walk::FootstepPlan& executed) {
+  out << "index,foot,x,y,theta,t_impact,plan\n";
+  auto rows = [&out](const walk::FootstepPlan& plan, const char* name) {
+    for (int j = 0; j < plan.size(); ++j) {
+      const walk::Footstep& s = plan.steps[j];
+      out << j << ',' << walk::FootLetter(s.foot) << ',';
+      PutNumber(out, s.position.x());
+      out << ',';
+      PutNumber(out, s.position.y());
+      out << ',';
+      PutNumber(out, s.yaw_rad);
+      out << ',';
+      PutNumber(out, s.t_impact_s);
+      out << ',' << name << '\n';
+    }
+  };
+  rows(nominal, "nominal");
+  rows(executed, "executed");
+}
+
+nlohmann::ordered_json SummaryJson(const RunReport& report) {
+  const SimulationResult& r = report.result;
+  nlohmann::ordered_json j;
+  j["controller"] = report.controller;
+  j["tail"] = OrNull(report.tail);
+  j["solver"] = OrNull(report.solver);
+  j["plant"] = scenario::ToString(report.plant);
+  nlohmann::ordered_json push;
+  push["force_n"] = report.push.force_n;
+  push["direction"] = OrNull(report.push.direction);
+  push["step"] = OrNull(report.push.step);
+  push["offset_s"] = OrNull(report.push.offset_s);
+  push["duration_s"] = report.push.duration_s;
+  push["t_start_s"] = OrNull(report.push.t_start_s);
+  j["push"] = push;
+  j["recovered"] = r.verdict.recovered;
+  j["fell"] = r.verdict.fell;
+  j["max_zmp_violation_m"] = r.max_zmp_violation_m;
+  j["steps_adapted"] = r.plan_change.steps_adapted;
+  j["max_step_change_m"] = r.plan_change.max_step_change_m;
+  j["max_timing_change_s"] = r.plan_change.max_timing_change_s;
+  nlohmann::ordered_json times;
+  if (r.solve_time.count > 0) {
+    times["median"] = r.solve_time.median_us;
+    times["p90"] = r.solve_time.p90_us;
+    times["p99"] = r.solve_time.p99_us;
+    times["max"] = r.solve_time.max_us;
+  } else {
+    times["median"] = times["p90"] = times["p99"] = times["max"] = nullptr;
+  }
+  j["solve_time_us"] = times;
+  j["ticks"] = r.ticks;
+  j["wall_time_s"] = r.wall_time_s;
+  j["qp_failures"] = r.qp_failures;
+  j["fallback_ticks"] = r.fallback_ticks;
+  return j;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp + ": cannot create (" + std::strerror(errno) + ")");
+    out << content;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(tmp + ": write failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename into place (" + why + ")");
+  }
+}
+
+void WriteRunOutputs(const std::string& dir, const RunReport& report) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw std::runtime_error(dir + ": cannot create the output directory (" + ec.message() + ")");
+  }
+  std::ostringstream log, steps;
+  WriteLogCsv(log, report.result.log);
+  WriteFootstepsCsv(steps, report.result.nominal, report.result.executed);
+  WriteFileAtomically(dir + "/log.csv", log.str());
+  WriteFileAtomically(dir + "/footsteps.csv", steps.str());
+  WriteFileAtomically(dir + "/summary.json", SummaryJson(report).dump(2) + "\n");
+}
+
+}  // namespace steplab::sim

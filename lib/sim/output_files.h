@@ -1,0 +1,33 @@
+// The files `steplab simulate` writes (docs/file-formats.md): log.csv,
+// footsteps.csv and summary.json, each written to a temporary file in the
+// output directory and renamed into place.
+#ifndef STEPLAB_SIM_OUTPUT_FILES_H_
+#define STEPLAB_SIM_OUTPUT_FILES_H_
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+
+#include "sim/simulation_log.h"
+#include "walk/footstep_plan.h"
+
+namespace steplab::sim {
+
+struct RunReport;  // sim/run.h
+
+// One row per tick: the standard columns, then the controller's.
+void WriteLogCsv(std::ostream& out, const SimulationLog& log);
+// index, foot, x, y, theta, t_impact, plan (nominal | executed).
+void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
+                       const walk::FootstepPlan& executed);
+nlohmann::ordered_json SummaryJson(const RunReport& report);
+
+// Writes `content` to path.tmp.<pid> then renames it to path (atomic on one
+// file system). Throws std::runtime_error naming the path on failure.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+// Creates `dir` (and parents) and writes the three files into it.
+void WriteRunOutputs(const std::string& dir, const RunReport& report);
+
+}  // namespace steplab::sim
+
+#endif  // STEPLAB_SIM_OUTPUT_FILES_H_

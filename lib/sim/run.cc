@@ -1,0 +1,229 @@
+#include "sim/run.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "scenario/input_error.h"
+#include "sim/controller_registry.h"
+#include "sim/plan_provider.h"
+
+namespace steplab::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void FlagError(const std::string& flag, const std::string& expected,
+                            const std::string& got) {
+  throw scenario::InputError("command line: " + flag + ": expected " + expected + ", got " + got);
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+// The unit vector at `degrees` from +x, exact on the axes.
+Eigen::Vector2d Direction(double degrees) {
+  const double d = std::fmod(std::fmod(degrees, 360.0) + 360.0, 360.0);
+  if (d == 0.0) return {1, 0};
+  if (d == 90.0) return {0, 1};
+  if (d == 180.0) return {-1, 0};
+  if (d == 270.0) return {0, -1};
+  return {std::cos(d * kPi / 180.0), std::sin(d * kPi / 180.0)};
+}
+
+double ParseDirectionDegrees(const std::string& text) {
+  if (text == "x") return 0.0;
+  if (text == "y") return 90.0;
+  const std::string expected = "x, y or an angle in degrees from +x";
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    FlagError("--push-direction", expected, "'" + text + "'");
+  }
+  if (used != text.size() || !std::isfinite(v)) {
+    FlagError("--push-direction", expected, "'" + text + "'");
+  }
+  return v;
+}
+
+void CheckPositiveSeconds(const std::optional<double>& v, const std::string& flag) {
+  if (v && !(std::isfinite(*v) && *v > 0)) FlagError(flag, "a number of seconds > 0", Num(*v));
+}
+
+std::optional<std::string> SectionString(const scenario::Scenario& s, const std::string& name,
+                                         const std::string& key) {
+  const YAML::Node section = s.ControllerSection(name);
+  if (!section.IsMap()) return std::nullopt;
+  const YAML::Node v = section[key];
+  if (v && v.IsScalar()) return v.Scalar();
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string DirectionName(const Eigen::Vector2d& f) {
+  if (f.y() == 0.0 && f.x() >= 0.0) return "x";
+  if (f.x() == 0.0 && f.y() > 0.0) return "y";
+  double deg = std::atan2(f.y(), f.x()) * 180.0 / kPi;
+  if (deg < 0) deg += 360.0;
+  return Num(deg);
+}
+
+void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
+  if (flags.plant) {
+    if (*flags.plant != "ideal" && *flags.plant != "physical") {
+      FlagError("--plant", "ideal|physical", "'" + *flags.plant + "'");
+    }
+    s->plant = scenario::ParsePlantMode(*flags.plant);
+  }
+  CheckPositiveSeconds(flags.horizon_s, "--horizon");
+  CheckPositiveSeconds(flags.preview_s, "--preview");
+  CheckPositiveSeconds(flags.push_duration_s, "--push-duration");
+
+  const bool any_push = flags.push_force_n || flags.push_direction || flags.push_step ||
+                        flags.push_offset_s || flags.push_duration_s;
+  if (any_push) {
+    const lip::Push* base = s->pushes.empty() ? nullptr : &s->pushes[0];
+    const std::string none = "nothing (the scenario has no push to take it from)";
+    lip::Push p;
+    double magnitude = 0;
+    if (flags.push_force_n) {
+      magnitude = *flags.push_force_n;
+      if (!(std::isfinite(magnitude) && magnitude >= 0 && magnitude <= 1e5)) {
+        FlagError("--push-force", "a force magnitude in [0, 1e5] N", Num(magnitude));
+      }
+    } else if (base) {
+      magnitude = base->force_n.norm();
+    } else {
+      FlagError("--push-force", "a force magnitude in N", none);
+    }
+    Eigen::Vector2d direction(1, 0);
+    if (flags.push_direction) {
+      direction = Direction(ParseDirectionDegrees(*flags.push_direction));
+    } else if (base && base->force_n.norm() > 0) {
+      direction = base->force_n / base->force_n.norm();
+    }
+    p.force_n = magnitude * direction;
+
+    if (flags.push_step) {
+      const int k = *flags.push_step;
+      const int last = s->walk.steps > 0 ? s->walk.steps + 1 : 1000000;
+      if (k < 2 || k > last) {
+        FlagError("--push-step",
+                  "a footstep of the walk, in [2, " +
+                      (s->walk.steps > 0 ? std::to_string(last) : std::string("...")) +
+                      "] (footsteps 0 and 1 are the initial feet)",
+                  std::to_string(k));
+      }
+      p.start = lip::Push::Start::kStepOffset;
+      p.step = k;
+      p.offset_s = flags.push_offset_s ? *flags.push_offset_s
+                   : (base && base->start == lip::Push::Start::kStepOffset) ? base->offset_s
+                                                                            : 0.0;
+    } else if (base && base->start == lip::Push::Start::kStepOffset) {
+      p.start = lip::Push::Start::kStepOffset;
+      p.step = base->step;
+      p.offset_s = flags.push_offset_s ? *flags.push_offset_s : base->offset_s;
+    } else if (base) {
+      if (flags.push_offset_s) {
+        FlagError("--push-offset", "--push-step with it (the scenario's push starts at an "
+                  "absolute time)", Num(*flags.push_offset_s));
+      }
+      p.start = lip::Push::Start::kAbsolute;
+      p.t_start_s = base->t_start_s;
+    } else {
+      FlagError("--push-step", "a footstep index K >= 2", none);
+    }
+    if (p.start == lip::Push::Start::kStepOffset &&
+        !(std::isfinite(p.offset_s) && p.offset_s >= 0 && p.offset_s <= 100)) {
+      FlagError("--push-offset", "a number of seconds in [0, 100]", Num(p.offset_s));
+    }
+    if (flags.push_duration_s) {
+      p.duration_s = *flags.push_duration_s;
+    } else if (base) {
+      p.duration_s = base->duration_s;
+    } else {
+      FlagError("--push-duration", "a number of seconds > 0", none);
+    }
+    s->pushes = {p};
+  }
+  scenario::ValidateScenario(*s, "command line (with " + s->file + ")");
+}
+
+std::vector<lip::TimedPush> ResolvePushes(const scenario::Scenario& s,
+                                          const walk::FootstepPlan& nominal) {
+  std::vector<lip::TimedPush> timed;
+  for (size_t i = 0; i < s.pushes.size(); ++i) {
+    const lip::Push& p = s.pushes[i];
+    if (p.start == lip::Push::Start::kStepOffset && (p.step < 2 || p.step >= nominal.size())) {
+      throw scenario::InputError(s.file + ": pushes[" + std::to_string(i) +
+                                 "].step: expected a footstep of the nominal plan, in [2, " +
+                                 std::to_string(nominal.size() - 1) + "], got " +
+                                 std::to_string(p.step));
+    }
+    timed.push_back(lip::ResolvePush(p, nominal));
+  }
+  return timed;
+}
+
+RunReport RunWithController(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
+                            Controller& controller, const SimulateOverrides& flags,
+                            const ProgressFn& progress) {
+  RunReport report;
+  report.scenario_file = s.file;
+  report.controller = flags.controller.empty() ? controller.name() : flags.controller;
+  report.tail = flags.tail ? flags.tail : SectionString(s, report.controller, "tail");
+  report.solver = flags.solver ? flags.solver : SectionString(s, report.controller, "solver");
+  report.plant = s.plant;
+
+  SimulationConfig config;
+  config.robot = s.robot;
+  config.plant = s.plant;
+  config.control_period_s = s.timing.control_period_s;
+  config.ticks = s.timing.ticks();
+  config.pushes = ResolvePushes(s, nominal);
+  config.verdict = s.verdict;
+  config.progress = progress;
+
+  if (!s.pushes.empty()) {
+    const lip::Push& p = s.pushes[0];
+    report.push.force_n = p.force_n.norm();
+    report.push.direction = DirectionName(p.force_n);
+    if (p.start == lip::Push::Start::kStepOffset) {
+      report.push.step = p.step;
+      report.push.offset_s = p.offset_s;
+    }
+    report.push.duration_s = p.duration_s;
+    report.push.t_start_s = config.pushes[0].t_begin_s;
+  }
+  report.result = Simulate(config, nominal, controller);
+  return report;
+}
+
+RunReport RunSimulation(const scenario::Scenario& s, const SimulateOverrides& flags,
+                        const ProgressFn& progress) {
+  SimulateOverrides f = flags;
+  if (f.controller.empty()) f.controller = s.default_controller;
+  if (f.controller.empty()) {
+    std::string known;
+    for (const auto& n : RegisteredControllers()) known += (known.empty() ? "" : "|") + n;
+    throw scenario::InputError("command line: --controller: expected a controller (" +
+                               (known.empty() ? std::string("none is built in") : known) +
+                               "; or controller.name in " + s.file + "), got nothing");
+  }
+  if (!HasControllerFactory(f.controller)) {  // the clear error before planning
+    MakeController(f.controller, s, walk::FootstepPlan(), f);
+  }
+  const walk::FootstepPlan nominal = NominalPlan(s);
+  ResolvePushes(s, nominal);  // input errors before the controller is built
+  std::unique_ptr<Controller> controller = MakeController(f.controller, s, nominal, f);
+  return RunWithController(s, nominal, *controller, f, progress);
+}
+
+}  // namespace steplab::sim

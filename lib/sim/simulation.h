@@ -1,0 +1,59 @@
+// The closed loop: every control tick the controller measures the plant,
+// commands a ZMP, and the plant integrates one period on the support polygon
+// of the controller's current plan (sim/plant.h). The log is preallocated:
+// the loop itself allocates nothing (controllers should not either).
+// The run stops at the first tick that falls (sim/verdict.h).
+#ifndef STEPLAB_SIM_SIMULATION_H_
+#define STEPLAB_SIM_SIMULATION_H_
+
+#include <functional>
+#include <vector>
+
+#include "lip/push.h"
+#include "scenario/scenario.h"
+#include "sim/controller.h"
+#include "sim/plan_comparison.h"
+#include "sim/simulation_log.h"
+#include "sim/solve_stats.h"
+#include "sim/verdict.h"
+#include "walk/footstep_plan.h"
+#include "walk/robot.h"
+
+namespace steplab::sim {
+
+struct SimulationConfig {
+  walk::RobotParams robot;
+  scenario::PlantMode plant = scenario::PlantMode::kIdeal;
+  double control_period_s = 0.01;
+  int ticks = 0;
+  std::vector<lip::TimedPush> pushes;  // absolute times
+  scenario::VerdictSpec verdict;
+  // Called every progress_every ticks with (t, t_end) when set.
+  std::function<void(double, double)> progress;
+  int progress_every = 50;
+};
+
+struct SimulationResult {
+  SimulationLog log;
+  walk::FootstepPlan nominal, executed;  // executed: the controller's final plan()
+  std::vector<lip::TimedPush> pushes;
+  Verdict verdict;
+  PlanChange plan_change;
+  SolveTimeStats solve_time;        // over ticks with a solve (status ≠ kNotSolved)
+  int ticks = 0;                    // simulated
+  int qp_failures = 0;              // ticks whose solve did not succeed
+  int fallback_ticks = 0;           // ticks where the controller applied a fallback
+  double max_zmp_violation_m = 0;   // of the commanded ZMP
+  double capture_distance_m = 0;    // the fall threshold used
+  double wall_time_s = 0;           // of the loop
+};
+
+// Starts at rest with the CoM and ZMP at the midpoint of the two initial
+// feet, at time nominal.steps[0].t_impact_s. Throws std::runtime_error if the
+// controller commands a non-finite ZMP.
+SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPlan& nominal,
+                          Controller& controller);
+
+}  // namespace steplab::sim
+
+#endif  // STEPLAB_SIM_SIMULATION_H_

@@ -1,0 +1,87 @@
+#include "sim/verdict.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace steplab::sim {
+
+double MaxStepReach(const walk::RobotParams& robot) {
+  return std::hypot(0.5 * robot.d_ax_m, robot.ell_m + 0.5 * robot.d_ay_m);
+}
+
+double CaptureDistance(const walk::RobotParams& robot, int n_steps) {
+  const double q = std::exp(-robot.eta() * robot.t_min_s);
+  const double reach = MaxStepReach(robot);
+  if (n_steps <= 0) return reach * q / (1.0 - q);
+  double d = 0.0, qi = 1.0;
+  for (int i = 1; i <= n_steps; ++i) {
+    qi *= q;
+    d += reach * qi;
+  }
+  return d;
+}
+
+RecoveryJudge::RecoveryJudge(const walk::RobotParams& robot, const scenario::VerdictSpec& spec)
+    : robot_(robot), spec_(spec), capture_distance_m_(CaptureDistance(robot, spec.capture_steps)) {}
+
+bool RecoveryJudge::Falls(const Eigen::Vector2d& dcm, const walk::ConvexPolygon& support) const {
+  return !(walk::SignedDistance(support, dcm) <= capture_distance_m_);  // NaN falls too
+}
+
+Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan& executed,
+                             double fell_at_s) const {
+  Verdict v;
+  std::ostringstream why;
+  if (!std::isnan(fell_at_s)) {
+    v.fell = true;
+    v.t_fell_s = fell_at_s;
+    why << "fell at t = " << fell_at_s << " s: the DCM left the capture region (farther than "
+        << capture_distance_m_ << " m from the support polygon)";
+    v.detail = why.str();
+    return v;
+  }
+  if (log.rows() == 0 || executed.size() < 2) {
+    v.detail = "no ticks were simulated";
+    return v;
+  }
+  const double t_last = executed.steps.back().t_impact_s;
+  const double t_settled = t_last + spec_.settle_time_s;
+  const int last = log.rows() - 1;
+  if (log.value(last, SimulationLog::kT) < t_settled - 1e-9) {
+    why << "undecided: the run ends at t = " << log.value(last, SimulationLog::kT)
+        << " s, before the last impact + settling time (" << t_last << " + "
+        << spec_.settle_time_s << " s)";
+    v.detail = why.str();
+    return v;
+  }
+  const int n = executed.size();
+  const walk::ConvexPolygon final_support =
+      walk::HullOfFeet(executed.steps[n - 2], executed.steps[n - 1], robot_.d_zx_m, robot_.d_zy_m);
+  for (int r = 0; r <= last; ++r) {
+    if (log.value(r, SimulationLog::kT) < t_settled - 1e-9) continue;
+    const Eigen::Vector2d dcm(log.value(r, SimulationLog::kDcmX),
+                              log.value(r, SimulationLog::kDcmY));
+    const double d = walk::SignedDistance(final_support, dcm);
+    if (!(d <= 1e-9)) {
+      why << "not recovered: at t = " << log.value(r, SimulationLog::kT) << " s the DCM is "
+          << d << " m outside the final support polygon";
+      v.detail = why.str();
+      return v;
+    }
+  }
+  const double speed = std::hypot(log.value(last, SimulationLog::kComdotX),
+                                  log.value(last, SimulationLog::kComdotY));
+  if (!(speed < spec_.max_com_speed_mps)) {
+    why << "not recovered: the CoM still moves at " << speed << " m/s at the end (limit "
+        << spec_.max_com_speed_mps << " m/s)";
+    v.detail = why.str();
+    return v;
+  }
+  v.recovered = true;
+  why << "recovered: DCM inside the final support polygon from t = " << t_settled
+      << " s, CoM speed " << speed << " m/s at the end";
+  v.detail = why.str();
+  return v;
+}
+
+}  // namespace steplab::sim

@@ -1,0 +1,6 @@
+steplab_add_test(NAME test_sim_plant SOURCES plant_test.cc DEPS steplab::sim)
+steplab_add_test(NAME test_sim_verdict SOURCES verdict_test.cc DEPS steplab::sim)
+steplab_add_test(NAME test_sim_simulation SOURCES simulation_test.cc DEPS steplab::sim)
+steplab_add_test(NAME test_sim_output_files SOURCES output_files_test.cc DEPS steplab::sim)
+steplab_add_test(NAME test_sim_run SOURCES run_test.cc DEPS steplab::sim)
+steplab_add_test(NAME test_sim_no_allocation SOURCES no_allocation_test.cc DEPS steplab::sim)

@@ -1,0 +1,161 @@
+#include "sim/run.h"
+
+#include <gtest/gtest.h>
+
+#include "capture_point_controller.h"
+#include "scenario/input_error.h"
+#include "sim/controller_registry.h"
+#include "sim/plan_provider.h"
+
+namespace steplab::sim {
+namespace {
+
+const char* kScenario = R"(
+robot: {preset: hrp4_seed}
+walk: {start: [0, 0, 0], goal: [1, 0, 0], steps: 3}
+plant: ideal
+pushes:
+  - {step: 3, offset_s: 0.15, duration_s: 0.1, force_n: [30, 0]}
+timing: {control_period_s: 0.01, duration_s: 4.0}
+)";
+
+// Feet 0, 1 at x = 0; footsteps 2..4 land at 1.0, 1.5, 2.0 s.
+walk::FootstepPlan WalkPlan() {
+  walk::FootstepPlan plan = testing::StandingPlan();
+  for (int j = 2; j <= 4; ++j) {
+    walk::Footstep s = plan.steps[j % 2];
+    s.position.x() = 0.05 * (j - 1);
+    s.t_impact_s = 0.5 * j;
+    plan.steps.push_back(s);
+  }
+  return plan;
+}
+
+std::string InputMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const scenario::InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(ApplyOverrides, PushFlagsReplaceTheScenarioPush) {
+  scenario::Scenario s = scenario::ParseScenario(kScenario, "s.yaml");
+  SimulateOverrides f;
+  f.push_force_n = 50;
+  f.push_direction = "y";
+  ApplyOverrides(f, &s);
+  ASSERT_EQ(s.pushes.size(), 1u);
+  EXPECT_EQ(s.pushes[0].force_n, Eigen::Vector2d(0, 50));
+  EXPECT_EQ(s.pushes[0].step, 3);           // from the scenario
+  EXPECT_DOUBLE_EQ(s.pushes[0].offset_s, 0.15);
+  EXPECT_DOUBLE_EQ(s.pushes[0].duration_s, 0.1);
+  f = {};
+  f.push_direction = "45";
+  f.push_step = 2;
+  f.push_offset_s = 0.2;
+  f.push_duration_s = 0.05;
+  f.plant = "physical";
+  ApplyOverrides(f, &s);
+  EXPECT_NEAR(s.pushes[0].force_n.x(), 50 / std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(s.pushes[0].step, 2);
+  EXPECT_DOUBLE_EQ(s.pushes[0].offset_s, 0.2);
+  EXPECT_EQ(s.plant, scenario::PlantMode::kPhysical);
+  EXPECT_EQ(DirectionName(s.pushes[0].force_n), "45");
+  EXPECT_EQ(DirectionName({0, 1}), "y");
+  EXPECT_EQ(DirectionName({2, 0}), "x");
+}
+
+TEST(ApplyOverrides, BadFlagsNameTheFlag) {
+  const scenario::Scenario base = scenario::ParseScenario(kScenario, "s.yaml");
+  struct Case {
+    std::function<void(SimulateOverrides&)> set;
+    const char* fragment;
+  };
+  const Case cases[] = {
+      {[](SimulateOverrides& f) { f.push_force_n = -1; }, "command line: --push-force: expected"},
+      {[](SimulateOverrides& f) { f.push_force_n = NAN; }, "--push-force: expected"},
+      {[](SimulateOverrides& f) { f.push_direction = "z"; },
+       "--push-direction: expected x, y or an angle in degrees from +x, got 'z'"},
+      {[](SimulateOverrides& f) { f.push_direction = "45deg"; }, "got '45deg'"},
+      {[](SimulateOverrides& f) { f.push_step = 9; }, "--push-step: expected a footstep of the "
+                                                      "walk, in [2, 4]"},
+      {[](SimulateOverrides& f) { f.push_offset_s = -0.1; }, "--push-offset: expected"},
+      {[](SimulateOverrides& f) { f.push_duration_s = 0; }, "--push-duration: expected"},
+      {[](SimulateOverrides& f) { f.plant = "real"; }, "--plant: expected ideal|physical"},
+      {[](SimulateOverrides& f) { f.horizon_s = INFINITY; }, "--horizon: expected"},
+  };
+  for (const Case& c : cases) {
+    scenario::Scenario s = base;
+    SimulateOverrides f;
+    c.set(f);
+    const std::string msg = InputMessage([&] { ApplyOverrides(f, &s); });
+    EXPECT_NE(msg.find(c.fragment), std::string::npos) << msg;
+  }
+  // No push in the scenario: the flags must give force, step and duration.
+  scenario::Scenario s = base;
+  s.pushes.clear();
+  SimulateOverrides f;
+  f.push_force_n = 10;
+  EXPECT_NE(InputMessage([&] { ApplyOverrides(f, &s); }).find("--push-step: expected"),
+            std::string::npos);
+}
+
+TEST(RunWithController, ResolvesPushesAndSummarises) {
+  const scenario::Scenario s = scenario::ParseScenario(kScenario, "s.yaml");
+  const walk::FootstepPlan plan = WalkPlan();
+  testing::CapturePointController controller(plan, s.robot.eta(), 3.0, 0.08, 0.08);
+  SimulateOverrides f;
+  f.solver = "closed_form";
+  const RunReport r = RunWithController(s, plan, controller, f);
+  EXPECT_EQ(r.controller, "capture_point");
+  EXPECT_EQ(r.solver, "closed_form");
+  EXPECT_FALSE(r.tail.has_value());
+  EXPECT_EQ(r.plant, scenario::PlantMode::kIdeal);
+  EXPECT_EQ(r.push.direction, "x");
+  EXPECT_DOUBLE_EQ(*r.push.t_start_s, 1.0 + 0.15);  // footstep 2 lands at 1.0
+  EXPECT_EQ(r.result.ticks, 400);
+  EXPECT_FALSE(r.result.verdict.fell) << r.result.verdict.detail;
+
+  scenario::Scenario bad = s;
+  bad.pushes[0].step = 7;  // the plan has footsteps 0..4
+  EXPECT_NE(InputMessage([&] { RunWithController(bad, plan, controller, f); })
+                .find("s.yaml: pushes[0].step: expected a footstep of the nominal plan, in [2, 4]"),
+            std::string::npos);
+}
+
+TEST(Registries, UnknownControllerListsTheRegisteredOnes) {
+  RegisterControllerFactory(
+      "capture_point", [](const scenario::Scenario& s, const walk::FootstepPlan& plan,
+                          const SimulateOverrides&) {
+        return std::make_unique<testing::CapturePointController>(plan, s.robot.eta(), 3.0,
+                                                                 s.robot.d_zx_m, s.robot.d_zy_m);
+      });
+  EXPECT_THROW(RegisterControllerFactory("capture_point", nullptr), std::invalid_argument);
+  const scenario::Scenario s = scenario::ParseScenario(kScenario, "s.yaml");
+  SimulateOverrides f;
+  f.controller = "mpc";
+  EXPECT_NE(InputMessage([&] { RunSimulation(s, f); })
+                .find("command line: --controller: expected one of capture_point, got 'mpc'"),
+            std::string::npos);
+  // Without a plan provider the run stops with a clear error.
+  f.controller = "capture_point";
+  if (!HasPlanProvider()) {
+    try {
+      RunSimulation(s, f);
+      FAIL() << "expected an error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("no footstep planner"), std::string::npos);
+    }
+  }
+  RegisterPlanProvider("test", [](const scenario::Scenario&) { return WalkPlan(); });
+  const RunReport r = RunSimulation(s, f);
+  EXPECT_EQ(r.controller, "capture_point");
+  EXPECT_EQ(r.result.nominal.size(), 5);
+  EXPECT_THROW(RegisterPlanProvider("again", [](const scenario::Scenario&) { return WalkPlan(); }),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace steplab::sim
