@@ -3,6 +3,8 @@
 #include <string>
 
 #include "footsteps/planner_settings.h"
+#include "footsteps/scenario_planning.h"
+#include "scenario/scenario.h"
 #include "scenario/input_error.h"
 #include "scenario/yaml_reader.h"
 #include "walk/robot.h"
@@ -62,6 +64,32 @@ TEST(PlannerSettings, BadValuesNameTheKey) {
   EXPECT_NE(ParseError("{bogus: 1}").find("bogus"), std::string::npos);
   EXPECT_NE(ParseError("{sample_time: 0.5}").find("sample_time"), std::string::npos);
   EXPECT_NE(ParseError("{theta_max: 4}").find("theta_max"), std::string::npos);
+}
+
+TEST(ScenarioPlanning, SeedNominalScenarioGivesTable3sSteps) {
+  const scenario::Scenario sc =
+      scenario::LoadScenario(std::string(STEPLAB_SOURCE_DIR) + "/examples/scenarios/seed_nominal.yaml");
+  const PlanResult r = PlanScenario(sc);
+  ASSERT_EQ(r.plan.size(), 2 + sc.walk.steps);
+  EXPECT_EQ(r.method, TimingMethod::kGreedy);
+  const double length = r.plan.steps[6].position.x() - r.plan.steps[5].position.x();
+  EXPECT_NEAR(length, 0.1708, 0.03 * 0.1708);
+  EXPECT_NEAR(r.plan.steps[6].t_impact_s - r.plan.steps[5].t_impact_s, 0.5843, 0.03 * 0.5843);
+  EXPECT_EQ(PlanScenario(sc, TimingMethod::kCeres).method, TimingMethod::kCeres);
+}
+
+TEST(ScenarioPlanning, BadPlannerKeyNamesTheFile) {
+  const scenario::Scenario sc = scenario::ParseScenario(
+      "robot: {preset: hrp4_seed}\nwalk: {start: [0, 0, 0], goal: [1, 0, 0], steps: 4}\n"
+      "planner: {d_max: -1}\ntiming: {duration_s: 8.0}\n",
+      "bad.yaml");
+  try {
+    PlanScenario(sc);
+    FAIL();
+  } catch (const scenario::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("d_max"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
