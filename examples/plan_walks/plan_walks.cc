@@ -1,4 +1,5 @@
-// Plans the seed walk (10 steps along +x, formulations.md §4) and a turning
+// Plans the seed walk (examples/scenarios/seed_nominal.yaml: 9 steps after the
+// two initial feet along +x, Table 3's footsteps 1..10; formulations.md §4) and a turning
 // walk (goal off the x axis) with the greedy search and both timing
 // optimizers, printing each plan as a table and the three costs.
 //
@@ -33,7 +34,8 @@ void PlanWalk(const char* title, const WalkRequest& walk, FootstepPlanner* plann
   std::printf("== %s: goal (%.2f, %.2f), %d steps\n", title, walk.goal.x(), walk.goal.y(),
               walk.num_steps);
   const PlanResult greedy = planner->Plan(walk, TimingMethod::kGreedy);
-  std::printf("greedy plan (reached goal: %s):\n", greedy.reached_goal ? "yes" : "no");
+  std::printf("greedy plan (reached goal: %s, %.4f s):\n", greedy.reached_goal ? "yes" : "no",
+              greedy.solve_time_s);
   PrintPlan(greedy);
   for (TimingMethod m : {TimingMethod::kCeres, TimingMethod::kIpopt}) {
     try {
@@ -59,8 +61,8 @@ int main() {
     const steplab::walk::RobotParams robot = steplab::walk::RobotPreset("hrp4_seed");
     FootstepPlanner planner(steplab::footsteps::DefaultPlannerSettings(robot));
     WalkRequest seed;
-    seed.goal = {1.8, 0.0};
-    seed.num_steps = 10;
+    seed.goal = {2.0, 0.0};
+    seed.num_steps = 9;
     PlanWalk("seed walk", seed, &planner);
     WalkRequest turn;
     turn.goal = {1.5, 0.8};
