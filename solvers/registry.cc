@@ -1,11 +1,11 @@
 #include "solvers/registry.h"
 
+#include <cstring>
 #include <stdexcept>
 
 #include "ipopt/ipopt_solver.h"
 #ifdef STEPLAB_HAVE_QP
-#include "qp/dense_active_set_solver.h"
-#include "qp/sparse_ipm_solver.h"
+#include "qp/qp_solvers.h"
 #endif
 
 namespace steplab::solvers {
@@ -33,19 +33,11 @@ class AutoSolver : public model::Solver {
 
  private:
   model::Solver& Pick(const model::Problem& problem) {
-    std::unique_ptr<model::Solver>* slot = &ipopt_;
-    const char* name = "ipopt";
-#ifdef STEPLAB_HAVE_QP
-    if (problem.type() != model::ProblemType::kNLP) {
-      const bool dense = problem.num_variables() <= kAutoDenseMaxVariables;
-      slot = dense ? &dense_ : &sparse_;
-      name = dense ? "dense" : "sparse";
-    }
-#else
-    (void)problem;
-#endif
-    if (!*slot) *slot = MakeConcrete(name, options_);
-    return **slot;
+    const char* name = AutoSolverName(problem);
+    std::unique_ptr<model::Solver>& slot =
+        std::strcmp(name, "dense") == 0 ? dense_ : (std::strcmp(name, "sparse") == 0 ? sparse_ : ipopt_);
+    if (!slot) slot = MakeConcrete(name, options_);
+    return *slot;
   }
 
   model::SolverOptions options_;
@@ -53,6 +45,16 @@ class AutoSolver : public model::Solver {
 };
 
 }  // namespace
+
+const char* AutoSolverName(const model::Problem& problem) {
+#ifdef STEPLAB_HAVE_QP
+  if (problem.type() != model::ProblemType::kNLP)
+    return problem.num_variables() <= kAutoDenseMaxVariables ? "dense" : "sparse";
+#else
+  (void)problem;
+#endif
+  return "ipopt";
+}
 
 std::vector<std::string> SolverNames() {
 #ifdef STEPLAB_HAVE_QP

@@ -34,6 +34,9 @@ std::unique_ptr<model::Solver> MakeSolver(const std::string& name,
 // The known names, "auto" last.
 std::vector<std::string> SolverNames();
 
+// The back-end "auto" uses for `problem` ("dense", "sparse" or "ipopt").
+const char* AutoSolverName(const model::Problem& problem);
+
 }  // namespace steplab::solvers
 
 #endif  // STEPLAB_SOLVERS_REGISTRY_H_

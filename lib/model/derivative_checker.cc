@@ -37,12 +37,30 @@ DerivativeCheck Compare(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& 
   return r;
 }
 
+// A declared entry outside rows × cols is reported instead of written out of
+// bounds.
+bool PatternInRange(const std::vector<SparsityEntry>& pattern, int rows, int cols,
+                    const std::string& what, DerivativeCheck* r) {
+  for (const auto& [i, j] : pattern)
+    if (i < 0 || j < 0 || i >= rows || j >= cols) {
+      r->ok = false;
+      r->row = i;
+      r->col = j;
+      r->message = what + ": declared entry (" + std::to_string(i) + "," + std::to_string(j) +
+                   ") lies outside " + std::to_string(rows) + "x" + std::to_string(cols);
+      return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 DerivativeCheck CheckJacobian(const NonlinearConstraint& term, const Eigen::VectorXd& x_local,
                               double tolerance, double step) {
   const int m = term.rows(), n = static_cast<int>(x_local.size());
   const auto pattern = term.JacobianPattern();
+  DerivativeCheck bad;
+  if (!PatternInRange(pattern, m, n, "Jacobian of '" + term.name() + "'", &bad)) return bad;
   std::vector<double> values(pattern.size());
   term.FillJacobian(x_local, values.data());
   Eigen::MatrixXd analytic = Eigen::MatrixXd::Zero(m, n);
@@ -116,6 +134,14 @@ DerivativeCheck CheckHessian(const NonlinearConstraint& term, const Eigen::Vecto
     return r;
   }
   const auto pattern = term.HessianPattern();
+  DerivativeCheck bad;
+  if (!PatternInRange(pattern, n, n, "Hessian of '" + term.name() + "'", &bad)) return bad;
+  if (lambda.size() != m) {
+    bad.ok = false;
+    bad.message = "CheckHessian('" + term.name() + "'): lambda has size " +
+                  std::to_string(lambda.size()) + ", expected " + std::to_string(m);
+    return bad;
+  }
   std::vector<double> values(pattern.size());
   term.FillHessian(x_local, lambda, values.data());
   std::set<std::pair<int, int>> declared;
@@ -129,7 +155,6 @@ DerivativeCheck CheckHessian(const NonlinearConstraint& term, const Eigen::Vecto
     for (size_t k = 0; k < jp.size(); ++k) g[jp[k].second] += lambda[jp[k].first] * jv[k];
     return g;
   };
-  (void)m;
   Eigen::MatrixXd numeric(n, n);
   Eigen::VectorXd x = x_local;
   for (int j = 0; j < n; ++j) {
@@ -154,6 +179,8 @@ DerivativeCheck CheckHessian(const NonlinearCost& term, const Eigen::VectorXd& x
     return r;
   }
   const auto pattern = term.HessianPattern();
+  DerivativeCheck bad;
+  if (!PatternInRange(pattern, n, n, "Hessian of '" + term.name() + "'", &bad)) return bad;
   std::vector<double> values(pattern.size());
   term.FillHessian(x_local, values.data());
   std::set<std::pair<int, int>> declared;

@@ -15,18 +15,19 @@ LinearConstraint::LinearConstraint(std::string name, std::vector<BlockId> blocks
       block_columns_(std::move(block_columns)),
       A_(std::move(A)) {
   A_.makeCompressed();
-  internal::CheckFiniteValues(A_, "linear constraint '" + name_ + "'", "A");
+  internal::CheckFiniteValues(A_, {"linear constraint", name_}, "A");
   SetBounds(lower, upper);
 }
 
 void LinearConstraint::UpdateCoefficients(const SparseMatrix& A) {
-  internal::CheckSamePattern(A_, A, "linear constraint '" + name_ + "'", "A");
-  internal::CheckFiniteValues(A, "linear constraint '" + name_ + "'", "A");
+  internal::CheckSamePattern(A_, A, {"linear constraint", name_}, "A");
+  internal::CheckFiniteValues(A, {"linear constraint", name_}, "A");
   std::copy(A.valuePtr(), A.valuePtr() + A.nonZeros(), A_.valuePtr());
 }
 
-void LinearConstraint::SetBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
-  internal::CheckBounds(lower, upper, rows(), "linear constraint '" + name_ + "'");
+void LinearConstraint::SetBounds(const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                 const Eigen::Ref<const Eigen::VectorXd>& upper) {
+  internal::CheckBounds(lower, upper, rows(), {"linear constraint", name_});
   lower_ = lower;  // same size: Eigen reuses the storage, no allocation
   upper_ = upper;
 }

@@ -41,7 +41,9 @@ class LinearConstraint {
   // Direct access to the nonzero values in CSC order (A().nonZeros() of them).
   double* mutable_values() { return A_.valuePtr(); }
   // New bounds (sizes must match rows(); l ≤ u; ±inf allowed; NaN rejected).
-  void SetBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+  // Takes any contiguous vector (VectorXd, Vector2d, a segment, a Map)
+  // without a temporary copy, so that a tick's update does not allocate.
+  void SetBounds(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper);
   Eigen::VectorXd& mutable_lower() { return lower_; }
   Eigen::VectorXd& mutable_upper() { return upper_; }
 

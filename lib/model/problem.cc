@@ -69,12 +69,12 @@ BlockId Problem::AddVariables(const std::string& name, int size, const Eigen::Ve
   for (const auto& b : blocks_)
     if (b.name == name) throw std::invalid_argument("AddVariables: duplicate block '" + name + "'");
   const std::string what = "variable block '" + name + "'";
-  internal::CheckBounds(lower, upper, size, what);
+  internal::CheckBounds(lower, upper, size, {"variable block", name});
   if (initial.size() != size)
     throw std::invalid_argument(what + ": initial values have size " +
                                 std::to_string(initial.size()) + ", expected " +
                                 std::to_string(size));
-  internal::CheckFiniteVector(initial, what, "initial");
+  internal::CheckFiniteVector(initial, {"variable block", name}, "initial");
   VariableBlock b{name, num_variables_, size, lower, upper, initial};
   blocks_.push_back(std::move(b));
   num_variables_ += size;
@@ -94,23 +94,23 @@ BlockId Problem::block_id(const std::string& name) const {
   throw std::invalid_argument("unknown variable block '" + name + "'");
 }
 
-void Problem::SetVariableBounds(BlockId id, const Eigen::VectorXd& lower,
-                                const Eigen::VectorXd& upper) {
+void Problem::SetVariableBounds(BlockId id, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                const Eigen::Ref<const Eigen::VectorXd>& upper) {
   block(id);  // validates id
   VariableBlock& b = blocks_[id];
-  internal::CheckBounds(lower, upper, b.size, "variable block '" + b.name + "'");
+  internal::CheckBounds(lower, upper, b.size, {"variable block", b.name});
   b.lower = lower;
   b.upper = upper;
 }
 
-void Problem::SetInitialValues(BlockId id, const Eigen::VectorXd& initial) {
+void Problem::SetInitialValues(BlockId id, const Eigen::Ref<const Eigen::VectorXd>& initial) {
   block(id);  // validates id
   VariableBlock& b = blocks_[id];
   if (initial.size() != b.size)
     throw std::invalid_argument("variable block '" + b.name + "': initial values have size " +
                                 std::to_string(initial.size()) + ", expected " +
                                 std::to_string(b.size));
-  internal::CheckFiniteVector(initial, "variable block '" + b.name + "'", "initial");
+  internal::CheckFiniteVector(initial, {"variable block", b.name}, "initial");
   b.initial = initial;
 }
 
@@ -190,7 +190,7 @@ void Problem::AddNonlinearConstraint(std::shared_ptr<NonlinearConstraint> term) 
   int local = 0;
   CheckBlocks(term->blocks(), &cols, &local);
   internal::CheckBounds(term->lower, term->upper, term->rows(),
-                        "nonlinear constraint '" + term->name() + "'");
+                        {"nonlinear constraint", term->name()});
   for (const auto& [r, c] : term->JacobianPattern())
     if (r < 0 || r >= term->rows() || c < 0 || c >= local)
       throw std::invalid_argument("nonlinear constraint '" + term->name() +

@@ -55,9 +55,10 @@ class Problem {
   int num_variables() const { return num_variables_; }
   const VariableBlock& block(BlockId id) const;
   BlockId block_id(const std::string& name) const;  // throws if unknown
-  void SetVariableBounds(BlockId id, const Eigen::VectorXd& lower,
-                         const Eigen::VectorXd& upper);
-  void SetInitialValues(BlockId id, const Eigen::VectorXd& initial);
+  // Value updates (no structure change; any contiguous vector, no copy).
+  void SetVariableBounds(BlockId id, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                         const Eigen::Ref<const Eigen::VectorXd>& upper);
+  void SetInitialValues(BlockId id, const Eigen::Ref<const Eigen::VectorXd>& initial);
 
   // ---- terms -----------------------------------------------------------
   // A's columns (P's rows and columns, q's entries) follow the blocks in the

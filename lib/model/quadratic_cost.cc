@@ -25,7 +25,7 @@ QuadraticCost::QuadraticCost(std::string name, std::vector<BlockId> blocks,
           << ") lies below the diagonal; give the upper triangle only";
         throw std::invalid_argument(s.str());
       }
-  internal::CheckFiniteValues(P_, what, "P");
+  internal::CheckFiniteValues(P_, {"quadratic cost", name_}, "P");
   if (q.size() != P_.cols() || P_.rows() != P_.cols())
     throw std::invalid_argument(what + ": P is " + std::to_string(P_.rows()) + "x" +
                                 std::to_string(P_.cols()) + " and q has size " +
@@ -34,19 +34,19 @@ QuadraticCost::QuadraticCost(std::string name, std::vector<BlockId> blocks,
 }
 
 void QuadraticCost::UpdateHessian(const SparseMatrix& P_upper) {
-  const std::string what = "quadratic cost '" + name_ + "'";
+  const internal::What what{"quadratic cost", name_};
   internal::CheckSamePattern(P_, P_upper, what, "P");
   internal::CheckFiniteValues(P_upper, what, "P");
   std::copy(P_upper.valuePtr(), P_upper.valuePtr() + P_upper.nonZeros(), P_.valuePtr());
 }
 
-void QuadraticCost::SetLinear(const Eigen::VectorXd& q, double c) {
-  const std::string what = "quadratic cost '" + name_ + "'";
+void QuadraticCost::SetLinear(const Eigen::Ref<const Eigen::VectorXd>& q, double c) {
+  const internal::What what{"quadratic cost", name_};
   if (q_.size() != 0 && q.size() != q_.size())
-    throw std::invalid_argument(what + ": q has size " + std::to_string(q.size()) +
+    throw std::invalid_argument(what.str() + ": q has size " + std::to_string(q.size()) +
                                 ", expected " + std::to_string(q_.size()));
   internal::CheckFiniteVector(q, what, "q");
-  if (!std::isfinite(c)) throw std::invalid_argument(what + ": constant is not finite");
+  if (!std::isfinite(c)) throw std::invalid_argument(what.str() + ": constant is not finite");
   q_ = q;
   c_ = c;
 }

@@ -35,7 +35,8 @@ class QuadraticCost {
   // Same pattern, new values; throws std::invalid_argument otherwise.
   void UpdateHessian(const SparseMatrix& P_upper);
   double* mutable_hessian_values() { return P_.valuePtr(); }
-  void SetLinear(const Eigen::VectorXd& q, double c = 0.0);
+  // q: any contiguous vector, no temporary copy (see LinearConstraint::SetBounds).
+  void SetLinear(const Eigen::Ref<const Eigen::VectorXd>& q, double c = 0.0);
   Eigen::VectorXd& mutable_linear() { return q_; }
   void set_constant(double c) { c_ = c; }
 

@@ -6,7 +6,7 @@
 
 namespace steplab::model::internal {
 
-void CheckSamePattern(const SparseMatrix& a, const SparseMatrix& b, const std::string& what,
+void CheckSamePattern(const SparseMatrix& a, const SparseMatrix& b, const What& what,
                       const char* matrix) {
   bool same = a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
               b.isCompressed();
@@ -14,48 +14,50 @@ void CheckSamePattern(const SparseMatrix& a, const SparseMatrix& b, const std::s
   for (int k = 0; same && k < a.nonZeros(); ++k) same = a.innerIndexPtr()[k] == b.innerIndexPtr()[k];
   if (!same) {
     std::ostringstream s;
-    s << what << ": new " << matrix << " (" << b.rows() << "x" << b.cols() << ", " << b.nonZeros()
+    s << what.str() << ": new " << matrix << " (" << b.rows() << "x" << b.cols() << ", " << b.nonZeros()
       << " nonzeros) does not have the declared sparsity pattern (" << a.rows() << "x" << a.cols()
       << ", " << a.nonZeros() << " nonzeros, compressed); structure is fixed at creation";
     throw std::invalid_argument(s.str());
   }
 }
 
-void CheckFiniteValues(const SparseMatrix& a, const std::string& what, const char* matrix) {
+void CheckFiniteValues(const SparseMatrix& a, const What& what, const char* matrix) {
   for (int k = 0; k < a.outerSize(); ++k)
     for (SparseMatrix::InnerIterator it(a, k); it; ++it)
       if (!std::isfinite(it.value())) {
         std::ostringstream s;
-        s << what << ": " << matrix << "(" << it.row() << "," << it.col() << ") is "
+        s << what.str() << ": " << matrix << "(" << it.row() << "," << it.col() << ") is "
           << it.value() << ", expected a finite number";
         throw std::invalid_argument(s.str());
       }
 }
 
-void CheckFiniteVector(const Eigen::VectorXd& v, const std::string& what, const char* name) {
+void CheckFiniteVector(const Eigen::Ref<const Eigen::VectorXd>& v, const What& what, const char* name) {
   for (int i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i])) {
       std::ostringstream s;
-      s << what << ": " << name << "(" << i << ") is " << v[i] << ", expected a finite number";
+      s << what.str() << ": " << name << "(" << i << ") is " << v[i] << ", expected a finite number";
       throw std::invalid_argument(s.str());
     }
 }
 
-void CheckBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int rows,
-                 const std::string& what) {
-  std::ostringstream s;
+void CheckBounds(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper, int rows,
+                 const What& what) {
   if (lower.size() != rows || upper.size() != rows) {
-    s << what << ": bounds have sizes " << lower.size() << " and " << upper.size()
+    std::ostringstream s;
+    s << what.str() << ": bounds have sizes " << lower.size() << " and " << upper.size()
       << ", expected " << rows;
     throw std::invalid_argument(s.str());
   }
   for (int i = 0; i < rows; ++i) {
     if (std::isnan(lower[i]) || std::isnan(upper[i])) {
-      s << what << ": bound " << i << " is NaN";
+      std::ostringstream s;
+      s << what.str() << ": bound " << i << " is NaN";
       throw std::invalid_argument(s.str());
     }
     if (lower[i] > upper[i]) {
-      s << what << ": lower bound " << i << " = " << lower[i] << " > upper bound " << upper[i];
+      std::ostringstream s;
+      s << what.str() << ": lower bound " << i << " = " << lower[i] << " > upper bound " << upper[i];
       throw std::invalid_argument(s.str());
     }
   }

@@ -8,14 +8,23 @@
 
 namespace steplab::model::internal {
 
+// What a message is about, e.g. {"linear constraint", "stability"}. The text
+// is composed only when a check fails, so that passing checks never allocate
+// (value updates run every control tick).
+struct What {
+  const char* kind;
+  const std::string& name;
+  std::string str() const { return std::string(kind) + " '" + name + "'"; }
+};
+
 // Throws std::invalid_argument naming `what` unless `b` has a's pattern.
-void CheckSamePattern(const SparseMatrix& a, const SparseMatrix& b, const std::string& what,
+void CheckSamePattern(const SparseMatrix& a, const SparseMatrix& b, const What& what,
                       const char* matrix);
-void CheckFiniteValues(const SparseMatrix& a, const std::string& what, const char* matrix);
-void CheckFiniteVector(const Eigen::VectorXd& v, const std::string& what, const char* name);
+void CheckFiniteValues(const SparseMatrix& a, const What& what, const char* matrix);
+void CheckFiniteVector(const Eigen::Ref<const Eigen::VectorXd>& v, const What& what, const char* name);
 // Sizes equal `rows`, no NaN, lower ≤ upper (±inf allowed).
-void CheckBounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int rows,
-                 const std::string& what);
+void CheckBounds(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper, int rows,
+                 const What& what);
 
 }  // namespace steplab::model::internal
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "model/problem.h"
@@ -54,6 +56,38 @@ TEST(Registry, EveryNameSolvesAQp) {
     EXPECT_EQ(solver->Solve(p, &s), model::SolveStatus::kSolved) << name;
     EXPECT_LE((s.x - Eigen::Vector2d(0, 1)).norm(), 1e-6) << name;
   }
+}
+
+TEST(Registry, AutoPicksByProblemTypeAndSize) {
+  const bool have_qp = SolverNames().size() > 2;
+  model::Problem small, large;
+  const auto xs = small.AddVariables("x", kAutoDenseMaxVariables);
+  small.AddQuadraticCost("c", {xs}, Identity(kAutoDenseMaxVariables),
+                         Eigen::VectorXd::Ones(kAutoDenseMaxVariables));
+  const auto xl = large.AddVariables("x", kAutoDenseMaxVariables + 1);
+  large.AddQuadraticCost("c", {xl}, Identity(kAutoDenseMaxVariables + 1),
+                         Eigen::VectorXd::Ones(kAutoDenseMaxVariables + 1));
+  EXPECT_STREQ(AutoSolverName(small), have_qp ? "dense" : "ipopt");
+  EXPECT_STREQ(AutoSolverName(large), have_qp ? "sparse" : "ipopt");
+
+  class Quartic : public model::NonlinearCost {
+   public:
+    explicit Quartic(model::BlockId b) : NonlinearCost("quartic", {b}) {}
+    double Evaluate(const Eigen::VectorXd& x) const override { return std::pow(x[0] - 1, 4); }
+    void FillGradient(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> g) const override {
+      g[0] = 4 * std::pow(x[0] - 1, 3);
+    }
+  };
+  model::Problem nlp;
+  const auto z = nlp.AddVariables("z", 1);
+  nlp.AddNonlinearCost(std::make_shared<Quartic>(z));
+  EXPECT_STREQ(AutoSolverName(nlp), "ipopt");
+  auto solver = MakeSolver("auto");
+  model::Solution s;
+  EXPECT_TRUE(model::IsSuccess(solver->Solve(nlp, &s)));
+  EXPECT_NEAR(s.x[0], 1.0, 1e-2);
+  EXPECT_TRUE(model::IsSuccess(solver->Solve(large, &s)));
+  EXPECT_NEAR(s.x[0], -1.0, 1e-6);
 }
 
 }  // namespace
