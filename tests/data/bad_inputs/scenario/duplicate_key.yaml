@@ -1,0 +1,19 @@
+# Bad input: the same key twice (the second value must not be silently dropped).
+# expect: mass_kg
+robot:
+  preset: hrp4_seed
+  mass_kg: 39
+  mass_kg: -5
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: 9
+plant: ideal
+pushes:
+  - step: 6
+    offset_s: 0.15
+    duration_s: 0.10
+    force_n: [94.0, 0.0]
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0

@@ -1,0 +1,17 @@
+# Bad input: a push without force.
+# expect: pushes[0].force_n
+# expect: missing
+robot:
+  preset: hrp4_seed
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: 9
+plant: ideal
+pushes:
+  - step: 6
+    offset_s: 0.15
+    duration_s: 0.10
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0

@@ -1,0 +1,18 @@
+# Bad input: a push on a footstep the walk does not have.
+# expect: pushes[0].step: expected a footstep of the walk, in [2, 10]
+# expect: got 12
+robot:
+  preset: hrp4_seed
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: 9
+plant: ideal
+pushes:
+  - step: 12
+    offset_s: 0.15
+    duration_s: 0.10
+    force_n: [94.0, 0.0]
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0

@@ -1,0 +1,18 @@
+# Bad input: walk.steps is a word.
+# expect: walk.steps: expected an integer in [0, 10000]
+# expect: 'nine'
+robot:
+  preset: hrp4_seed
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: nine
+plant: ideal
+pushes:
+  - step: 6
+    offset_s: 0.15
+    duration_s: 0.10
+    force_n: [94.0, 0.0]
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0

@@ -1,0 +1,19 @@
+# Bad input: a misspelt robot key.
+# expect: robot.masss_kg
+# expect: unknown key
+robot:
+  preset: hrp4_seed
+  masss_kg: 39
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: 9
+plant: ideal
+pushes:
+  - step: 6
+    offset_s: 0.15
+    duration_s: 0.10
+    force_n: [94.0, 0.0]
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0
