@@ -1,5 +1,6 @@
 #include "footsteps/scenario_planning.h"
 
+#include "scenario/input_error.h"
 #include "scenario/yaml_reader.h"
 
 namespace steplab::footsteps {
@@ -19,15 +20,29 @@ WalkRequest WalkFromScenario(const scenario::Scenario& s) {
   return w;
 }
 
+namespace {
+
+// Search errors ("planner: no sample satisfies ...") prefixed with the file.
+PlanResult PlanWith(const scenario::Scenario& s, const PlannerSettings& settings,
+                    TimingMethod method) {
+  FootstepPlanner planner(settings);
+  const WalkRequest walk = WalkFromScenario(s);
+  try {
+    return planner.Plan(walk, method);
+  } catch (const scenario::InputError& e) {
+    throw scenario::InputError(s.file + ": " + e.what());
+  }
+}
+
+}  // namespace
+
 PlanResult PlanScenario(const scenario::Scenario& s) {
   const PlannerSettings settings = PlannerSettingsFromScenario(s);
-  FootstepPlanner planner(settings);
-  return planner.Plan(WalkFromScenario(s), settings.timing);
+  return PlanWith(s, settings, settings.timing);
 }
 
 PlanResult PlanScenario(const scenario::Scenario& s, TimingMethod method) {
-  FootstepPlanner planner(PlannerSettingsFromScenario(s));
-  return planner.Plan(WalkFromScenario(s), method);
+  return PlanWith(s, PlannerSettingsFromScenario(s), method);
 }
 
 }  // namespace steplab::footsteps
