@@ -92,6 +92,14 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
     const lip::Push* base = s->pushes.empty() ? nullptr : &s->pushes[0];
     const std::string none = "nothing (the scenario has no push to take it from)";
     lip::Push p;
+    // Each given flag is checked first, then what is missing.
+    std::optional<double> direction_deg;
+    if (flags.push_direction) direction_deg = ParseDirectionDegrees(*flags.push_direction);
+    if (flags.push_offset_s &&
+        !(std::isfinite(*flags.push_offset_s) && *flags.push_offset_s >= 0 &&
+          *flags.push_offset_s <= 100)) {
+      FlagError("--push-offset", "a number of seconds in [0, 100]", Num(*flags.push_offset_s));
+    }
     double magnitude = 0;
     if (flags.push_force_n) {
       magnitude = *flags.push_force_n;
@@ -104,8 +112,8 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
       FlagError("--push-force", "a force magnitude in N", none);
     }
     Eigen::Vector2d direction(1, 0);
-    if (flags.push_direction) {
-      direction = Direction(ParseDirectionDegrees(*flags.push_direction));
+    if (direction_deg) {
+      direction = Direction(*direction_deg);
     } else if (base && base->force_n.norm() > 0) {
       direction = base->force_n / base->force_n.norm();
     }

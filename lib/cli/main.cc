@@ -1,0 +1,38 @@
+// steplab: humanoid push-recovery controllers on a shared LIP plant.
+// Subcommands come from lib/cli/*_command.cc (cli/command_registry.h).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <exception>
+#include <iostream>
+
+#include "cli/command_registry.h"
+#include "scenario/input_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "steplab: humanoid push-recovery controllers (DCM with step adapter, IS-MPC) as sparse\n"
+      "QP/NLP formulations, run on a linear-inverted-pendulum plant.\n"
+      "Units: lengths in m, times in s, forces in N, angles in degrees unless stated.",
+      "steplab"};
+  app.require_subcommand(1);
+  std::vector<steplab::cli::CommandRegistration> commands = steplab::cli::CommandRegistry();
+  std::sort(commands.begin(), commands.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  for (const auto& c : commands) c.add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the parse error
+    return code == 0 ? 0 : 2;
+  } catch (const steplab::scenario::InputError& e) {
+    std::cerr << "steplab: " << e.what() << "\n";
+    return 2;
+  } catch (const steplab::cli::ExitStatus& e) {
+    if (*e.what() != '\0') std::cerr << "steplab: " << e.what() << "\n";
+    return e.code();
+  } catch (const std::exception& e) {
+    std::cerr << "steplab: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

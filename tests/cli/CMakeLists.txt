@@ -1,0 +1,5 @@
+if(TARGET steplab)
+  steplab_add_test(NAME test_cli_steplab SOURCES steplab_cli_test.cc DEPS)
+  target_compile_definitions(test_cli_steplab PRIVATE STEPLAB_EXE="$<TARGET_FILE:steplab>")
+  add_dependencies(test_cli_steplab steplab)
+endif()
