@@ -2,7 +2,7 @@
 # Goldfarb–Idnani on Eigen) and the Maros–Meszaros MAT reader/writer.
 find_library(LDL_LIBRARY ldl REQUIRED)
 steplab_add_library(NAME qp ROOT solvers
-  SOURCES mat_io.cc qp_kernels.cc sparse_ldl.cc sparse_ipm_solver.cc dense_active_set_solver.cc
+  SOURCES mat_io.cc qp_kernels.cc sparse_ldl.cc sparse_ipm_solver.cc dense_active_set_solver.cc qp_solvers.cc qp_problem.cc
   DEPS steplab::model Eigen3::Eigen
   PRIVATE_DEPS ${LDL_LIBRARY} ${AMD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${MATIO_LIBRARY})
 target_include_directories(steplab_qp PRIVATE ${CHOLMOD_INCLUDE_DIR} ${MATIO_INCLUDE_DIR})

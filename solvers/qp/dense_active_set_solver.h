@@ -94,4 +94,7 @@ class DenseActiveSetSolver {
 
 }  // namespace steplab::qp
 
+// The model::Solver adapters (MakeSparseSolver, MakeDenseSolver).
+#include "qp/qp_solvers.h"  // IWYU pragma: export
+
 #endif  // STEPLAB_QP_DENSE_ACTIVE_SET_SOLVER_H_

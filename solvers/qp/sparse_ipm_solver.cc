@@ -20,6 +20,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kMinScaling = 1e-4, kMaxScaling = 1e4;
 constexpr double kStepFraction = 0.99;
+// Primal residual (scaled data) below which an active side may take its
+// slack step from complementarity (see NewtonDirection).
+constexpr double kResidualFloor = 1e-8;
 
 double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -346,6 +349,11 @@ void SparseIpmSolver::Residuals() {
     comp += sl_[i] * zl_[i] + su_[i] * zu_[i];
   }
   mu_ = num_pairs_ > 0 ? comp / num_pairs_ : 0.0;
+  if (settings_.verbose >= 3)
+    for (int i = 0; i < m_; ++i)
+      if (std::abs(rl_[i]) + std::abs(ru_[i]) > 1e-3)
+        std::printf("  row %d type %d rl %.2e ru %.2e sl %.2e zl %.2e su %.2e zu %.2e\n", i,
+                    type_[i], rl_[i], ru_[i], sl_[i], zl_[i], su_[i], zu_[i]);
 }
 
 void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
@@ -379,23 +387,38 @@ void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
     const double dy = sol_[n + i];
     dsl_[i] = dzl_[i] = dsu_[i] = dzu_[i] = 0;
     const bool has_l = t == kLower || t == kBoth, has_u = t == kUpper || t == kBoth;
-    const bool inactive_l = has_l && sl_[i] >= zl_[i];
-    const bool inactive_u = has_u && su_[i] >= zu_[i];
-    if (inactive_l) {
+    // Which side is inactive (takes its step from the primal row): a
+    // one-sided row's side when s ≥ z; a two-sided row's side with the larger
+    // s / z (the other side then follows from Δy = Δzu − Δzl).
+    bool from_row_l = false, from_row_u = false;
+    if (t == kBoth) {
+      from_row_l = sl_[i] * zu_[i] >= su_[i] * zl_[i];
+      from_row_u = !from_row_l;
+    } else if (has_l) {
+      from_row_l = sl_[i] >= zl_[i];
+    } else if (has_u) {
+      from_row_u = su_[i] >= zu_[i];
+    }
+    if (from_row_l) {
       dsl_[i] = adx_[i] + rl_[i];
       dzl_[i] = (rcl_[i] - zl_[i] * dsl_[i]) / sl_[i];
     }
-    if (inactive_u) {
+    if (from_row_u) {
       dsu_[i] = ru_[i] - adx_[i];
       dzu_[i] = (rcu_[i] - zu_[i] * dsu_[i]) / su_[i];
     }
-    if (has_l && !inactive_l) {  // Δy = Δzu − Δzl
+    // An active side: Δz from Δy; Δs from complementarity once its primal
+    // residual is small against s (before that the primal row drives the
+    // residual to zero).
+    if (has_l && !from_row_l) {
       dzl_[i] = dzu_[i] - dy;
-      dsl_[i] = (rcl_[i] - sl_[i] * dzl_[i]) / zl_[i];
+      dsl_[i] = std::abs(rl_[i]) <= std::max(0.1 * sl_[i], kResidualFloor) ? (rcl_[i] - sl_[i] * dzl_[i]) / zl_[i]
+                                                 : adx_[i] + rl_[i];
     }
-    if (has_u && !inactive_u) {
+    if (has_u && !from_row_u) {
       dzu_[i] = dy + dzl_[i];
-      dsu_[i] = (rcu_[i] - su_[i] * dzu_[i]) / zu_[i];
+      dsu_[i] = std::abs(ru_[i]) <= std::max(0.1 * su_[i], kResidualFloor) ? (rcu_[i] - su_[i] * dzu_[i]) / zu_[i]
+                                                 : ru_[i] - adx_[i];
     }
     dy_[i] = t == kFree ? 0.0 : (t == kEqual ? dy : dzu_[i] - dzl_[i]);
   }
@@ -425,25 +448,31 @@ void SparseIpmSolver::Unscale(const model::QpData& qp) {
 
 // Farkas certificate for l ≤ Ax ≤ u in the scaled data: Āᵀȳ ≈ 0 and the
 // support ūᵀȳ⁺ − l̄ᵀȳ⁻ < 0, for the iterate ȳ and for the last dual step.
-bool SparseIpmSolver::PrimalInfeasible(const model::QpData& /*qp*/) const {
+bool SparseIpmSolver::PrimalInfeasible(const model::QpData& /*qp*/) {
+  if (IsFarkasCertificate(y_, aty_)) return true;
+  // The last dual direction (interior-point steps on an infeasible problem
+  // stall or blow up along the certificate).
+  SparseTransposeProduct(Aw_, Aw_.valuePtr(), dy_.data(), kv_.data());
+  return IsFarkasCertificate(dy_, kv_.head(n_));
+}
+
+bool SparseIpmSolver::IsFarkasCertificate(const Eigen::VectorXd& v,
+                                          const Eigen::Ref<const Eigen::VectorXd>& atv) const {
   const double eps = settings_.eps_infeasible;
-  auto test = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& atv) {
-    const double nv = v.lpNorm<Eigen::Infinity>();
-    if (!(nv > 0)) return false;
-    double support = 0;
-    for (int i = 0; i < m_; ++i) {
-      const unsigned char t = type_[i];
-      if (v[i] > 0) {
-        if (t == kUpper || t == kBoth || t == kEqual) support += us_[i] * v[i];
-        else return false;
-      } else if (v[i] < 0) {
-        if (t == kLower || t == kBoth || t == kEqual) support += ls_[i] * v[i];
-        else return false;
-      }
+  const double nv = v.lpNorm<Eigen::Infinity>();
+  if (!(nv > 0)) return false;
+  double support = 0;
+  for (int i = 0; i < m_; ++i) {
+    const unsigned char t = type_[i];
+    if (v[i] > 0) {
+      if (t == kUpper || t == kBoth || t == kEqual) support += us_[i] * v[i];
+      else return false;
+    } else if (v[i] < 0) {
+      if (t == kLower || t == kBoth || t == kEqual) support += ls_[i] * v[i];
+      else return false;
     }
-    return atv.lpNorm<Eigen::Infinity>() <= eps * nv && support < -eps * nv;
-  };
-  return test(y_, aty_);
+  }
+  return atv.lpNorm<Eigen::Infinity>() <= eps * nv && support < -eps * nv;
 }
 
 // Recession direction of the scaled problem: P̄d ≈ 0, q̄ᵀd < 0, Ād in the
@@ -642,6 +671,11 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     if (s.verbose) std::printf("    alpha %.3e  sigma-step\n", alpha);
     stalled = alpha < 1e-10 ? stalled + 1 : 0;
     if (stalled >= 5) {
+      if (PrimalInfeasible(qp)) {
+        status = SolveStatus::kPrimalInfeasible;
+        detail = "primal infeasibility certificate found";
+        break;
+      }
       status = SolveStatus::kNumericalFailure;
       detail = "no progress (step length below 1e-10)";
       break;

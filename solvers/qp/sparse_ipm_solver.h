@@ -82,7 +82,9 @@ class SparseIpmSolver {
   void NewtonDirection(bool corrector, double sigma_mu);
   double StepToBoundary() const;
   void Unscale(const model::QpData& qp);
-  bool PrimalInfeasible(const model::QpData& qp) const;
+  bool PrimalInfeasible(const model::QpData& qp);
+  bool IsFarkasCertificate(const Eigen::VectorXd& v,
+                           const Eigen::Ref<const Eigen::VectorXd>& atv) const;
   bool DualInfeasible(const model::QpData& qp);
 
   SparseIpmSettings settings_;
@@ -122,5 +124,8 @@ class SparseIpmSolver {
 };
 
 }  // namespace steplab::qp
+
+// The model::Solver adapters (MakeSparseSolver, MakeDenseSolver).
+#include "qp/qp_solvers.h"  // IWYU pragma: export
 
 #endif  // STEPLAB_QP_SPARSE_IPM_SOLVER_H_

@@ -1,0 +1,197 @@
+#include "qp/qp_solvers.h"
+
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+
+#include "qp/dense_active_set_solver.h"
+#include "qp/qp_result.h"
+#include "qp/sparse_ipm_solver.h"
+
+namespace steplab::qp {
+namespace {
+
+using model::OptionSpec;
+using model::OptionType;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+SparseIpmSettings SparseSettingsFrom(const model::SolverOptions& given) {
+  const model::SolverOptions o = SparseSolverOptions().Resolve(given);
+  SparseIpmSettings s;
+  s.eps_abs = model::GetDouble(o, "eps_abs");
+  s.eps_rel = model::GetDouble(o, "eps_rel");
+  s.eps_infeasible = model::GetDouble(o, "eps_infeasible");
+  s.max_iter = model::GetInt(o, "max_iter");
+  s.time_limit_s = model::GetDouble(o, "time_limit_s");
+  s.regularisation = model::GetDouble(o, "regularisation");
+  s.scaling_iterations = model::GetInt(o, "scaling_iterations");
+  s.refinement_iterations = model::GetInt(o, "refinement_iterations");
+  s.check_convexity = model::GetInt(o, "check_convexity") != 0;
+  s.verbose = model::GetInt(o, "verbose");
+  return s;
+}
+
+DenseActiveSetSettings DenseSettingsFrom(const model::SolverOptions& given) {
+  const model::SolverOptions o = DenseSolverOptions().Resolve(given);
+  DenseActiveSetSettings s;
+  s.eps_abs = model::GetDouble(o, "eps_abs");
+  s.max_iter = model::GetInt(o, "max_iter");
+  s.max_proximal_iter = model::GetInt(o, "max_proximal_iter");
+  s.regularisation = model::GetDouble(o, "regularisation");
+  s.warm_start = model::GetInt(o, "warm_start") != 0;
+  s.max_variables = model::GetInt(o, "max_variables");
+  s.time_limit_s = model::GetDouble(o, "time_limit_s");
+  s.verbose = model::GetInt(o, "verbose");
+  return s;
+}
+
+// Shared adapter logic; Core is SparseIpmSolver or DenseActiveSetSolver.
+template <typename Core>
+class QpAdapter : public model::Solver {
+ public:
+  QpAdapter(const char* name, Core core) : name_(name), core_(std::move(core)) {}
+  const char* name() const override { return name_; }
+  bool Supports(model::ProblemType type) const override {
+    return type == model::ProblemType::kLP || type == model::ProblemType::kQP;
+  }
+
+  model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
+    if (!Supports(problem.type()))
+      throw std::invalid_argument(std::string(name_) + ": cannot solve a problem of type " +
+                                  model::ToString(problem.type()) + " (LP and QP only)");
+    const auto start = Clock::now();
+    const model::QpData& qp = problem.LowerToQp();
+    const double update_s = Since(start);
+    if (!core_.is_setup() || problem.structure_version() != version_ || &problem != problem_) {
+      core_.Setup(qp);
+      y_warm_.setZero(qp.m());
+      version_ = problem.structure_version();
+      problem_ = &problem;
+    }
+    const int n = problem.num_variables(), rows = problem.num_linear_rows();
+    WarmStart(solution, rows, n);
+    const auto solve_start = Clock::now();
+    core_.Solve(qp, &result_);
+    const double solver_s = Since(solve_start);
+    solution->status = result_.status;
+    solution->solver_status = result_.detail;
+    solution->x = result_.x;
+    solution->y_rows = result_.y.head(rows);
+    solution->y_bounds = result_.y.tail(n);
+    solution->objective = result_.objective;
+    solution->iterations = result_.iterations;
+    solution->primal_residual = result_.residuals.primal;
+    solution->dual_residual = result_.residuals.dual;
+    solution->duality_gap = result_.residuals.gap;
+    solution->timing.update_s = update_s;
+    solution->timing.evaluation_s = 0;
+    solution->timing.solver_s = solver_s;
+    solution->timing.total_s = Since(start);
+    return solution->status;
+  }
+
+  const std::string& message() const { return result_.message; }
+
+ private:
+  void WarmStart(const model::Solution* solution, int rows, int n);
+
+  const char* name_;
+  Core core_;
+  QpResult result_;
+  std::uint64_t version_ = 0;
+  const model::Problem* problem_ = nullptr;
+  Eigen::VectorXd y_warm_;
+};
+
+// The interior-point method starts from its own point (interior-point warm
+// starts rarely help); it has no warm_start option.
+template <>
+void QpAdapter<SparseIpmSolver>::WarmStart(const model::Solution*, int, int) {}
+
+// The dense solver starts from the active set of the duals it is given, when
+// sized for this problem and warm_start is on; otherwise from its own last one.
+template <>
+void QpAdapter<DenseActiveSetSolver>::WarmStart(const model::Solution* solution, int rows, int n) {
+  if (!core_.settings().warm_start) return;
+  if (solution->y_rows.size() != rows || solution->y_bounds.size() != n) return;
+  if (solution->status == model::SolveStatus::kNotSolved) return;
+  y_warm_.head(rows) = solution->y_rows;
+  y_warm_.tail(n) = solution->y_bounds;
+  core_.SetWarmStartFromDuals(y_warm_);
+}
+
+}  // namespace
+
+const model::OptionTable& SparseSolverOptions() {
+  static const model::OptionTable table = [] {
+    model::OptionTable t("sparse");
+    const SparseIpmSettings d;
+    t.Add({"eps_abs", OptionType::kDouble, d.eps_abs, 0.0, 1.0, {},
+           "absolute tolerance on the primal residual, dual residual and duality gap"});
+    t.Add({"eps_rel", OptionType::kDouble, d.eps_rel, 0.0, 1.0, {},
+           "relative tolerance (times the norms of the terms of each residual)"});
+    t.Add({"eps_infeasible", OptionType::kDouble, d.eps_infeasible, 0.0, 1.0, {},
+           "tolerance of the primal/dual infeasibility certificates (scaled data)"});
+    t.Add({"max_iter", OptionType::kInt, d.max_iter, 1, 1e6, {}, "interior-point iterations"});
+    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
+           "wall-time limit per solve in s; 0 = none"});
+    t.Add({"regularisation", OptionType::kDouble, d.regularisation, 0.0, 1e-2, {},
+           "static primal and dual regularisation of the KKT matrix (scaled data)"});
+    t.Add({"scaling_iterations", OptionType::kInt, d.scaling_iterations, 0, 100, {},
+           "Ruiz equilibration iterations; 0 = no scaling"});
+    t.Add({"refinement_iterations", OptionType::kInt, d.refinement_iterations, 0, 100, {},
+           "iterative-refinement steps per KKT solve (at most)"});
+    t.Add({"check_convexity", OptionType::kInt, 1, 0, 1, {},
+           "1 = factorise P + rho*I before solving and reject a non-convex P"});
+    t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {}, "1 = one line per iteration"});
+    return t;
+  }();
+  return table;
+}
+
+const model::OptionTable& DenseSolverOptions() {
+  static const model::OptionTable table = [] {
+    model::OptionTable t("dense");
+    const DenseActiveSetSettings d;
+    t.Add({"eps_abs", OptionType::kDouble, d.eps_abs, 1e-14, 1.0, {},
+           "absolute tolerance: feasibility, and the dual residual left by the proximal loop"});
+    t.Add({"max_iter", OptionType::kInt, d.max_iter, 1, 1e8, {},
+           "active-set changes per solve (all proximal iterations)"});
+    t.Add({"max_proximal_iter", OptionType::kInt, d.max_proximal_iter, 1, 1e6, {},
+           "proximal-point iterations per solve"});
+    t.Add({"regularisation", OptionType::kDouble, d.regularisation, 1e-14, 1.0, {},
+           "proximal weight eps relative to max(1, max |P_jj|); G = P + eps*I"});
+    t.Add({"warm_start", OptionType::kInt, 1, 0, 1, {},
+           "1 = start from the previous (or the given duals') active set"});
+    t.Add({"max_variables", OptionType::kInt, d.max_variables, 1, 1e5, {},
+           "larger problems are rejected (dense n x n and n x m storage)"});
+    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
+           "wall-time limit per solve in s; 0 = none"});
+    t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {}, "1 = one line per proximal iteration"});
+    return t;
+  }();
+  return table;
+}
+
+std::unique_ptr<model::Solver> MakeSparseSolver(const model::SolverOptions& options) {
+  return std::make_unique<QpAdapter<SparseIpmSolver>>(
+      "sparse", SparseIpmSolver(SparseSettingsFrom(options)));
+}
+
+std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& options) {
+  return std::make_unique<QpAdapter<DenseActiveSetSolver>>(
+      "dense", DenseActiveSetSolver(DenseSettingsFrom(options)));
+}
+
+const std::string& LastMessage(const model::Solver& solver) {
+  static const std::string none;
+  if (auto* s = dynamic_cast<const QpAdapter<SparseIpmSolver>*>(&solver)) return s->message();
+  if (auto* d = dynamic_cast<const QpAdapter<DenseActiveSetSolver>*>(&solver)) return d->message();
+  return none;
+}
+
+}  // namespace steplab::qp

@@ -1,0 +1,37 @@
+// steplab's QP solvers behind the layer's solver interface (model/solver.h),
+// by name in solvers/registry.h:
+//
+//   "sparse"  SparseIpmSolver (sparse_ipm_solver.h), any size of LP/QP
+//   "dense"   DenseActiveSetSolver (dense_active_set_solver.h), small LP/QP
+//
+// Each adapter lowers the problem (Problem::LowerToQp), sets up its workspace
+// on the first solve and again only when problem.structure_version() changes,
+// and splits the duals into y_rows (the linear rows) and y_bounds (the n
+// variable bounds, the last n rows of the lowered A). Options are checked
+// against the tables below (docs/qp-solvers.md lists them); unknown names or
+// wrong types throw std::invalid_argument. A rejected problem (non-convex P,
+// NaN) returns kInvalidProblem, with the reason in last_message().
+#ifndef STEPLAB_QP_QP_SOLVERS_H_
+#define STEPLAB_QP_QP_SOLVERS_H_
+
+#include <memory>
+#include <string>
+
+#include "model/solver.h"
+#include "model/solver_options.h"
+
+namespace steplab::qp {
+
+const model::OptionTable& SparseSolverOptions();
+const model::OptionTable& DenseSolverOptions();
+
+std::unique_ptr<model::Solver> MakeSparseSolver(const model::SolverOptions& options = {});
+std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& options = {});
+
+// The reason the last solve rejected its problem ("" otherwise), for a
+// solver made by MakeSparseSolver / MakeDenseSolver.
+const std::string& LastMessage(const model::Solver& solver);
+
+}  // namespace steplab::qp
+
+#endif  // STEPLAB_QP_QP_SOLVERS_H_

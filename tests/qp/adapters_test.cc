@@ -1,0 +1,110 @@
+// The "sparse" and "dense" back-ends through model::Solver on a Problem:
+// dual split into y_rows / y_bounds, options checked, set-up reuse, errors.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "model/problem.h"
+#include "qp/qp_problem.h"
+#include "qp/qp_solvers.h"
+#include "test_problems.h"
+
+namespace steplab::qp {
+namespace {
+
+using model::SolveStatus;
+
+// min ½‖x‖² − 2 x0 − x1  s.t.  x0 + x1 ≤ 1 (row), 0 ≤ x ≤ 0.8 (bounds):
+// x = (0.8, 0.2): y_row = 0.8 (upper), y_bounds = (0.4, 0).
+void BuildSmall(model::Problem* p) {
+  const auto x = p->AddVariables("x", 2, Eigen::Vector2d(0, 0), Eigen::Vector2d(0.8, 0.8),
+                                 Eigen::Vector2d::Zero());
+  p->AddQuadraticCost("cost", {x}, testing::Sparse(2, 2, {{0, 0, 1}, {1, 1, 1}}),
+                      Eigen::Vector2d(-2, -1));
+  p->AddLinearConstraint("sum", {x}, testing::Sparse(1, 2, {{0, 0, 1}, {0, 1, 1}}),
+                         Eigen::VectorXd::Constant(1, -testing::kInf),
+                         Eigen::VectorXd::Constant(1, 1.0));
+}
+
+class Adapter : public ::testing::TestWithParam<const char*> {
+ protected:
+  std::unique_ptr<model::Solver> Make(const model::SolverOptions& o = {}) {
+    return std::string(GetParam()) == "sparse" ? MakeSparseSolver(o) : MakeDenseSolver(o);
+  }
+};
+
+TEST_P(Adapter, SplitsDualsIntoRowsAndBounds) {
+  model::Problem p;
+  BuildSmall(&p);
+  auto solver = Make();
+  EXPECT_STREQ(solver->name(), GetParam());
+  model::Solution sol;
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  ASSERT_EQ(sol.y_rows.size(), 1);
+  ASSERT_EQ(sol.y_bounds.size(), 2);
+  EXPECT_NEAR(sol.x[0], 0.8, 1e-6);
+  EXPECT_NEAR(sol.x[1], 0.2, 1e-6);
+  EXPECT_NEAR(sol.y_rows[0], 0.8, 1e-5);
+  EXPECT_NEAR(sol.y_bounds[0], 0.4, 1e-5);
+  EXPECT_NEAR(sol.y_bounds[1], 0.0, 1e-5);
+  // Stationarity in the layer's convention: ∇f + Jᵀ y_rows + y_bounds = 0.
+  EXPECT_NEAR(sol.x[0] - 2 + sol.y_rows[0] + sol.y_bounds[0], 0.0, 1e-6);
+  EXPECT_NEAR(sol.x[1] - 1 + sol.y_rows[0] + sol.y_bounds[1], 0.0, 1e-6);
+  EXPECT_LE(sol.dual_residual, 1e-6);
+  EXPECT_GT(sol.timing.solver_s, 0.0);
+}
+
+TEST_P(Adapter, ResolvesAfterValueChangesAndStructureChanges) {
+  model::Problem p;
+  BuildSmall(&p);
+  auto solver = Make();
+  model::Solution sol;
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  p.linear_constraint("sum").SetBounds(Eigen::VectorXd::Constant(1, -testing::kInf),
+                                       Eigen::VectorXd::Constant(1, 0.5));
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  EXPECT_NEAR(sol.x[0] + sol.x[1], 0.5, 1e-6);
+  // New structure: one more block and constraint.
+  const auto z = p.AddVariables("z", 1);
+  p.AddLinearConstraint("z_fix", {z}, testing::Sparse(1, 1, {{0, 0, 1}}),
+                        Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Constant(1, 2.0));
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  EXPECT_NEAR(model::BlockValue(p, sol, "z")[0], 2.0, 1e-6);
+  EXPECT_EQ(sol.y_rows.size(), 2);
+}
+
+TEST_P(Adapter, ChecksOptions) {
+  EXPECT_THROW(Make({{"no_such_option", 1}}), std::invalid_argument);
+  EXPECT_THROW(Make({{"eps_abs", std::string("tight")}}), std::invalid_argument);
+  EXPECT_THROW(Make({{"eps_abs", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(Make({{"max_iter", 2.5}}), std::invalid_argument);
+  EXPECT_NO_THROW(Make({{"eps_abs", 1e-8}, {"max_iter", 50}, {"time_limit_s", 1}}));
+}
+
+TEST_P(Adapter, RejectsNonConvexWithAMessage) {
+  model::Problem p;
+  BuildProblemFromQp(testing::NonConvexQp(), &p);
+  auto solver = Make();
+  model::Solution sol;
+  EXPECT_EQ(solver->Solve(p, &sol), SolveStatus::kInvalidProblem);
+  EXPECT_NE(LastMessage(*solver).find("not positive semidefinite"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(Qp, Adapter, ::testing::Values("sparse", "dense"));
+
+TEST(QpProblem, RoundTripsThroughTheLayer) {
+  const model::QpData qp = testing::RandomQp(6, 4, 6, 3);
+  ASSERT_TRUE(HasTrailingIdentity(qp));
+  model::Problem p;
+  BuildProblemFromQp(qp, &p);
+  const model::QpData& lowered = p.LowerToQp();
+  EXPECT_EQ(lowered.n(), qp.n());
+  EXPECT_EQ(lowered.m(), qp.m());
+  EXPECT_NEAR((Eigen::MatrixXd(lowered.A) - Eigen::MatrixXd(qp.A)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((Eigen::MatrixXd(lowered.P) - Eigen::MatrixXd(qp.P)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((lowered.l - qp.l).norm(), 0.0, 0.0);
+  EXPECT_NEAR((lowered.u - qp.u).norm(), 0.0, 0.0);
+}
+
+}  // namespace
+}  // namespace steplab::qp

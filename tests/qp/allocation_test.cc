@@ -1,0 +1,119 @@
+// Real-time habit: after the first solve of a structure, a solve allocates no
+// heap memory. Counted: the global operator new (replaced here) and malloc /
+// calloc / realloc called from steplab's static libraries and this test (Eigen
+// allocates with malloc), wrapped by the linker (-Wl,--wrap, CMakeLists.txt).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "model/problem.h"
+#include "qp/dense_active_set_solver.h"
+#include "qp/qp_problem.h"
+#include "qp/qp_solvers.h"
+#include "qp/sparse_ipm_solver.h"
+#include "test_problems.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+extern "C" {
+void* __real_malloc(std::size_t size);
+void* __real_calloc(std::size_t n, std::size_t size);
+void* __real_realloc(void* p, std::size_t size);
+void* __wrap_malloc(std::size_t size) {
+  ++g_allocations;
+  return __real_malloc(size);
+}
+void* __wrap_calloc(std::size_t n, std::size_t size) {
+  ++g_allocations;
+  return __real_calloc(n, size);
+}
+void* __wrap_realloc(void* p, std::size_t size) {
+  ++g_allocations;
+  return __real_realloc(p, size);
+}
+}
+
+// The replacements pair malloc with free; GCC cannot see that they replace
+// the global operators and warns about a mismatch.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace steplab::qp {
+namespace {
+
+// Allocations made by f().
+template <typename F>
+long CountAllocations(F&& f) {
+  const long before = g_allocations.load();
+  f();
+  return g_allocations.load() - before;
+}
+
+TEST(Allocation, CounterSeesAllocations) {
+  static volatile double sink = 0;
+  EXPECT_GT(CountAllocations([] {
+              Eigen::VectorXd v = Eigen::VectorXd::Random(100);
+              sink = v.sum();
+            }),
+            0);
+}
+
+TEST(Allocation, SparseSolveAllocatesNothingAfterSetup) {
+  model::QpData qp = testing::RandomQp(40, 30, 40, 5);
+  SparseIpmSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  ASSERT_EQ(r.status, model::SolveStatus::kSolved);
+  qp.q *= 0.5;  // new values, same pattern
+  qp.u.array() += 0.1;
+  EXPECT_EQ(CountAllocations([&] { solver.Solve(qp, &r); }), 0);
+  EXPECT_EQ(r.status, model::SolveStatus::kSolved);
+}
+
+TEST(Allocation, DenseSolveAllocatesNothingAfterSetup) {
+  model::QpData qp = testing::RandomQp(12, 8, 12, 12);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  ASSERT_EQ(r.status, model::SolveStatus::kSolved);
+  qp.q *= -0.7;
+  EXPECT_EQ(CountAllocations([&] { solver.Solve(qp, &r); }), 0);
+  EXPECT_EQ(r.status, model::SolveStatus::kSolved);
+}
+
+// Through the layer: Problem::LowerToQp plus the adapter, bounds updated in
+// place between ticks as a controller does.
+class AdapterAllocation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(AdapterAllocation, SecondTickAllocatesNothing) {
+  model::Problem p;
+  BuildProblemFromQp(testing::RandomQp(10, 6, 10, 1), &p);
+  auto solver = std::string(GetParam()) == "sparse" ? MakeSparseSolver() : MakeDenseSolver();
+  model::Solution sol;
+  ASSERT_EQ(solver->Solve(p, &sol), model::SolveStatus::kSolved);
+  Eigen::VectorXd& upper = p.linear_constraint("rows").mutable_upper();
+  upper.array() += 0.05;
+  EXPECT_EQ(CountAllocations([&] { solver->Solve(p, &sol); }), 0);
+  EXPECT_EQ(sol.status, model::SolveStatus::kSolved);
+}
+
+INSTANTIATE_TEST_SUITE_P(Qp, AdapterAllocation, ::testing::Values("sparse", "dense"));
+
+}  // namespace
+}  // namespace steplab::qp
