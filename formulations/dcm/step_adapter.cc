@@ -47,8 +47,10 @@ AdapterForm ParseAdapterForm(const std::string& name) {
 }
 
 void ValidateStepAdapterSettings(const StepAdapterSettings& s, const std::string& where) {
-  CheckPositive(s.weight_step, where, "weight_step");
-  CheckPositive(s.weight_offset, where, "weight_offset");
+  CheckPositive(s.weight_step.x(), where, "weight_step x");
+  CheckPositive(s.weight_step.y(), where, "weight_step y");
+  CheckPositive(s.weight_offset.x(), where, "weight_offset x");
+  CheckPositive(s.weight_offset.y(), where, "weight_offset y");
   CheckPositive(s.weight_timing, where, "weight_timing");
   if (!s.kinematic_half_box_m.allFinite() || s.kinematic_half_box_m.minCoeff() < 0.0) {
     throw std::invalid_argument(where + ": kinematic_box must be finite and >= 0 per axis");
@@ -77,11 +79,16 @@ StepAdapter::StepAdapter(double omega, const StepAdapterSettings& settings,
   sigma_block_ = problem_.AddVariables("sigma", 1);
   const std::vector<model::BlockId> all = {step_block_, offset_block_, sigma_block_};
 
-  // Cost (Eq. 22) as ½ zᵀ P z + qᵀ z + c with P = 2 diag(α₁, α₁, α₂, α₂, α₃).
-  const double a1 = settings_.weight_step, a2 = settings_.weight_offset,
-               a3 = settings_.weight_timing;
-  const model::SparseMatrix P = FromTriplets(
-      5, 5, {{0, 0, 2 * a1}, {1, 1, 2 * a1}, {2, 2, 2 * a2}, {3, 3, 2 * a2}, {4, 4, 2 * a3}});
+  // Cost (Eq. 22) as ½ zᵀ P z + qᵀ z + c with P = 2 diag(α₁, α₂, α₃).
+  const Eigen::Vector2d& a1 = settings_.weight_step;
+  const Eigen::Vector2d& a2 = settings_.weight_offset;
+  const double a3 = settings_.weight_timing;
+  const model::SparseMatrix P = FromTriplets(5, 5,
+                                             {{0, 0, 2 * a1.x()},
+                                              {1, 1, 2 * a1.y()},
+                                              {2, 2, 2 * a2.x()},
+                                              {3, 3, 2 * a2.y()},
+                                              {4, 4, 2 * a3}});
   cost_ = &problem_.AddQuadraticCost("step_adapter_cost", all, P, Eigen::VectorXd::Zero(5));
 
   // Eq. 21 per axis: r_T + γ_T + (m − ξ₀) σ = m. σ's coefficients are
@@ -142,16 +149,17 @@ void StepAdapter::Update(const StepAdapterInput& in) {
   }
 
   // Cost: α‖z − z_nom‖² = ½ zᵀ(2α)z − 2α z_nomᵀ z + α‖z_nom‖².
-  const double a1 = settings_.weight_step, a2 = settings_.weight_offset,
-               a3 = settings_.weight_timing;
+  const Eigen::Vector2d& a1 = settings_.weight_step;
+  const Eigen::Vector2d& a2 = settings_.weight_offset;
+  const double a3 = settings_.weight_timing;
   const double sigma_nom = std::exp(omega_ * t_nom);
   Eigen::VectorXd& q = cost_->mutable_linear();
-  q(0) = -2 * a1 * r_nom.x();
-  q(1) = -2 * a1 * r_nom.y();
-  q(2) = -2 * a2 * gamma_nom.x();
-  q(3) = -2 * a2 * gamma_nom.y();
+  q(0) = -2 * a1.x() * r_nom.x();
+  q(1) = -2 * a1.y() * r_nom.y();
+  q(2) = -2 * a2.x() * gamma_nom.x();
+  q(3) = -2 * a2.y() * gamma_nom.y();
   q(4) = -2 * a3 * sigma_nom;
-  cost_->set_constant(a1 * r_nom.squaredNorm() + a2 * gamma_nom.squaredNorm() +
+  cost_->set_constant(a1.dot(r_nom.cwiseAbs2()) + a2.dot(gamma_nom.cwiseAbs2()) +
                       a3 * sigma_nom * sigma_nom);
 
   // Eq. 21.

@@ -9,6 +9,7 @@
 //   "sigma"          σ = e^{ωT}, T the time left until the next impact
 // Problem:
 //   min  α₁‖r_T − r_T,nom‖² + α₂‖γ_T − γ_nom‖² + α₃(σ − e^{ωT_nom})²   (Eq. 22)
+//        (α₁, α₂ may differ per axis: H = diag(α₁x, α₁y, α₂x, α₂y, α₃))
 //   s.t. r_T + γ_T + (m − ξ₀) σ = m                 "dcm_eos_identity" (Eq. 21)
 //        r_T,nom − h ≤ r_T ≤ r_T,nom + h             "kinematic_box"    (Eq. 24)
 //        e^{ωT_lo} ≤ σ ≤ e^{ωT_hi}                    "step_timing"      (Eq. 24)
@@ -47,9 +48,10 @@ const char* ToString(AdapterForm form);  // "mean_zmp" | "constant_zmp"
 AdapterForm ParseAdapterForm(const std::string& name);
 
 struct StepAdapterSettings {
-  double weight_step = 100.0;    // α₁ [1/m²] (seed Eq. 23)
-  double weight_offset = 500.0;  // α₂ [1/m²]
-  double weight_timing = 0.01;   // α₃ [-]
+  // H = diag(α₁, α₂, α₃) of seed Eq. 23, per axis of the stance frame.
+  Eigen::Vector2d weight_step = Eigen::Vector2d(100.0, 100.0);    // α₁ [1/m²]
+  Eigen::Vector2d weight_offset = Eigen::Vector2d(500.0, 500.0);  // α₂ [1/m²]
+  double weight_timing = 0.01;                                    // α₃ [-]
   // h: |r_T − r_T,nom| ≤ h per axis of the stance frame [m] (the seed's d_a,x,
   // d_a,y: "the maximum allowed distances from the nominal quantities").
   Eigen::Vector2d kinematic_half_box_m = Eigen::Vector2d(0.5, 0.05);

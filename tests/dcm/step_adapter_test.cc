@@ -76,7 +76,7 @@ Eigen::VectorXd LocalPoint(const StepAdapterInput& in, const Eigen::Vector2d& r_
 
 TEST(StepAdapter, RejectsBadSettings) {
   StepAdapterSettings s;
-  s.weight_step = 0;
+  s.weight_step.y() = 0;
   EXPECT_THROW(StepAdapter(kOmega, s, Ipopt()), std::invalid_argument);
   s = {};
   s.t_min_s = 0.7;

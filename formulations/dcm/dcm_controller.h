@@ -1,0 +1,121 @@
+// The DCM three-layer controller with the step adapter (seed §2; [DCM],
+// [ADAPT]; formulations.md §3), as a sim::Controller. Every control tick:
+//
+//  1. In single support of foot k (1 ≤ k ≤ N−2), if the adapter is enabled:
+//     solve the step adapter QP (step_adapter.h) with the measured DCM and, as
+//     r₁, the VRP the simplified model control commands now on the current
+//     reference (in single support the reference VRP is the foot centre, so
+//     r₁ differs from it by K(ξ − ξ_ref) only), against the nominal next step, ξ^eos and impact time taken
+//     when this single support began. If the solution moves the next footstep
+//     or its ξ^eos by more than 0.01 m or its impact by more than 0.01 s with
+//     respect to the current plan (replanning_rule.h), replan: footstep k+1
+//     and its impact become the adapter's, the later footsteps are replanned
+//     from it (the footstep planner, or shifted by the same displacement and
+//     time change: DcmSettings::later_steps), and the DCM reference is
+//     regenerated from step k with ξ_k^eos = r_T + γ_T (dcm_reference.h).
+//  2. VRP command from the reference, r = ξ_ref − ξ̇_ref/ω + K(ξ − ξ_ref)
+//     (simplified_model_control.h; by default with the feedforward's exact
+//     zero-order-hold equivalent over the control period), held constant
+//     over the tick.
+//  3. VRP feasibility monitor: signed distance of the commanded VRP to the
+//     support polygon of the (possibly new) plan at t (vrp_monitor.h). The
+//     controller never saturates the VRP itself; in physical plant mode the
+//     plant projects it onto the support polygon (sim/plant.h).
+//
+// Solver failures: the solve's status goes into the command (and the log);
+// the fallback is to keep the current plan (the last accepted adapter
+// solution, or the nominal plan if none) and the current reference, i.e. no
+// replanning this tick; command.fallback is set. A planner failure when
+// replanning the later steps falls back to shifting them (counted in stats).
+//
+// Allocation: the per-tick path allocates nothing except inside the solver
+// (Ipopt allocates per solve; the native QP back-ends do not) and when a
+// replan calls the footstep planner (an event, not every tick).
+#ifndef STEPLAB_DCM_DCM_CONTROLLER_H_
+#define STEPLAB_DCM_DCM_CONTROLLER_H_
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dcm/dcm_reference.h"
+#include "dcm/dcm_settings.h"
+#include "dcm/simplified_model_control.h"
+#include "dcm/step_adapter.h"
+#include "dcm/vrp_monitor.h"
+#include "model/solver.h"
+#include "sim/controller.h"
+#include "walk/footstep_plan.h"
+#include "walk/robot.h"
+
+namespace steplab::dcm {
+
+// Replans the footsteps after `last_kept` (kept as given) of `plan`, e.g.
+// footsteps::FootstepPlanner::Replan towards the walk's goal.
+using LaterStepsPlanner =
+    std::function<walk::FootstepPlan(const walk::FootstepPlan& plan, int last_kept)>;
+
+struct DcmControllerStats {
+  int ticks = 0;
+  int adapter_solves = 0;
+  int adapter_failures = 0;      // solves whose status was not a success
+  int replans = 0;               // ticks where the replanning rule fired
+  int timing_fixed_ticks = 0;    // the timing window was empty (step_adapter.h)
+  int planner_failures = 0;      // later steps shifted because the planner threw
+  double max_dcm_error_m = 0;    // max ‖ξ − ξ_ref‖ at the start of a tick
+  double sum_sq_dcm_error = 0;   // for the RMS
+  double max_solve_time_s = 0;
+  double rms_dcm_error_m() const;
+};
+
+class DcmController : public sim::Controller {
+ public:
+  // Throws std::invalid_argument for a plan with fewer than 3 footsteps,
+  // invalid settings, a null solver, or later_steps = planner without a
+  // planner function.
+  DcmController(const walk::RobotParams& robot, const walk::FootstepPlan& nominal,
+                const DcmSettings& settings, std::unique_ptr<model::Solver> solver,
+                LaterStepsPlanner planner = {}, double control_period_s = 0.01);
+
+  std::string name() const override { return "dcm"; }
+  std::vector<std::string> LogColumns() const override;
+  void Step(const sim::PlantState& state, sim::ControlCommand* command,
+            double* log_values) override;
+  const walk::FootstepPlan& plan() const override { return plan_; }
+
+  const walk::FootstepPlan& nominal_plan() const { return nominal_; }
+  const DcmReference& reference() const { return reference_; }
+  const VrpMonitor& vrp_monitor() const { return monitor_; }
+  const DcmControllerStats& stats() const { return stats_; }
+  const DcmSettings& settings() const { return settings_; }
+  // The adapter (null when disabled).
+  const StepAdapter* step_adapter() const { return adapter_.get(); }
+
+ private:
+  // The nominal values of the single support of `stance`, taken when it began.
+  struct Snapshot {
+    int stance = -1;
+    Eigen::Vector2d next_step = Eigen::Vector2d::Zero();
+    Eigen::Vector2d dcm_eos = Eigen::Vector2d::Zero();
+    double next_impact_s = 0;
+  };
+  void ApplyAdaptation(int stance, const StepAdapterResult& result);
+
+  walk::RobotParams robot_;
+  DcmSettings settings_;
+  double omega_;
+  walk::FootstepPlan nominal_, plan_;
+  DcmReference reference_;
+  SimplifiedModelControl control_;
+  double period_s_;
+  std::unique_ptr<StepAdapter> adapter_;
+  LaterStepsPlanner planner_;
+  VrpMonitor monitor_;
+  Snapshot snapshot_;
+  DcmControllerStats stats_;
+};
+
+}  // namespace steplab::dcm
+
+#endif  // STEPLAB_DCM_DCM_CONTROLLER_H_
