@@ -12,8 +12,7 @@ Eigen::Vector2d BoxHalfExtent(double yaw_rad, double d_x_m, double d_y_m) {
 FeasibilityRegion ComputeFeasibilityRegion(const HorizonLayout& layout,
                                            const walk::FootstepPlan& plan,
                                            const StabilityConstraint& stability,
-                                           const Eigen::Vector2d& zmp, double d_zx_m,
-                                           double d_zy_m) {
+                                           const Eigen::Vector2d& zmp) {
   const int C = layout.control_samples();
   const double delta = layout.delta_s();
   const Eigen::VectorXd& c = stability.coefficients();
@@ -23,7 +22,8 @@ FeasibilityRegion ComputeFeasibilityRegion(const HorizonLayout& layout,
     const double w = (c[i - 1] - (i < C ? c[i] : 0.0)) / delta;
     const SampleSupport& s = layout.sample(i);
     const Eigen::Vector2d centre = SupportCentre(plan, s);
-    const Eigen::Vector2d h = BoxHalfExtent(s.yaw_rad, d_zx_m, d_zy_m);
+    const Eigen::Vector2d h =
+        BoxHalfExtent(s.yaw_rad, 2.0 * s.half_extent.x(), 2.0 * s.half_extent.y());
     // w_i ≥ 0 for the tails of this library; the sign test keeps it general.
     const Eigen::Vector2d hi = centre + (w >= 0 ? h : Eigen::Vector2d(-h));
     const Eigen::Vector2d lo = centre - (w >= 0 ? h : Eigen::Vector2d(-h));

@@ -11,7 +11,8 @@
 //   x_u^M = z_0 + (Σ_i w_i z_i^M − c_0 z_0/δ + b)/K,  x_u^m likewise with z_i^m,
 //
 // z_i^{m,M} the box centre ∓ its half extent along the axis (d/2 for an
-// axis-aligned foot; |cos θ| d_x/2 + |sin θ| d_y/2 on x for a rotated one).
+// axis-aligned foot; |cos θ| h_x + |sin θ| h_y on x for a rotated one with
+// half extents h, the sample's box of horizon.h).
 // For the anticipative tail and fixed footsteps the width is
 //   d_z (1 − e^{−ηT_c}) · (1 − e^{−ηδ})/(ηδ),
 // the paper's continuous-time d_z(1 − e^{−ηT_c}) times the sampling factor
@@ -49,8 +50,7 @@ Eigen::Vector2d BoxHalfExtent(double yaw_rad, double d_x_m, double d_y_m);
 FeasibilityRegion ComputeFeasibilityRegion(const HorizonLayout& layout,
                                            const walk::FootstepPlan& plan,
                                            const StabilityConstraint& stability,
-                                           const Eigen::Vector2d& zmp, double d_zx_m,
-                                           double d_zy_m);
+                                           const Eigen::Vector2d& zmp);
 
 }  // namespace steplab::ismpc
 

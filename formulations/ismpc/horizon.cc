@@ -21,11 +21,18 @@ double GridLambda(double t, double t_begin, double t_end, double d) {
   return std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
 }
 
+// Strictly between the first and the last grid point of [t_begin, t_end].
+bool GridInterior(double t, double t_begin, double t_end, double d) {
+  return t > GridCeil(t_begin, d) + 1e-9 && t < GridFloor(t_end, d) - 1e-9;
+}
+
 }  // namespace
 
-SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s) {
+SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s,
+                        double d_x_m, double d_y_m) {
   const walk::SupportPhase phase = walk::PhaseAt(plan, t_s);
   SampleSupport s;
+  s.half_extent = {0.5 * d_x_m, 0.5 * d_y_m};
   if (!phase.double_support) {
     s.foot_a = s.foot_b = phase.stance;
     s.weight_a = 1.0;
@@ -38,6 +45,8 @@ SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta
   s.foot_b = phase.to;
   const int n = plan.size();
   const bool final_ds = std::isinf(phase.t_end_s);
+  s.interior = final_ds ? t_s > GridCeil(phase.t_begin_s, delta_s) + 1e-9
+                        : GridInterior(t_s, phase.t_begin_s, phase.t_end_s, delta_s);
   if (final_ds && n == 2) {  // standing on the two initial feet for ever
     s.weight_a = s.weight_b = 0.5;
   } else if (final_ds) {
@@ -65,8 +74,13 @@ Eigen::Vector2d SupportCentre(const walk::FootstepPlan& plan, const SampleSuppor
 }
 
 HorizonLayout::HorizonLayout(int control_samples, int preview_samples, int max_adaptable,
-                             double delta_s)
-    : C_(control_samples), P_(preview_samples), max_adaptable_(max_adaptable), delta_(delta_s) {
+                             double delta_s, double d_zx_m, double d_zy_m)
+    : C_(control_samples),
+      P_(preview_samples),
+      max_adaptable_(max_adaptable),
+      delta_(delta_s),
+      d_zx_(d_zx_m),
+      d_zy_(d_zy_m) {
   if (C_ < 1 || P_ < C_ || max_adaptable_ < 1 || !(delta_s > 0)) {
     throw std::invalid_argument(
         "HorizonLayout: need C >= 1, P >= C, max_adaptable >= 1 and delta > 0");
@@ -76,8 +90,34 @@ HorizonLayout::HorizonLayout(int control_samples, int preview_samples, int max_a
 
 void HorizonLayout::Update(const walk::FootstepPlan& plan, double t_k_s) {
   t_k_ = t_k_s;
-  for (int i = 0; i <= P_; ++i) samples_[i] = SupportAt(plan, t_k_s + i * delta_, delta_);
+  for (int i = 0; i <= P_; ++i) {
+    samples_[i] = SupportAt(plan, t_k_s + i * delta_, delta_, d_zx_, d_zy_);
+  }
   last_fixed_ = std::max(samples_[0].foot_a, samples_[0].foot_b);
+  // Double supports on two data feet: the largest centred box in their hull.
+  for (int i = 1; i <= P_; ++i) {
+    SampleSupport& s = samples_[i];
+    if (!s.double_support || !s.interior || s.foot_b > last_fixed_) continue;
+    const walk::Footstep& a = plan.steps[s.foot_a];
+    const walk::Footstep& b = plan.steps[s.foot_b];
+    if (std::abs(WrapAngle(b.yaw_rad - a.yaw_rad)) > 1e-9) continue;
+    const double c = std::cos(a.yaw_rad), sn = std::sin(a.yaw_rad);
+    const Eigen::Vector2d d = b.position - a.position;
+    const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+    const double ex = d_zx_ - std::abs(local.x()), ey = d_zy_ - std::abs(local.y());
+    // Offset mostly along y: box (d_x − |Δx|) × (d_y + |Δy|); along x: the converse.
+    Eigen::Vector2d extent;
+    if (std::abs(local.y()) >= std::abs(local.x()) && ex >= 0.5 * d_zx_) {
+      extent = {ex, d_zy_ + std::abs(local.y())};
+    } else if (std::abs(local.x()) > std::abs(local.y()) && ey >= 0.5 * d_zy_) {
+      extent = {d_zx_ + std::abs(local.x()), ey};
+    } else {
+      continue;
+    }
+    s.weight_a = s.weight_b = 0.5;
+    s.yaw_rad = a.yaw_rad;
+    s.half_extent = 0.5 * extent;
+  }
   int last_in_horizon = last_fixed_;
   for (int i = 1; i <= C_; ++i) last_in_horizon = std::max(last_in_horizon, samples_[i].foot_b);
   num_adaptable_ = std::clamp(last_in_horizon - last_fixed_, 0, max_adaptable_);

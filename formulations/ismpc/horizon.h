@@ -13,8 +13,19 @@
 //    samples would let it do so);
 //  * the initial double support moves the box from the midpoint of the two
 //    initial feet to foot 1; the final (unending) one moves it from foot N−2
-//    to the midpoint of the last two feet over one ordinary double support.
-// The box centre is written w_a p_a + w_b p_b with weights on two feet.
+//    to the midpoint of the last two feet over one ordinary double support;
+//  * a double support whose two feet are both data at t_k (the one under
+//    way, the initial one) uses, at its interior samples, the largest box
+//    centred at the midpoint inside the hull of the two feet when they have
+//    the same yaw and that box is at least half a foot long: (d_x − |Δx|) ×
+//    (d_y + |Δy|), Δ the offset of the feet in their frame (side-by-side
+//    feet: the whole hull). This lets the ZMP use the whole double support
+//    polygon, e.g. to shift the CoM over the first stance foot at the start
+//    of a walk. The first and last samples of a double support keep the
+//    single feet's boxes, so that the piecewise-linear ZMP stays in the
+//    support between samples.
+// The box centre is written w_a p_a + w_b p_b with weights on two feet; its
+// half extents (box frame) are per sample.
 //
 // Fixed and adaptable footsteps: a foot that is already part of the support
 // at t_k (the stance foot; both feet in double support) is data. The
@@ -36,10 +47,14 @@ struct SampleSupport {
   double weight_a = 1, weight_b = 0;  // box centre = w_a p_a + w_b p_b
   double yaw_rad = 0;                 // box yaw
   bool double_support = false;
+  bool interior = false;              // strictly inside the double support
+  Eigen::Vector2d half_extent = Eigen::Vector2d::Zero();  // box frame [m]
 };
 
-// The support box at time t_s (on the sample grid of step delta_s).
-SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s);
+// The support box at time t_s (on the sample grid of step delta_s) of a
+// d_x × d_y foot, without the both-feet-data widening (HorizonLayout's).
+SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s,
+                        double d_x_m, double d_y_m);
 
 // Centre of a sample's box with the feet at the plan's positions.
 Eigen::Vector2d SupportCentre(const walk::FootstepPlan& plan, const SampleSupport& s);
@@ -49,7 +64,7 @@ class HorizonLayout {
   // C control samples, P ≥ C preview samples, at most max_adaptable
   // footstep variables. Throws std::invalid_argument on bad sizes.
   HorizonLayout(int control_samples, int preview_samples, int max_adaptable,
-                double delta_s);
+                double delta_s, double d_zx_m, double d_zy_m);
 
   // Recomputes the layout at t_k from the plan's timings. No allocation.
   void Update(const walk::FootstepPlan& plan, double t_k_s);
@@ -72,7 +87,7 @@ class HorizonLayout {
 
  private:
   int C_, P_, max_adaptable_;
-  double delta_;
+  double delta_, d_zx_, d_zy_;
   double t_k_ = 0;
   std::vector<SampleSupport> samples_;
   int last_fixed_ = 1;

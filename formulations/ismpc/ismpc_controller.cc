@@ -46,7 +46,7 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
       solver_(std::move(solver)),
       layout_(settings_.control_samples(), settings_.preview_samples(),
               MaxAdaptableFootsteps(settings_.horizon_s, robot.t_min_s, nominal),
-              settings_.sampling_s),
+              settings_.sampling_s, robot.d_zx_m, robot.d_zy_m),
       stability_(MakeTail(settings_.tail, settings_.residual), settings_.control_samples(),
                  robot.eta(), settings_.sampling_s),
       qp_(ProblemConfig(settings_, robot, nominal)) {
@@ -87,8 +87,7 @@ void IsmpcController::PrepareTick(const sim::PlantState& state) {
   layout_.Update(plan_, state.t_s);
   tail_context_.zmp = state.zmp;
   stability_.Update(tail_context_, state.dcm);
-  region_ = ComputeFeasibilityRegion(layout_, plan_, stability_, state.zmp, robot_.d_zx_m,
-                                     robot_.d_zy_m);
+  region_ = ComputeFeasibilityRegion(layout_, plan_, stability_, state.zmp);
 }
 
 void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* command,

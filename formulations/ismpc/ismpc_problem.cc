@@ -230,8 +230,9 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
     if (x_col) return -w * (xr ? ca : -sa);
     return -w * (xr ? sa : ca);
   });
-  const double hx = 0.5 * config_.robot.d_zx_m, hy = 0.5 * config_.robot.d_zy_m;
   for (int k = 0; k < C; ++k) {
+    const double hx = layout.sample(k + 1).half_extent.x();
+    const double hy = layout.sample(k + 1).half_extent.y();
     // Known part of R(θ)ᵀ(p_z − c) moved to the bounds.
     const Eigen::Vector2d v = sparse ? Eigen::Vector2d(-data_centre_.col(k))
                                      : Eigen::Vector2d(tick.zmp - data_centre_.col(k));

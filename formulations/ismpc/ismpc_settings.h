@@ -45,7 +45,7 @@ struct IsmpcSettings {
   // [TIMING]: shorten the current step when x_u leaves the feasibility
   // region or comes within timing_margin_m of its bounds.
   bool timing_adaptation = true;
-  double timing_margin_m = 0.005;
+  double timing_margin_m = 0.0;
   std::string solver = "ipopt";            // solvers/registry.h name
   model::SolverOptions solver_options;     // passed to the solver as given
 

@@ -24,7 +24,7 @@ struct SmallSetup {
   walk::FootstepPlan plan = testing::SmallPlan();
   walk::FootstepPlan nominal = testing::SmallPlan();
   walk::RobotParams robot = walk::RobotPreset("hrp4_seed");
-  HorizonLayout layout{3, 3, 1, kSmallDelta};
+  HorizonLayout layout{3, 3, 1, kSmallDelta, 0.08, 0.08};
   StabilityConstraint stability{std::make_unique<TruncatedTail>(), 3, robot.eta(), kSmallDelta};
   Eigen::Vector2d zmp{0.01, -0.09};
   Eigen::Vector2d dcm{0.12, 0.0};

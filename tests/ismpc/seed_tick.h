@@ -1,0 +1,67 @@
+// A tick of the seed walk for the IS-MPC unit tests: the nominal plan of
+// examples/scenarios/seed_nominal.yaml and the IS-MPC objects at t_k.
+#ifndef STEPLAB_TESTS_ISMPC_SEED_TICK_H_
+#define STEPLAB_TESTS_ISMPC_SEED_TICK_H_
+
+#include <memory>
+#include <string>
+
+#include "footsteps/scenario_planning.h"
+#include "ismpc/feasibility_region.h"
+#include "ismpc/horizon.h"
+#include "ismpc/ismpc_problem.h"
+#include "ismpc/stability_constraint.h"
+#include "ismpc/tail.h"
+#include "scenario/scenario.h"
+
+namespace steplab::ismpc::testing {
+
+inline walk::FootstepPlan SeedPlan() {
+  static const walk::FootstepPlan plan = footsteps::PlanScenario(scenario::LoadScenario(
+      std::string(STEPLAB_SOURCE_DIR) + "/examples/scenarios/seed_nominal.yaml")).plan;
+  return plan;
+}
+
+struct SeedTick {
+  walk::RobotParams robot = walk::RobotPreset("hrp4_seed");
+  walk::FootstepPlan plan = SeedPlan();
+  double delta = 0.01;
+  int C, P;
+  HorizonLayout layout;
+  StabilityConstraint stability;
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();
+
+  SeedTick(TailKind tail, double horizon_s, double preview_s, double delta_s = 0.01,
+           Residual residual = Residual::kTruncated)
+      : delta(delta_s),
+        C(static_cast<int>(std::lround(horizon_s / delta_s))),
+        P(static_cast<int>(std::lround(preview_s / delta_s))),
+        layout(C, P, MaxAdaptableFootsteps(horizon_s, 0.2, SeedPlan()), delta_s, 0.08, 0.08),
+        stability(MakeTail(tail, residual), C, walk::RobotPreset("hrp4_seed").eta(), delta_s) {}
+
+  // Layout, tail and stability row at t_k with the given ZMP and DCM.
+  void At(double t_k, const Eigen::Vector2d& zmp_now, const Eigen::Vector2d& dcm_now) {
+    zmp = zmp_now;
+    dcm = dcm_now;
+    layout.Update(plan, t_k);
+    TailContext ctx{&layout, &plan, robot.eta(), zmp};
+    stability.Update(ctx, dcm);
+  }
+  FeasibilityRegion Region() const {
+    return ComputeFeasibilityRegion(layout, plan, stability, zmp);
+  }
+  IsmpcTick Tick() const {
+    IsmpcTick t;
+    t.layout = &layout;
+    t.plan = &plan;
+    t.nominal = &plan;
+    t.stability = &stability;
+    t.zmp = zmp;
+    return t;
+  }
+};
+
+}  // namespace steplab::ismpc::testing
+
+#endif  // STEPLAB_TESTS_ISMPC_SEED_TICK_H_
