@@ -154,8 +154,10 @@ void ValidateScenario(const Scenario& s, const std::string& source) {
          "a multiple of timing.control_period_s (" + Num(s.timing.control_period_s) + " s)",
          Num(s.timing.duration_s));
   }
-  if (ticks > 5e7) {
-    Fail(source, "timing.duration_s", "at most 5e7 control ticks", Num(ticks) + " ticks");
+  // The log is preallocated (≈ 300 bytes a tick): cap a run at 1e6 ticks.
+  if (ticks > 1e6) {
+    Fail(source, "timing.duration_s", "at most 1e6 control ticks (duration / period)",
+         Num(ticks) + " ticks");
   }
   for (size_t i = 0; i < s.pushes.size(); ++i) {
     const lip::Push& p = s.pushes[i];

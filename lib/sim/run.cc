@@ -226,6 +226,15 @@ RunReport RunSimulation(const scenario::Scenario& s, const SimulateOverrides& fl
                                "; or controller.name in " + s.file + "), got nothing");
   }
   if (!HasControllerFactory(f.controller)) {  // the clear error before planning
+    if (flags.controller.empty()) {
+      std::string known;
+      for (const auto& n : RegisteredControllers()) known += (known.empty() ? "" : "|") + n;
+      throw scenario::InputError(s.file + ": controller.name: expected " +
+                                 (known.empty() ? std::string("a controller built into steplab "
+                                                              "(none is)")
+                                                : "one of " + known) +
+                                 ", got '" + f.controller + "'");
+    }
     MakeController(f.controller, s, walk::FootstepPlan(), f);
   }
   const walk::FootstepPlan nominal = NominalPlan(s);
