@@ -1,3 +1,7 @@
 steplab_add_test(NAME test_dcm_reference SOURCES dcm_reference_test.cc DEPS steplab::dcm)
 steplab_add_test(NAME test_dcm_step_adapter SOURCES step_adapter_test.cc
                  DEPS steplab::dcm steplab::solvers)
+steplab_add_test(NAME test_dcm_replanning_rule SOURCES replanning_rule_test.cc DEPS steplab::dcm)
+steplab_add_test(NAME test_dcm_settings SOURCES dcm_settings_test.cc DEPS steplab::dcm)
+steplab_add_test(NAME test_dcm_controller SOURCES dcm_controller_test.cc
+                 DEPS steplab::dcm steplab::footsteps steplab::sim steplab::solvers)
