@@ -51,6 +51,7 @@ void ProblemTnlp::SetUp() {
   g_lower_.assign(m, 0.0);
   g_upper_.assign(m, 0.0);
   gradient_.assign(n, 0.0);
+  g_.assign(m, 0.0);
   const int nnz = problem->NlpJacobianNonZeros();
   jac_values_.assign(nnz, 0.0);
   jac_rows_.assign(nnz, 0);
@@ -159,8 +160,8 @@ bool ProblemTnlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Numb
 
 void ProblemTnlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
                                     const Ipopt::Number* z_L, const Ipopt::Number* z_U,
-                                    Ipopt::Index m, const Ipopt::Number* g,
-                                    const Ipopt::Number* lambda, Ipopt::Number obj_value,
+                                    Ipopt::Index m, const Ipopt::Number*,
+                                    const Ipopt::Number* lambda, Ipopt::Number /*obj_value*/,
                                     const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
   ScopedTimer t(&evaluation_s_);
   model::Solution& s = *solution_;
@@ -168,14 +169,18 @@ void ProblemTnlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const I
   s.y_rows = Eigen::Map<const Eigen::VectorXd>(lambda, m);
   s.y_bounds.resize(n);
   for (int i = 0; i < n; ++i) s.y_bounds[i] = z_U[i] - z_L[i];
-  s.objective = obj_value;
-  ComputeResiduals(x, g);
+  // At the returned x (see ComputeResiduals); Ipopt's obj_value may belong to
+  // the point before the projection into the original bounds.
+  s.objective = problem_->NlpObjective(x);
+  ComputeResiduals(x);
   finalized_ = true;
 }
 
-void ProblemTnlp::ComputeResiduals(const double* x, const double* g) {
+void ProblemTnlp::ComputeResiduals(const double* x) {
   model::Solution& s = *solution_;
   const int n = problem_->num_variables(), m = problem_->nlp_num_rows();
+  problem_->NlpConstraints(x, g_.data());
+  const double* g = g_.data();
   // Stationarity without the bound multipliers: r = ∇f + Jᵀ y_rows.
   problem_->NlpGradient(x, gradient_.data());
   problem_->NlpJacobianValues(x, jac_values_.data());

@@ -66,8 +66,10 @@ class ProblemTnlp : public Ipopt::TNLP {
  private:
   // Sizes the buffers for problem_ unless already done for its structure.
   void SetUp();
-  // Residuals of (x, y_rows, y_bounds) in solution_, see solution.h.
-  void ComputeResiduals(const double* x, const double* g);
+  // Residuals of (x, y_rows, y_bounds) in solution_, see solution.h, with
+  // everything evaluated at the returned x (which Ipopt may have moved back
+  // into the original bounds after solving the relaxed problem).
+  void ComputeResiduals(const double* x);
 
   model::Problem* problem_ = nullptr;
   model::Solution* solution_ = nullptr;
@@ -76,7 +78,7 @@ class ProblemTnlp : public Ipopt::TNLP {
   bool warm_ = false, exact_hessian_ = true, finalized_ = false;
   double update_s_ = 0, evaluation_s_ = 0, bind_s_ = 0;
   // Per-structure buffers: bounds, Jacobian pattern and values, gradient.
-  std::vector<double> x_lower_, x_upper_, g_lower_, g_upper_, gradient_, jac_values_;
+  std::vector<double> x_lower_, x_upper_, g_lower_, g_upper_, gradient_, jac_values_, g_;
   std::vector<int> jac_rows_, jac_cols_;
 };
 
