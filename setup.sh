@@ -5,8 +5,10 @@
 #   ./setup.sh          install missing packages only
 #   ./setup.sh build    ... and build (Release, in build/)
 #   ./setup.sh main     ... and run the main job (the push-recovery comparison)
-#   ./setup.sh test     ... and run the whole test suite, in Release and under
-#                       ASan+UBSan (build/ and build-asan/)
+#   ./setup.sh test     ... and run the whole test suite: in Release (build/),
+#                       under ASan+UBSan+LeakSanitizer (build-asan/; tests
+#                       labelled "slow" are skipped there), then the fuzzers
+#                       for FUZZ_SECONDS (default 60) each (.ci/fuzz.sh)
 #
 # Environment: JOBS (parallel build jobs, default: number of cores).
 set -euo pipefail
@@ -67,6 +69,8 @@ case "${1:-}" in
     (cd build && ctest --output-on-failure -j "$jobs")
     build build-asan -DCMAKE_BUILD_TYPE=Debug -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
     (cd build-asan && ctest --output-on-failure -j "$jobs" -LE slow)
+    # libFuzzer targets (clang, ASan+UBSan), a bounded time each (FUZZ_SECONDS)
+    .ci/fuzz.sh
     ;;
   *) echo "usage: ./setup.sh [build|main|test]" >&2; exit 2 ;;
 esac
