@@ -19,14 +19,13 @@ using steplab::footsteps::TimingMethod;
 using steplab::footsteps::WalkRequest;
 
 void PrintPlan(const PlanResult& r) {
-  std::printf("  %-5s %-4s %9s %9s %9s %9s %9s\n", "index", "foot", "x [m]", "y [m]",
-              "theta", "t_imp [s]", "dt [s]");
+  std::printf("  %-5s %-4s %9s %9s %9s %9s %9s\n", "index", "foot", "x [m]", "y [m]", "theta",
+              "t_imp [s]", "dt [s]");
   for (int j = 0; j < r.plan.size(); ++j) {
     const auto& s = r.plan.steps[j];
     const double dt = j >= 2 ? s.t_impact_s - r.plan.steps[j - 1].t_impact_s : 0.0;
-    std::printf("  %-5d %-4c %9.4f %9.4f %9.4f %9.3f %9.3f\n", j,
-                steplab::walk::FootLetter(s.foot), s.position.x(), s.position.y(), s.yaw_rad,
-                s.t_impact_s, dt);
+    std::printf("  %-5d %-4c %9.4f %9.4f %9.4f %9.3f %9.3f\n", j, steplab::walk::FootLetter(s.foot),
+                s.position.x(), s.position.y(), s.yaw_rad, s.t_impact_s, dt);
   }
 }
 
@@ -42,11 +41,12 @@ void PlanWalk(const char* title, const WalkRequest& walk, FootstepPlanner* plann
       const PlanResult opt = planner->Plan(walk, m);
       std::printf("%s plan:\n", steplab::footsteps::ToString(m));
       PrintPlan(opt);
-      std::printf("  %-6s cost %.6f  greedy %.6f  improvement %.3f %%  violation %.2e  "
-                  "%d iterations  %.3f s  [%s]\n",
-                  steplab::footsteps::ToString(m), opt.cost, opt.greedy_cost,
-                  100.0 * (opt.greedy_cost - opt.cost) / opt.greedy_cost,
-                  opt.violation.Largest(), opt.iterations, opt.solve_time_s, opt.status.c_str());
+      std::printf(
+          "  %-6s cost %.6f  greedy %.6f  improvement %.3f %%  violation %.2e  "
+          "%d iterations  %.3f s  [%s]\n",
+          steplab::footsteps::ToString(m), opt.cost, opt.greedy_cost,
+          100.0 * (opt.greedy_cost - opt.cost) / opt.greedy_cost, opt.violation.Largest(),
+          opt.iterations, opt.solve_time_s, opt.status.c_str());
     } catch (const std::exception& e) {
       std::printf("%s: %s\n", steplab::footsteps::ToString(m), e.what());
     }

@@ -10,8 +10,8 @@
 namespace steplab::footsteps {
 
 struct Dual2 {
-  double v = 0;            // value
-  double g[2] = {0, 0};    // ∂/∂x_0, ∂/∂x_1
+  double v = 0;             // value
+  double g[2] = {0, 0};     // ∂/∂x_0, ∂/∂x_1
   double h[3] = {0, 0, 0};  // ∂²: (0,0), (0,1), (1,1)
 
   Dual2() = default;

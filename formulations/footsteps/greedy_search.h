@@ -27,7 +27,7 @@
 namespace steplab::footsteps {
 
 struct GreedyOutcome {
-  std::vector<int> samples;  // trajectory sample of each appended step
+  std::vector<int> samples;   // trajectory sample of each appended step
   bool reached_goal = false;  // closed at the goal
 };
 

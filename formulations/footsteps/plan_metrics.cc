@@ -43,8 +43,8 @@ ConstraintViolation PlanViolation(const walk::FootstepPlan& plan, const PlannerS
     const double dt = b.t_impact_s - a.t_impact_s;
     v.duration_s = std::max({v.duration_s, s.t_min_s - dt, dt - s.t_max_s});
     v.distance_m = std::max(v.distance_m, (b.position - a.position).norm() - s.d_max_m);
-    v.angle_rad = std::max(v.angle_rad, std::abs(WrapAngle(b.yaw_rad - a.yaw_rad)) -
-                                            s.theta_max_rad);
+    v.angle_rad =
+        std::max(v.angle_rad, std::abs(WrapAngle(b.yaw_rad - a.yaw_rad)) - s.theta_max_rad);
   }
   return v;
 }

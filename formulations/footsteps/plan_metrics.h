@@ -29,8 +29,8 @@ double StepCost(const walk::Footstep& previous, const walk::Footstep& step,
                 const PlannerSettings& settings);
 // φ over steps first..N−1 (first ≥ 1; 2 = every step after the initial feet).
 double PlanCost(const walk::FootstepPlan& plan, const PlannerSettings& settings, int first = 2);
-ConstraintViolation PlanViolation(const walk::FootstepPlan& plan,
-                                  const PlannerSettings& settings, int first = 2);
+ConstraintViolation PlanViolation(const walk::FootstepPlan& plan, const PlannerSettings& settings,
+                                  int first = 2);
 double WrapAngle(double angle_rad);
 
 }  // namespace steplab::footsteps

@@ -1,5 +1,6 @@
 #include "footsteps/planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -21,8 +22,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 // Largest α ∈ [0, 1] found by bisection with greedy + α(opt − greedy)
 // feasible (α = 0, the greedy plan, is).
-std::vector<double> RestoreTowards(const TimingProblem& problem,
-                                   const std::vector<double>& greedy,
+std::vector<double> RestoreTowards(const TimingProblem& problem, const std::vector<double>& greedy,
                                    const std::vector<double>& opt) {
   auto mix = [&](double a) {
     std::vector<double> t(greedy.size());
@@ -72,16 +72,16 @@ PlanResult FootstepPlanner::Plan(const WalkRequest& walk, TimingMethod method) {
 PlanResult FootstepPlanner::Replan(const walk::FootstepPlan& current, int last_kept,
                                    const WalkRequest& walk, TimingMethod method) {
   if (last_kept < 1 || last_kept >= current.size()) {
-    throw std::invalid_argument("FootstepPlanner::Replan: last_kept = " +
-                                std::to_string(last_kept) + " outside [1, " +
-                                std::to_string(current.size() - 1) + "]");
+    throw std::invalid_argument(
+        "FootstepPlanner::Replan: last_kept = " + std::to_string(last_kept) + " outside [1, " +
+        std::to_string(current.size() - 1) + "]");
   }
   walk::FootstepPlan base = current;
   base.steps.resize(last_kept + 1);
   const walk::Footstep& anchor = base.steps.back();
   // The unicycle pose whose foot (seed Eq. 1) is the anchor.
-  const double half = anchor.foot == walk::Foot::kLeft ? 0.5 * settings_.ell_m
-                                                       : -0.5 * settings_.ell_m;
+  const double half =
+      anchor.foot == walk::Foot::kLeft ? 0.5 * settings_.ell_m : -0.5 * settings_.ell_m;
   const Eigen::Vector2d centre =
       anchor.position - half * Eigen::Vector2d(-std::sin(anchor.yaw_rad), std::cos(anchor.yaw_rad));
   return PlanFrom(std::move(base), centre, anchor.yaw_rad, walk, method);
@@ -93,15 +93,18 @@ PlanResult FootstepPlanner::PlanFrom(walk::FootstepPlan base, const Eigen::Vecto
   const PlannerSettings& s = settings_;
   const auto t_begin = std::chrono::steady_clock::now();
   const walk::Footstep anchor = base.steps.back();
-  trajectory_ = UnicycleTrajectory::Simulate(start, start_yaw, anchor.t_impact_s, walk.goal, s,
-                                             2.0 * s.t_max_s + s.sample_time_s);
   PlanResult result;
   result.method = method;
   result.first_planned = base.size();
-  const int max_new = walk.num_steps > 0 ? 2 + walk.num_steps - base.size() : -1;
+  // Steps still to plan (< 0: until the walk closes at the goal).
+  const int max_new = walk.num_steps > 0 ? std::max(0, 2 + walk.num_steps - base.size()) : -1;
   walk::FootstepPlan plan = base;
   GreedyOutcome greedy;
-  if (max_new != 0) greedy = GreedySearch(trajectory_, s, max_new, &plan);
+  if (max_new != 0) {
+    trajectory_ = UnicycleTrajectory::Simulate(start, start_yaw, anchor.t_impact_s, walk.goal, s,
+                                               2.0 * s.t_max_s + s.sample_time_s);
+    greedy = GreedySearch(trajectory_, s, max_new, &plan);
+  }
   result.plan = plan;
   result.reached_goal = greedy.reached_goal;
   result.status = "greedy";

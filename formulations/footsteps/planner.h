@@ -25,12 +25,12 @@ struct PlanResult {
   // Steps before this index were given (the initial feet, or the steps kept
   // when replanning); cost and violation are over the steps from it on.
   int first_planned = 2;
-  double cost = 0;               // φ = Σ K_t/Δt² + K_x‖Δx‖² over the planned steps
-  double greedy_cost = 0;        // the greedy plan's φ (the optimizers' start)
+  double cost = 0;                // φ = Σ K_t/Δt² + K_x‖Δx‖² over the planned steps
+  double greedy_cost = 0;         // the greedy plan's φ (the optimizers' start)
   ConstraintViolation violation;  // largest, per kind, over the planned steps
-  double solve_time_s = 0;       // greedy search or optimizer wall time
-  int iterations = 0;            // optimizer iterations (0 for greedy)
-  bool reached_goal = false;     // the last two feet stand side by side at the goal
+  double solve_time_s = 0;        // greedy search or optimizer wall time
+  int iterations = 0;             // optimizer iterations (0 for greedy)
+  bool reached_goal = false;      // the last two feet stand side by side at the goal
   // "greedy", or the optimizer's status, with " (restored)" if the optimum was
   // pulled back to the feasible set towards the greedy start, or
   // " (kept greedy)" if the optimizer did not improve on the greedy plan.

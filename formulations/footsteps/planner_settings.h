@@ -31,11 +31,11 @@ struct PlannerSettings {
   double theta_max_rad = 0.45;  // largest yaw change between consecutive feet
   // The unicycle: a displaced point d ahead of it tracks a reference point that
   // moves from start to goal at the cruise speed (feed-forward + feedback).
-  double sample_time_s = 0.01;   // dT, the trajectory sampling
-  double cruise_speed_mps = 0.3;  // reference point speed
-  double feedback_gain = 0.1;     // [1/s]
-  double displacement_m = 0.1;    // d
-  double ell_m = 0.2;             // lateral distance between the feet (robot ℓ)
+  double sample_time_s = 0.01;           // dT, the trajectory sampling
+  double cruise_speed_mps = 0.3;         // reference point speed
+  double feedback_gain = 0.1;            // [1/s]
+  double displacement_m = 0.1;           // d
+  double ell_m = 0.2;                    // lateral distance between the feet (robot ℓ)
   double double_support_fraction = 0.2;  // copied into the plan (robot)
   walk::Foot first_swing_foot = walk::Foot::kRight;
   TimingMethod timing = TimingMethod::kGreedy;
@@ -46,8 +46,7 @@ PlannerSettings DefaultPlannerSettings(const walk::RobotParams& robot);
 
 // Throws scenario::InputError naming the setting and its valid range (key
 // names as in the YAML section) if a value is out of range or t_min ≥ t_max.
-void ValidatePlannerSettings(const PlannerSettings& settings,
-                             const std::string& where = "planner");
+void ValidatePlannerSettings(const PlannerSettings& settings, const std::string& where = "planner");
 
 // Reads the `planner:` section (all keys optional):
 //   k_t, k_x, t_min, t_max, d_max, theta_max, sample_time, cruise_speed,
@@ -56,8 +55,7 @@ void ValidatePlannerSettings(const PlannerSettings& settings,
 // Times in s, lengths in m, angles in rad. Defaults from
 // DefaultPlannerSettings(robot). Calls reader.Finish() (unknown keys fail)
 // and ValidatePlannerSettings.
-PlannerSettings ParsePlannerSettings(scenario::YamlReader& reader,
-                                     const walk::RobotParams& robot);
+PlannerSettings ParsePlannerSettings(scenario::YamlReader& reader, const walk::RobotParams& robot);
 
 }  // namespace steplab::footsteps
 

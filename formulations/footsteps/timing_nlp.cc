@@ -96,8 +96,7 @@ StepLimitTerm::StepLimitTerm(const TimingProblem* problem, model::BlockId times,
 
 namespace {
 template <typename T>
-T LimitQuantity(const TimingProblem& p, StepLimitTerm::Kind kind, int j, const T& a,
-                const T& b) {
+T LimitQuantity(const TimingProblem& p, StepLimitTerm::Kind kind, int j, const T& a, const T& b) {
   T dt, dx[2], dth;
   p.StepQuantities(j, a, b, &dt, dx, &dth);
   return kind == StepLimitTerm::Kind::kTurn ? dth : dx[0] * dx[0] + dx[1] * dx[1];

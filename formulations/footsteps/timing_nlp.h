@@ -43,8 +43,7 @@ class StepCostTerm : public model::NonlinearCost {
 class StepLimitTerm : public model::NonlinearConstraint {
  public:
   enum class Kind { kDistanceSquared, kTurn };
-  StepLimitTerm(const TimingProblem* problem, model::BlockId times, Kind kind,
-                double margin = 0.0);
+  StepLimitTerm(const TimingProblem* problem, model::BlockId times, Kind kind, double margin = 0.0);
   void Evaluate(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> g) const override;
   std::vector<model::SparsityEntry> JacobianPattern() const override;
   void FillJacobian(const Eigen::VectorXd& x, double* values) const override;

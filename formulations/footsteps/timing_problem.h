@@ -34,10 +34,10 @@ double ScalarValue(const ceres::Jet<T, N>& x) {
 struct TimingProblem {
   const UnicycleTrajectory* trajectory = nullptr;  // starts at the anchor's time
   PlannerSettings settings;
-  walk::Footstep anchor;          // the last given step
-  std::vector<walk::Foot> feet;   // foot of each free step, in order
-  bool closed = false;            // the walk closes at the goal
-  double arrival_time_s = 0;      // the unicycle's arrival (closed walks)
+  walk::Footstep anchor;         // the last given step
+  std::vector<walk::Foot> feet;  // foot of each free step, in order
+  bool closed = false;           // the walk closes at the goal
+  double arrival_time_s = 0;     // the unicycle's arrival (closed walks)
 
   int num_free() const { return static_cast<int>(feet.size()); }
 

@@ -18,8 +18,8 @@ struct ClosedLoop {
     const double s = speed_mps * (t_s - t0_s);
     const bool moving = s < length_m;
     const Eigen::Vector2d p_ref = p0 + direction * (moving ? s : length_m);
-    const Eigen::Vector2d pdot_ref = moving ? Eigen::Vector2d(direction * speed_mps)
-                                            : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d pdot_ref =
+        moving ? Eigen::Vector2d(direction * speed_mps) : Eigen::Vector2d::Zero();
     const double c = std::cos(q[2]), sn = std::sin(q[2]);
     const Eigen::Vector2d p(q[0] + d_m * c, q[1] + d_m * sn);
     const Eigen::Vector2d w = pdot_ref + gain * (p_ref - p);
@@ -31,11 +31,9 @@ struct ClosedLoop {
 
 }  // namespace
 
-UnicycleTrajectory UnicycleTrajectory::Simulate(const Eigen::Vector2d& start,
-                                                double start_yaw_rad, double t0_s,
-                                                const Eigen::Vector2d& goal,
-                                                const PlannerSettings& settings,
-                                                double padding_s) {
+UnicycleTrajectory UnicycleTrajectory::Simulate(const Eigen::Vector2d& start, double start_yaw_rad,
+                                                double t0_s, const Eigen::Vector2d& goal,
+                                                const PlannerSettings& settings, double padding_s) {
   const Eigen::Vector2d to_goal = goal - start;
   if (to_goal.norm() < 1e-3) {
     std::ostringstream msg;

@@ -38,13 +38,12 @@ void RunPlan(const PlanOptions& o) {
   const scenario::Scenario s = scenario::LoadScenario(o.scenario);
   std::error_code ec;
   if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec)) {
-    throw scenario::InputError("command line: --out: expected a directory, got the file '" +
-                               o.out + "'");
+    throw scenario::InputError("command line: --out: expected a directory, got the file '" + o.out +
+                               "'");
   }
   footsteps::PlanResult result =
-      o.o_timing->count() > 0
-          ? footsteps::PlanScenario(s, footsteps::ParseTimingMethod(o.timing))
-          : footsteps::PlanScenario(s);
+      o.o_timing->count() > 0 ? footsteps::PlanScenario(s, footsteps::ParseTimingMethod(o.timing))
+                              : footsteps::PlanScenario(s);
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw std::runtime_error("steplab plan: cannot create '" + o.out + "': " + ec.message());
   sim::WriteFileAtomically(o.out + "/plan.csv", footsteps::PlanCsv(result.plan));
@@ -54,8 +53,8 @@ void RunPlan(const PlanOptions& o) {
   if (!o.quiet) {
     std::cerr << "steplab plan: " << footsteps::ToString(result.method) << ", "
               << result.plan.size() << " footsteps, cost " << result.cost << " (greedy "
-              << result.greedy_cost << "), largest violation " << result.violation.Largest()
-              << ", " << result.solve_time_s << " s [" << result.status << "]\n"
+              << result.greedy_cost << "), largest violation " << result.violation.Largest() << ", "
+              << result.solve_time_s << " s [" << result.status << "]\n"
               << "steplab plan: wrote " << o.out << "/{plan.csv,plan.json}\n";
   }
 }

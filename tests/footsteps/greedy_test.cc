@@ -235,3 +235,22 @@ TEST(GreedyPlanner, SettingsOutOfRangeAreInputErrors) {
 
 }  // namespace
 }  // namespace steplab::footsteps
+
+namespace steplab::footsteps {
+namespace {
+
+TEST(GreedyPlanner, ReplanningWithNothingLeftKeepsThePlan) {
+  FootstepPlanner planner(Seed());
+  const PlanResult full = planner.Plan(SeedWalk(), TimingMethod::kGreedy);
+  const PlanResult re =
+      planner.Replan(full.plan, full.plan.size() - 1, SeedWalk(), TimingMethod::kCeres);
+  ASSERT_EQ(re.plan.size(), full.plan.size());
+  EXPECT_EQ(re.first_planned, full.plan.size());
+  EXPECT_EQ(re.cost, 0.0);
+  for (int j = 0; j < full.plan.size(); ++j) {
+    EXPECT_EQ(re.plan.steps[j].position, full.plan.steps[j].position);
+  }
+}
+
+}  // namespace
+}  // namespace steplab::footsteps

@@ -1,5 +1,6 @@
 // `steplab plan` end to end: files, exit statuses, the methods.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -7,7 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -37,7 +37,8 @@ fs::path TempDir(const std::string& name) {
 TEST(PlanCommand, WritesThePlanAndItsSummaryForEachMethod) {
   for (const std::string method : {"greedy", "ceres", "ipopt"}) {
     const fs::path out = TempDir(method);
-    ASSERT_EQ(RunSteplab("plan " + kSeed + " --timing " + method + " --out " + out.string() + " -q"), 0);
+    ASSERT_EQ(
+        RunSteplab("plan " + kSeed + " --timing " + method + " --out " + out.string() + " -q"), 0);
     const std::string csv = Read(out / "plan.csv");
     EXPECT_EQ(csv.rfind("index,foot,x,y,theta,t_impact\n", 0), 0u);
     int lines = 0;

@@ -4,8 +4,8 @@
 
 #include "footsteps/planner_settings.h"
 #include "footsteps/scenario_planning.h"
-#include "scenario/scenario.h"
 #include "scenario/input_error.h"
+#include "scenario/scenario.h"
 #include "scenario/yaml_reader.h"
 #include "walk/robot.h"
 
@@ -67,8 +67,8 @@ TEST(PlannerSettings, BadValuesNameTheKey) {
 }
 
 TEST(ScenarioPlanning, SeedNominalScenarioGivesTable3sSteps) {
-  const scenario::Scenario sc =
-      scenario::LoadScenario(std::string(STEPLAB_SOURCE_DIR) + "/examples/scenarios/seed_nominal.yaml");
+  const scenario::Scenario sc = scenario::LoadScenario(std::string(STEPLAB_SOURCE_DIR) +
+                                                       "/examples/scenarios/seed_nominal.yaml");
   const PlanResult r = PlanScenario(sc);
   ASSERT_EQ(r.plan.size(), 2 + sc.walk.steps);
   EXPECT_EQ(r.method, TimingMethod::kGreedy);

@@ -69,8 +69,8 @@ TEST(TimingOptimizers, NeverAboveGreedyAndEveryConstraintHolds) {
         const auto& last = r.plan.steps.back();
         EXPECT_NEAR((last.position - greedy.plan.steps.back().position).norm(), 0.0, 1e-9);
       }
-      std::printf("%-28s %-6s  cost %.6f  improvement %6.3f %%  violation %.1e  [%s]\n",
-                  nw.name, ToString(m), r.cost, 100.0 * (greedy.cost - r.cost) / greedy.cost,
+      std::printf("%-28s %-6s  cost %.6f  improvement %6.3f %%  violation %.1e  [%s]\n", nw.name,
+                  ToString(m), r.cost, 100.0 * (greedy.cost - r.cost) / greedy.cost,
                   r.violation.Largest(), r.status.c_str());
     }
   }
@@ -84,8 +84,7 @@ TEST(TimingOptimizers, SeedWalkGainsTheDiscretisationAndTurningWalkMore) {
   // greedy has 0.58 s samples): a tiny but positive gain.
   const double dt_star = std::pow(0.01 / (0.3 * 0.3), 0.25);
   for (int j = 3; j < seed.plan.size(); ++j) {
-    EXPECT_NEAR(seed.plan.steps[j].t_impact_s - seed.plan.steps[j - 1].t_impact_s, dt_star,
-                1e-4);
+    EXPECT_NEAR(seed.plan.steps[j].t_impact_s - seed.plan.steps[j - 1].t_impact_s, dt_star, 1e-4);
   }
   EXPECT_GT(seed.greedy_cost - seed.cost, 1e-6);
   const PlanResult turn = planner.Plan(walks[1].walk, TimingMethod::kCeres);
@@ -159,8 +158,8 @@ namespace {
 // so Ceres' penalty and Ipopt's constraints are both exercised.
 TEST(TimingOptimizers, ActiveDistanceAndAngleLimitsHoldAndBothAgree) {
   PlannerSettings s = Seed();
-  s.d_max_m = 0.262;        // below the unconstrained 0.2655 m step
-  s.theta_max_rad = 0.40;   // the first step of the turn wants more
+  s.d_max_m = 0.262;       // below the unconstrained 0.2655 m step
+  s.theta_max_rad = 0.40;  // the first step of the turn wants more
   FootstepPlanner planner(s);
   WalkRequest w;
   w.goal = {1.5, 0.8};
@@ -174,8 +173,8 @@ TEST(TimingOptimizers, ActiveDistanceAndAngleLimitsHoldAndBothAgree) {
   // Some step sits on the distance limit.
   double longest = 0;
   for (int j = 2; j < ipopt.plan.size(); ++j) {
-    longest = std::max(longest,
-                       (ipopt.plan.steps[j].position - ipopt.plan.steps[j - 1].position).norm());
+    longest =
+        std::max(longest, (ipopt.plan.steps[j].position - ipopt.plan.steps[j - 1].position).norm());
   }
   EXPECT_NEAR(longest, s.d_max_m, 1e-6);
   EXPECT_NEAR(ceres.cost, ipopt.cost, 1e-5);

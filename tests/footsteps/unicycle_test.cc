@@ -1,10 +1,9 @@
-#include "footsteps/unicycle_trajectory.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "footsteps/planner_settings.h"
+#include "footsteps/unicycle_trajectory.h"
 #include "scenario/input_error.h"
 #include "walk/robot.h"
 
@@ -25,7 +24,7 @@ TEST(UnicycleTrajectory, StraightWalkCruisesAtTheReferenceSpeedAndStopsAtTheGoal
     EXPECT_NEAR(traj.pose(k).z(), 0.0, 1e-12);
   }
   const Eigen::Vector3d end = traj.pose(traj.num_samples() - 1);
-  EXPECT_NEAR(end.x(), 2.0, 1e-4);  // RK4 across the reference's stop
+  EXPECT_NEAR(end.x(), 2.0, 1e-4);                            // RK4 across the reference's stop
   EXPECT_GE(traj.num_samples() - traj.arrival_index(), 100);  // 1 s of padding
   EXPECT_EQ(traj.rate(traj.num_samples() - 1).norm(), 0.0);
 }
