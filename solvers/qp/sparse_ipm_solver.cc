@@ -668,7 +668,6 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     zu_ += alpha * dzu_;
     for (int i = 0; i < m_; ++i)
       if (type_[i] == kEqual) y_[i] += alpha * dy_[i];
-    if (s.verbose) std::printf("    alpha %.3e  sigma-step\n", alpha);
     stalled = alpha < 1e-10 ? stalled + 1 : 0;
     if (stalled >= 5) {
       if (PrimalInfeasible(qp)) {
