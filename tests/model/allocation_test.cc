@@ -21,7 +21,10 @@ std::atomic<long> g_allocations{0};
 }  // namespace
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// From the sanitizer runtime (sanitizer/allocator_interface.h, which GCC
+// does not install).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, size_t), void (*free_hook)(const volatile void*));
 namespace {
 void CountMalloc(const volatile void*, size_t) { g_allocations.fetch_add(1); }
 void IgnoreFree(const volatile void*) {}
