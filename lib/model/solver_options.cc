@@ -24,6 +24,19 @@ std::string ValueText(const OptionValue& v) {
   return s.str();
 }
 
+// A range end for Describe(): ±inf for the "no bound" defaults, integers
+// without exponent.
+std::string BoundText(double v, OptionType type) {
+  if (v <= -1e300) return "-inf";
+  if (v >= 1e300) return "inf";
+  std::ostringstream s;
+  if (type == OptionType::kInt)
+    s << static_cast<long long>(v);
+  else
+    s << v;
+  return s.str();
+}
+
 }  // namespace
 
 OptionTable& OptionTable::Add(OptionSpec spec) {
@@ -91,9 +104,10 @@ std::string OptionTable::Describe() const {
     s << "| `" << o.name << "` | " << TypeName(o.type) << " | " << ValueText(o.default_value)
       << " | ";
     if (o.type == OptionType::kString) {
+      if (o.choices.empty()) s << "any";
       for (size_t i = 0; i < o.choices.size(); ++i) s << (i ? ", " : "") << o.choices[i];
     } else {
-      s << "[" << o.min << ", " << o.max << "]";
+      s << "[" << BoundText(o.min, o.type) << ", " << BoundText(o.max, o.type) << "]";
     }
     s << " | " << o.doc << " |\n";
   }
