@@ -9,7 +9,8 @@
 //   drive the term's values.
 //
 //   ismpc_custom_constraint [V_MAX_MPS] [SOLVER]
-//   (defaults 0.8 m/s, sparse; the sagittal seed push scenario)
+//   (defaults 1.5 m/s, sparse; the sagittal seed push scenario; plain IS-MPC
+//   reaches 2.6 m/s there, and 0.8 m/s makes some QPs infeasible)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -80,7 +81,7 @@ Outcome Run(const scenario::Scenario& sc, const walk::FootstepPlan& nominal,
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double v_max = argc > 1 ? std::atof(argv[1]) : 0.8;
+  const double v_max = argc > 1 ? std::atof(argv[1]) : 1.5;
   const std::string solver = argc > 2 ? argv[2] : "sparse";
   if (!(v_max > 0)) {
     std::fprintf(stderr, "ismpc_custom_constraint: V_MAX_MPS must be > 0\n");

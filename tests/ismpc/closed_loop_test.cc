@@ -92,8 +92,6 @@ TEST_P(SeedPush, AnticipativeRecoversAndAdapts) {
   const int fx = Column(r.log, "next_footstep_x"), fy = Column(r.log, "next_footstep_y");
   bool logged = false;
   for (int k = 1; k < r.log.rows() && !logged; ++k) {
-    const int next = static_cast<int>(r.log.value(k, Column(r.log, "adaptable_footsteps")));
-    (void)next;
     logged = std::abs(r.log.value(k, fx) - r.log.value(k - 1, fx)) > 1e-3 &&
              std::abs(r.log.value(k, fx) - r.log.value(k - 1, fx)) < 0.1;
     logged = logged || (std::abs(r.log.value(k, fy) - r.log.value(k - 1, fy)) > 1e-3 &&
