@@ -187,6 +187,37 @@ TEST(IpoptSolver, InfeasibleProblemIsPrimalInfeasible) {
   EXPECT_EQ(s.x.size(), 2);
 }
 
+TEST(IpoptSolver, LinearProgram) {
+  // min −x0 − 2 x1 s.t. x0 + x1 ≤ 1, x ≥ 0: x = (0, 1), y_row = 2.
+  model::Problem p;
+  const auto x = p.AddVariables("x", 2, Eigen::Vector2d::Zero(),
+                                Eigen::Vector2d::Constant(model::kInfinity), Eigen::Vector2d::Zero());
+  p.AddQuadraticCost("linear", {x}, SparseMatrix(2, 2), Eigen::Vector2d(-1, -2));
+  p.AddLinearConstraint("budget", {x}, Sparse(Eigen::RowVector2d(1, 1)),
+                        Eigen::VectorXd::Constant(1, -model::kInfinity), Eigen::VectorXd::Ones(1));
+  ASSERT_EQ(p.type(), model::ProblemType::kLP);
+  IpoptSolver solver({{"bound_relax_factor", 0.0}});
+  model::Solution s;
+  ASSERT_EQ(solver.Solve(p, &s), SolveStatus::kSolved) << s.solver_status;
+  EXPECT_LE((s.x - Eigen::Vector2d(0, 1)).lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_NEAR(s.y_rows[0], 2.0, 1e-6);
+  EXPECT_NEAR(s.y_bounds[0], -1.0, 1e-6);  // x0 ≥ 0 active: lower side, y < 0
+  EXPECT_NEAR(s.objective, -2.0, 1e-7);
+}
+
+TEST(IpoptSolver, UnboundedProblemIsDualInfeasible) {
+  // min −x0 s.t. x0 ≥ 0: the objective is unbounded below.
+  model::Problem p;
+  const auto x = p.AddVariables("x", 1, Eigen::VectorXd::Zero(1),
+                                Eigen::VectorXd::Constant(1, model::kInfinity),
+                                Eigen::VectorXd::Zero(1));
+  p.AddQuadraticCost("linear", {x}, SparseMatrix(1, 1), Eigen::VectorXd::Constant(1, -1.0));
+  IpoptSolver solver;
+  model::Solution s;
+  EXPECT_EQ(solver.Solve(p, &s), SolveStatus::kDualInfeasible) << s.solver_status;
+  EXPECT_STREQ(s.solver_status, "Diverging_Iterates");
+}
+
 TEST(IpoptSolver, IterationLimit) {
   model::Problem p;
   examples::hs071::AddHs071(&p);
