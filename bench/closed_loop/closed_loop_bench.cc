@@ -1,0 +1,119 @@
+// The whole closed-loop seed scenario per controller and solver
+// (docs/benchmarks.md): ticks per second and the real-time factor, simulated
+// time / wall time of the loop (SimulationResult::wall_time_s; building the
+// controller is outside it). One benchmark iteration is one run of the
+// scenario from the start. IS-MPC runs with its scenario settings (C = 160,
+// anticipative tail, condensed QP unless the file says otherwise), the DCM
+// controller with its own; only the solver changes.
+//
+// Quick mode (--quick or BENCH_QUICK=1): IS-MPC with Ipopt is left out
+// (~800 ticks at tens of ms each).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+
+#include "closed_loop/bench_common.h"
+#include "closed_loop/bench_controllers.h"
+#include "footsteps/scenario_planning.h"
+#include "ismpc/ismpc_controller.h"
+#include "scenario/scenario.h"
+#include "sim/run.h"
+#include "sim/simulate_overrides.h"
+#include "solvers/registry.h"
+
+namespace steplab::bench {
+namespace {
+
+struct Setup {
+  scenario::Scenario scenario;
+  walk::FootstepPlan nominal;
+};
+
+const Setup& TheSetup() {
+  static const Setup setup = [] {
+    Setup s{scenario::LoadScenario(BenchScenarioPath()), {}};
+    s.nominal = footsteps::PlanScenario(s.scenario).plan;
+    return s;
+  }();
+  return setup;
+}
+
+std::unique_ptr<sim::Controller> Make(const std::string& controller, const std::string& solver,
+                                      const std::string& formulation) {
+  const Setup& setup = TheSetup();
+  if (controller == "dcm")
+    return MakeDcmController(setup.scenario, setup.nominal, solvers::MakeSolver(solver));
+  ismpc::IsmpcSettings settings = IsmpcSettingsOf(setup.scenario);
+  settings.solver = solver;
+  if (!formulation.empty()) settings.formulation = ismpc::ParseFormulation(formulation);
+  return std::make_unique<ismpc::IsmpcController>(settings, setup.scenario.robot, setup.nominal,
+                                                  solvers::MakeSolver(solver,
+                                                                      settings.solver_options));
+}
+
+void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string solver,
+                   std::string formulation) {
+  const Setup& setup = TheSetup();
+  sim::SimulateOverrides flags;
+  flags.controller = controller;
+  double wall_s = 0, simulated_s = 0, ticks = 0, solves = 0;
+  sim::RunReport last;
+  for (auto _ : state) {
+    auto c = Make(controller, solver, formulation);
+    last = sim::RunWithController(setup.scenario, setup.nominal, *c, flags);
+    state.SetIterationTime(last.result.wall_time_s);
+    wall_s += last.result.wall_time_s;
+    ticks += last.result.ticks;
+    simulated_s += last.result.ticks * setup.scenario.timing.control_period_s;
+    solves += last.result.solve_time.count;
+  }
+  state.counters["ticks_per_run"] = last.result.ticks;
+  state.counters["ticks_per_s"] = ticks / wall_s;
+  state.counters["real_time_factor"] = simulated_s / wall_s;
+  state.counters["recovered"] = last.result.verdict.recovered ? 1 : 0;
+  state.counters["qp_failures"] = last.result.qp_failures;
+  state.counters["solves_per_run"] = solves / state.iterations();
+  state.counters["solve_median_us"] = last.result.solve_time.median_us;
+  state.counters["solve_p90_us"] = last.result.solve_time.p90_us;
+  state.counters["solve_max_us"] = last.result.solve_time.max_us;
+  state.SetLabel(last.result.verdict.detail);
+}
+
+}  // namespace
+}  // namespace steplab::bench
+
+int main(int argc, char** argv) {
+  using steplab::bench::BM_ClosedLoop;
+  const bool quick = steplab::bench::TakeQuickFlag(&argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  struct Case {
+    const char* controller;
+    const char* solver;
+    const char* formulation;
+    int iterations;
+  };
+  const int n = quick ? 2 : 5;
+  std::vector<Case> cases = {
+      {"dcm", "dense", "", n * 2},         {"dcm", "sparse", "", n * 2},
+      {"dcm", "ipopt", "", 1},             {"dcm", "auto", "", n * 2},
+      {"ismpc", "dense", "condensed", n},  {"ismpc", "sparse", "condensed", n},
+      {"ismpc", "sparse", "sparse", n},    {"ismpc", "auto", "", n},
+  };
+  if (!quick) cases.push_back({"ismpc", "ipopt", "condensed", 1});
+  for (const Case& c : cases) {
+    std::string name = std::string("closed_loop/") + c.controller + "/" + c.solver;
+    if (*c.formulation != '\0') name += std::string("/") + c.formulation;
+    benchmark::RegisterBenchmark(name.c_str(), BM_ClosedLoop, std::string(c.controller),
+                                 std::string(c.solver), std::string(c.formulation))
+        ->UseManualTime()
+        ->Iterations(c.iterations)
+        ->Unit(benchmark::kMillisecond);
+  }
+  benchmark::AddCustomContext("quick", quick ? "1" : "0");
+  benchmark::AddCustomContext("scenario", steplab::bench::BenchScenarioPath());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
