@@ -40,7 +40,7 @@ struct IsmpcSettings {
   // Weight of the footstep deviation in the cost (β, [1/s²]: the effort term
   // is in (m/s)², the footstep term in m²).
   double beta = 1e7;
-  Formulation formulation = Formulation::kCondensed;
+  Formulation formulation = Formulation::kSparse;  // same minimiser, far fewer nonzeros
   Residual residual = Residual::kTruncated;
   // [TIMING]: shorten the current step when x_u leaves the feasibility
   // region or comes within timing_margin_m of its bounds.
