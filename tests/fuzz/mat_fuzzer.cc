@@ -42,6 +42,10 @@ struct RemoveAtExit {
 
 }  // namespace
 
+// Under ASan a malloc too large to serve aborts by default; a normal build
+// gets NULL, which matio handles. Fuzz the behaviour users get.
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+
 // matio logs every problem it meets on stderr; that would drown libFuzzer's
 // output (and slow it down). FUZZ_MAT_VERBOSE=1 keeps the messages.
 static void QuietLog(int, char*) {}

@@ -4,3 +4,32 @@
 steplab_add_test(NAME test_robustness_bad_inputs
   SOURCES bad_inputs_test.cc
   DEPS steplab::scenario steplab::qp steplab::model)
+steplab_add_test(NAME test_robustness_bad_inputs_slow
+  SOURCES bad_inputs_test.cc
+  DEPS steplab::scenario steplab::qp steplab::model
+  LABELS slow)
+target_compile_definitions(test_robustness_bad_inputs_slow PRIVATE STEPLAB_BAD_INPUTS_SLOW)
+steplab_add_test(NAME test_robustness_model_api
+  SOURCES model_api_test.cc
+  DEPS steplab::model)
+
+# Tests of the built `steplab` binary (run as a child process).
+if(TARGET steplab)
+  steplab_add_test(NAME test_robustness_cli_bad_input
+    SOURCES cli_bad_input_test.cc
+    DEPS)
+  add_dependencies(test_robustness_cli_bad_input steplab)
+endif()
+if(TARGET steplab)
+  # Eight to sixteen closed-loop runs: labelled slow (skipped under the sanitizers).
+  steplab_add_test(NAME test_robustness_determinism
+    SOURCES determinism_test.cc
+    DEPS nlohmann_json::nlohmann_json
+    LABELS slow)
+  add_dependencies(test_robustness_determinism steplab)
+endif()
+if(TARGET steplab::qp AND TARGET steplab::solvers)
+  steplab_add_test(NAME test_robustness_qp_solvers
+    SOURCES qp_solvers_test.cc
+    DEPS steplab::qp steplab::solvers steplab::model)
+endif()

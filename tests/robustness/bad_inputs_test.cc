@@ -5,13 +5,20 @@
 // crash (the suite also runs under ASan + UBSan).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <string>
+#include <typeinfo>
 
 #include "bad_input_files.h"
 #include "model/qp_data.h"
 #include "qp/mat_io.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
+
+// Under AddressSanitizer a malloc too large to serve aborts by default; in a
+// normal build it returns NULL, which matio handles. Behave like the normal
+// build so that the corrupt-size MAT files test the reader, not ASan.
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
 
 namespace steplab::robustness {
 namespace {
@@ -56,6 +63,13 @@ std::string TestName(const testing::TestParamInfo<std::string>& info) {
   return name;
 }
 
+#ifdef STEPLAB_BAD_INPUTS_SLOW
+// Inputs that make matio allocate gigabytes or spin for seconds before the
+// reader rejects them (docs/robustness.md): labelled slow, skipped in the
+// sanitizer run.
+INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat_slow", ".mat")),
+                         TestName);
+#else
 INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(BadInputFiles("scenario", ".yaml")),
                          TestName);
 INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat", ".mat")), TestName);
@@ -65,6 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat", "
 TEST(BadInputCorpus, HasFiles) {
   EXPECT_GE(BadInputFiles("scenario", ".yaml").size(), 10u);
   EXPECT_GE(BadInputFiles("mat", ".mat").size(), 3u);
+  EXPECT_GE(BadInputFiles("mat_slow", ".mat").size(), 1u);
 }
 
 TEST(BadInputCorpus, MissingFilesAreInputErrors) {
@@ -73,6 +88,7 @@ TEST(BadInputCorpus, MissingFilesAreInputErrors) {
   EXPECT_THROW(qp::ReadQpMat(BadInputsDir() + "/no_such_file.mat"), InputError);
   EXPECT_THROW(qp::ReadQpMat(BadInputsDir()), InputError);  // a directory
 }
+#endif
 
 }  // namespace
 }  // namespace steplab::robustness

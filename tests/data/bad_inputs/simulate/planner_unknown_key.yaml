@@ -1,0 +1,20 @@
+# Bad input at simulate time (valid for the loader): a misspelt planner setting.
+# args: --controller dcm
+# expect: planner.bogus
+# expect: unknown key
+robot:
+  preset: hrp4_seed
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: 9
+plant: ideal
+pushes:
+  - step: 6
+    offset_s: 0.15
+    duration_s: 0.10
+    force_n: [94.0, 0.0]
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0
+planner: {bogus: 1}
