@@ -6,8 +6,9 @@
 // anticipative tail, condensed QP unless the file says otherwise), the DCM
 // controller with its own; only the solver changes.
 //
-// Quick mode (--quick or BENCH_QUICK=1): IS-MPC with Ipopt is left out
-// (~800 ticks at tens of ms each).
+// Quick mode (--quick or BENCH_QUICK=1): IS-MPC only with the sparse
+// formulation and solver; the full mode adds auto, dense, the condensed QP
+// and Ipopt (~800 solves of tens of ms each).
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -94,14 +95,21 @@ int main(int argc, char** argv) {
     const char* formulation;
     int iterations;
   };
-  const int n = quick ? 2 : 5;
+  // IS-MPC runs ~800 QPs of C = 160 per scenario: one run per case, and in
+  // quick mode only the sparse formulation with the sparse solver (the
+  // fastest IS-MPC configuration of bench_ismpc).
+  const int n = quick ? 3 : 10;
   std::vector<Case> cases = {
-      {"dcm", "dense", "", n * 2},         {"dcm", "sparse", "", n * 2},
-      {"dcm", "ipopt", "", 1},             {"dcm", "auto", "", n * 2},
-      {"ismpc", "dense", "condensed", n},  {"ismpc", "sparse", "condensed", n},
-      {"ismpc", "sparse", "sparse", n},    {"ismpc", "auto", "", n},
+      {"dcm", "dense", "", n},  {"dcm", "sparse", "", n},
+      {"dcm", "auto", "", n},   {"dcm", "ipopt", "", 1},
+      {"ismpc", "sparse", "sparse", 1},
   };
-  if (!quick) cases.push_back({"ismpc", "ipopt", "condensed", 1});
+  if (!quick) {
+    cases.push_back({"ismpc", "auto", "", 1});
+    cases.push_back({"ismpc", "dense", "condensed", 1});
+    cases.push_back({"ismpc", "sparse", "condensed", 1});
+    cases.push_back({"ismpc", "ipopt", "condensed", 1});
+  }
   for (const Case& c : cases) {
     std::string name = std::string("closed_loop/") + c.controller + "/" + c.solver;
     if (*c.formulation != '\0') name += std::string("/") + c.formulation;

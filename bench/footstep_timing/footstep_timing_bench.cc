@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   const bool quick = TakeQuickFlag(&argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  const int optimizer_iterations = quick ? 3 : 20;
+  const int optimizer_iterations = quick ? 10 : 50;
   benchmark::RegisterBenchmark("footstep_timing/plan/greedy", BM_Plan, TimingMethod::kGreedy)
       ->Unit(benchmark::kMillisecond)
       ->MinTime(quick ? 0.2 : 1.0);

@@ -28,8 +28,11 @@
 //
 // A (tail, C) is recorded when its first benchmark runs, so a
 // --benchmark_filter also skips the closed-loop runs it does not need.
-// Quick mode (--quick or BENCH_QUICK=1): C ∈ {100, 160}, a shorter window,
-// Ipopt on the anticipative tail only.
+// Quick mode (--quick or BENCH_QUICK=1): the anticipative tail, C ∈ {100,
+// 160}, a shorter window, no dense solver on the sparse formulation. Full:
+// every tail, C ∈ {50, 100, 160, 200}, Ipopt everywhere on the first ticks
+// of the window, the dense solver on the sparse formulation on those ticks
+// for C ≤ 100.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -69,12 +72,17 @@ struct Plan {
   int window_ticks = 0;            // measured ticks per recording
   int ipopt_ticks = 0;             // Ipopt solves the first ipopt_ticks of them
   std::vector<TailKind> ipopt_tails;
+  // The dense solver on the sparse formulation (2C more variables, O(n³)
+  // factorisation: ~0.8 s CPU per solve at C = 100 on the benchmark machine)
+  // runs only on Ipopt's ticks and up to this C (0: never).
+  int dense_sparse_max_C = 0;
 };
 
 Plan MakePlan(bool quick) {
   Plan p;
   p.tails = {TailKind::kTruncated, TailKind::kPeriodic, TailKind::kAnticipative};
   if (quick) {
+    p.tails = {TailKind::kAnticipative};
     p.horizons = {100, 160};
     p.window_ticks = 30;
     p.ipopt_ticks = 5;
@@ -84,6 +92,7 @@ Plan MakePlan(bool quick) {
     p.window_ticks = 150;
     p.ipopt_ticks = 15;
     p.ipopt_tails = p.tails;
+    p.dense_sparse_max_C = 100;
   }
   return p;
 }
@@ -379,7 +388,10 @@ int main(int argc, char** argv) {
         for (const Variant& v : variants) {
           const bool is_ipopt = std::string(v.solver) == "ipopt";
           if (is_ipopt && !has(plan.ipopt_tails, tail)) continue;
-          const int measured = is_ipopt ? plan.ipopt_ticks : plan.window_ticks;
+          const bool dense_on_sparse = std::string(v.solver) == "dense" && f == Formulation::kSparse;
+          if (dense_on_sparse && C > plan.dense_sparse_max_C) continue;
+          const bool few = is_ipopt || dense_on_sparse;
+          const int measured = few ? plan.ipopt_ticks : plan.window_ticks;
           const std::string name = std::string("ismpc/") + ismpc::ToString(tail) + "/C:" +
                                    std::to_string(C) + "/" + ismpc::ToString(f) + "/" +
                                    v.solver + "/" + (v.warm ? "warm" : "cold");

@@ -1,0 +1,128 @@
+// The round trip `steplab export-qp` → `steplab solve-qp` reproduces the
+// controller's own solution: for every exported tick of an IS-MPC run
+// (condensed and sparse QP) and of a DCM run (step adapter), solved with the
+// sparse solver in the loop and again from the MAT file, the objective agrees
+// within 1e-6 relative and x within 1e-6. The exported QP is also checked to
+// be the problem the solution solves (its residuals are small).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "model/qp_data.h"
+#include "qp/mat_io.h"
+#include "qp/qp_result.h"
+#include "qp/sparse_ipm_solver.h"
+#include "run_steplab.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using steplab::test::RunSteplab;
+using steplab::test::Scenario;
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+
+class ExportRoundTrip : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("steplab_export_roundtrip_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Exports, re-solves with solve-qp and with the library, compares.
+  void RoundTrip(const std::string& export_args, int expected_files) {
+    const std::string out = (dir_ / "qps").string();
+    const auto e = RunSteplab("export-qp " + export_args + " --solver sparse --out " + out);
+    ASSERT_EQ(e.status, 0) << e.output;
+    const std::vector<std::string> files = steplab::qp::ListQpFiles(out);
+    ASSERT_EQ(static_cast<int>(files.size()), expected_files) << e.output;
+    const nlohmann::json manifest = ReadJson(fs::path(out) / "export.json");
+    EXPECT_EQ(manifest["solver"], "sparse");
+    EXPECT_EQ(static_cast<int>(manifest["files"].size()), expected_files);
+
+    const std::string json = (dir_ / "solve.json").string();
+    const auto s = RunSteplab("solve-qp " + out + " --solver sparse --json " + json);
+    ASSERT_EQ(s.status, 0) << s.output;
+    std::map<std::string, nlohmann::json> solved;
+    const nlohmann::json results = ReadJson(json);
+    for (const auto& p : results["problems"]) solved[p["name"].get<std::string>()] = p;
+
+    for (const std::string& file : files) {
+      const std::string name = steplab::qp::QpNameFromPath(file);
+      SCOPED_TRACE(name);
+      const nlohmann::json sol = ReadJson(fs::path(out) / (name + ".solution.json"));
+      ASSERT_EQ(sol["status"], "solved");
+      const std::vector<double> x_ref = sol["x"];
+      const double f_ref = sol["objective"];
+      const steplab::model::QpData qp = steplab::qp::ReadQpMat(file);
+      ASSERT_EQ(static_cast<int>(x_ref.size()), qp.n());
+      ASSERT_EQ(static_cast<int>(sol["y"].size()), qp.m());
+      // The exported QP is the one the solution solves.
+      const Eigen::Map<const Eigen::VectorXd> xr(x_ref.data(), qp.n());
+      const std::vector<double> y_ref = sol["y"];
+      const auto res = steplab::model::ComputeQpResiduals(
+          qp, xr, Eigen::Map<const Eigen::VectorXd>(y_ref.data(), qp.m()));
+      EXPECT_LT(res.primal, 1e-5);
+      EXPECT_LT(res.dual, 1e-5);
+
+      // solve-qp reproduces the objective.
+      ASSERT_TRUE(solved.count(name)) << s.output;
+      EXPECT_EQ(solved[name]["status"], "solved");
+      const double f = solved[name]["objective"];
+      EXPECT_LE(std::abs(f - f_ref), 1e-6 * std::max(1.0, std::abs(f_ref)));
+
+      // The same solver on the file reproduces x.
+      steplab::qp::SparseIpmSolver ipm;
+      ipm.Setup(qp);
+      steplab::qp::QpResult r;
+      ASSERT_EQ(ipm.Solve(qp, &r), steplab::model::SolveStatus::kSolved);
+      EXPECT_LE((r.x - xr).lpNorm<Eigen::Infinity>(), 1e-6);
+      EXPECT_LE(std::abs(steplab::model::QpObjective(qp, r.x) - f_ref),
+                1e-6 * std::max(1.0, std::abs(f_ref)));
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ExportRoundTrip, IsmpcCondensed) {
+  RoundTrip(Scenario("seed_push_sagittal.yaml") + " --controller ismpc --ticks 120:122", 3);
+}
+
+TEST_F(ExportRoundTrip, IsmpcSparseFormulationPeriodicTail) {
+  RoundTrip(Scenario("seed_push_sagittal.yaml") +
+                " --controller ismpc --formulation sparse --tail periodic --ticks 60:61",
+            2);
+}
+
+TEST_F(ExportRoundTrip, DcmStepAdapter) {
+  // The first single support starts after the initial double support; 40
+  // ticks from t = 0.3 s hold some single-support ticks (the count is checked
+  // against the manifest, not fixed here).
+  const std::string out = (dir_ / "count").string();
+  const auto e = RunSteplab("export-qp " + Scenario("seed_nominal.yaml") +
+                            " --controller dcm --solver sparse --ticks 30:70 --out " + out);
+  ASSERT_EQ(e.status, 0) << e.output;
+  const int n = static_cast<int>(steplab::qp::ListQpFiles(out).size());
+  ASSERT_GT(n, 0);
+  ASSERT_LE(n, 41);
+  fs::remove_all(out);
+  RoundTrip(Scenario("seed_nominal.yaml") + " --controller dcm --ticks 30:70", n);
+}
+
+}  // namespace
