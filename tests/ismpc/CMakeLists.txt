@@ -6,3 +6,4 @@ steplab_add_test(NAME test_ismpc_feasibility SOURCES feasibility_test.cc
   DEPS steplab::ismpc steplab::footsteps steplab::solvers)
 steplab_add_test(NAME test_ismpc_closed_loop SOURCES closed_loop_test.cc
   DEPS ${ISMPC_TEST_DEPS} LABELS slow)
+steplab_add_test(NAME test_ismpc_settings SOURCES settings_test.cc DEPS steplab::ismpc)

@@ -1,0 +1,66 @@
+// controller.ismpc settings: defaults, parsing, validation messages.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "ismpc/ismpc_settings.h"
+#include "scenario/input_error.h"
+
+namespace steplab::ismpc {
+namespace {
+
+IsmpcSettings Parse(const std::string& text) {
+  const YAML::Node node = YAML::Load(text);
+  scenario::YamlReader reader(node, "test.yaml", "controller.ismpc");
+  return ParseIsmpcSettings(reader, node);
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const scenario::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(IsmpcSettings, DefaultsAreThePapers) {
+  const IsmpcSettings s = Parse("{}");
+  EXPECT_EQ(s.tail, TailKind::kAnticipative);
+  EXPECT_DOUBLE_EQ(s.horizon_s, 1.6);
+  EXPECT_DOUBLE_EQ(s.preview_s, 3.2);
+  EXPECT_EQ(s.control_samples(), 160);
+  EXPECT_EQ(s.preview_samples(), 320);
+  EXPECT_TRUE(s.timing_adaptation);
+}
+
+TEST(IsmpcSettings, ParsesEveryKey) {
+  const IsmpcSettings s = Parse(
+      "{tail: periodic, horizon: 0.8, preview: 1.2, sampling_time: 0.02, beta: 100,"
+      " formulation: condensed, residual: periodic, timing_adaptation: false,"
+      " timing_margin: 0.01, solver: sparse, solver_options: {max_iter: 50, eps_abs: 1e-7}}");
+  EXPECT_EQ(s.tail, TailKind::kPeriodic);
+  EXPECT_EQ(s.control_samples(), 40);
+  EXPECT_EQ(s.preview_samples(), 60);
+  EXPECT_EQ(s.formulation, Formulation::kCondensed);
+  EXPECT_EQ(s.residual, Residual::kPeriodic);
+  EXPECT_FALSE(s.timing_adaptation);
+  EXPECT_DOUBLE_EQ(s.timing_margin_m, 0.01);
+  EXPECT_EQ(s.solver, "sparse");
+  EXPECT_EQ(std::get<int>(s.solver_options.at("max_iter")), 50);
+  EXPECT_DOUBLE_EQ(std::get<double>(s.solver_options.at("eps_abs")), 1e-7);
+}
+
+TEST(IsmpcSettings, BadValuesNameTheKey) {
+  EXPECT_NE(ErrorOf("{tail: forever}").find("controller.ismpc.tail"), std::string::npos);
+  EXPECT_NE(ErrorOf("{horizon: -1}").find("controller.ismpc.horizon"), std::string::npos);
+  EXPECT_NE(ErrorOf("{horizon: 1.0, preview: 0.5}").find("preview"), std::string::npos);
+  EXPECT_NE(ErrorOf("{horizon: 0.505}").find("horizon"), std::string::npos);
+  EXPECT_NE(ErrorOf("{beta: 0}").find("beta"), std::string::npos);
+  EXPECT_NE(ErrorOf("{unknown_key: 1}").find("unknown_key"), std::string::npos);
+  EXPECT_NE(ErrorOf("{solver_options: 3}").find("solver_options"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace steplab::ismpc
