@@ -52,7 +52,8 @@ PlanResult FootstepPlanner::Plan(const WalkRequest& walk, TimingMethod method) {
     throw std::invalid_argument("WalkRequest: num_steps must be >= 0, got " +
                                 std::to_string(walk.num_steps));
   }
-  // The two initial feet at the start pose, both at t_start.
+  // The two initial feet at the start pose: steps[0] at t_start, steps[1]
+  // initial_double_support later (the first swing's clock starts there).
   walk::FootstepPlan base;
   base.double_support_fraction = settings_.double_support_fraction;
   const double pose[3] = {walk.start.x(), walk.start.y(), walk.start_yaw_rad};
@@ -63,7 +64,8 @@ PlanResult FootstepPlanner::Plan(const WalkRequest& walk, TimingMethod method) {
     step.position = {f[0], f[1]};
     step.yaw_rad = f[2];
     step.foot = foot;
-    step.t_impact_s = walk.t_start_s;
+    step.t_impact_s =
+        walk.t_start_s + (base.steps.empty() ? 0.0 : settings_.initial_double_support_s);
     base.steps.push_back(step);
   }
   return PlanFrom(std::move(base), walk.start, walk.start_yaw_rad, walk, method);

@@ -64,6 +64,7 @@ void ValidatePlannerSettings(const PlannerSettings& s, const std::string& where)
   CheckRange(where, "feedback_gain", s.feedback_gain, 0, 100.0, false, "1/s");
   CheckRange(where, "displacement", s.displacement_m, 0, 10.0, true, "m");
   CheckRange(where, "ell", s.ell_m, 0, 10.0, true, "m");
+  CheckRange(where, "initial_double_support", s.initial_double_support_s, 0, 10.0, false, "s");
   CheckRange(where, "double_support_fraction", s.double_support_fraction, 0, 0.5, false, "");
   std::ostringstream msg;
   if (!(s.t_min_s < s.t_max_s)) {

@@ -38,6 +38,11 @@ struct PlannerSettings {
   double ell_m = 0.2;                    // lateral distance between the feet (robot ℓ)
   double double_support_fraction = 0.2;  // copied into the plan (robot)
   walk::Foot first_swing_foot = walk::Foot::kRight;
+  // Time both initial feet stand before the first swing's timing starts:
+  // steps[1] "lands" this long after steps[0] (the start of the walk), so the
+  // walk opens with a double support of this + f·Δ₁ in which the DCM moves
+  // onto the first stance foot (seed Table 3 starts its clock the same way).
+  double initial_double_support_s = 0.4;
   TimingMethod timing = TimingMethod::kGreedy;
 };
 
@@ -51,6 +56,7 @@ void ValidatePlannerSettings(const PlannerSettings& settings, const std::string&
 // Reads the `planner:` section (all keys optional):
 //   k_t, k_x, t_min, t_max, d_max, theta_max, sample_time, cruise_speed,
 //   feedback_gain, displacement, ell, first_swing_foot (left|right),
+//   initial_double_support,
 //   timing (greedy|ceres|ipopt)
 // Times in s, lengths in m, angles in rad. Defaults from
 // DefaultPlannerSettings(robot). Calls reader.Finish() (unknown keys fail)

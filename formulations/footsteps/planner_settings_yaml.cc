@@ -14,6 +14,8 @@ PlannerSettings ParsePlannerSettings(scenario::YamlReader& r, const walk::RobotP
   s.cruise_speed_mps = r.Double("cruise_speed", s.cruise_speed_mps, 0, 10.0, true);
   s.feedback_gain = r.Double("feedback_gain", s.feedback_gain, 0, 100.0);
   s.displacement_m = r.Double("displacement", s.displacement_m, 0, 10.0, true);
+  s.initial_double_support_s =
+      r.Double("initial_double_support", s.initial_double_support_s, 0, 10.0);
   s.ell_m = r.Double("ell", s.ell_m, 0, 10.0, true);
   const std::string foot = r.String("first_swing_foot", "right", {"left", "right"});
   s.first_swing_foot = foot == "left" ? walk::Foot::kLeft : walk::Foot::kRight;

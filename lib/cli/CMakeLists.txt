@@ -16,3 +16,9 @@ foreach(lib footsteps dcm ismpc qp ipopt solvers)
   endif()
 endforeach()
 install(TARGETS steplab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `steplab compare` finds the seed scenarios and its figure script in the
+# source tree, or, once installed, in share/steplab.
+target_compile_definitions(steplab PRIVATE STEPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           STEPLAB_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/steplab")
+install(FILES plot_compare.py DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)

@@ -43,6 +43,9 @@ struct CompareOptions {
   std::vector<std::string> tails{"truncated", "periodic", "anticipative"};
   std::vector<std::string> plants{"ideal", "physical"};
   std::string solver = "auto";
+  // IS-MPC's formulation: the sparse one (states as variables) is the one
+  // steplab's sparse QP solver handles fastest (docs/benchmarks.md).
+  std::string ismpc_formulation = "sparse";
   bool capability = true;               // also the recoverable-push table
   std::string capability_scenario;      // default: seed_push_sagittal
   double capability_max_force_n = 400;  // bisection upper end
@@ -60,6 +63,7 @@ struct CapabilityOptions {
   std::string tail;          // IS-MPC only; "" = scenario default
   std::string direction;     // x | y | degrees
   std::string solver = "auto";
+  std::string formulation;   // IS-MPC only; "" = scenario default
   std::string out_dir;
   double max_force_n = 400;  // bisection upper end
   double resolution_n = 1;
@@ -153,6 +157,8 @@ std::string ResolveScenarioPath(const std::string& path) {
   if (fs::exists(path)) return path;
   const fs::path in_tree = fs::path(STEPLAB_SOURCE_DIR) / "examples/scenarios" / path;
   if (fs::exists(in_tree)) return in_tree.string();
+  const fs::path installed = fs::path(STEPLAB_DATA_DIR) / "scenarios" / path;
+  if (fs::exists(installed)) return installed.string();
   return path;
 }
 
@@ -203,7 +209,8 @@ int RunCompare(const CompareOptions& in) {
     Job j;
     j.argv = {self, "simulate", r.scenario_path, "--controller", r.controller, "--plant", r.plant,
               "--solver", o.solver, "--out", (out / r.dir).string(), "--quiet"};
-    if (!r.tail.empty()) j.argv.insert(j.argv.end(), {"--tail", r.tail});
+    if (!r.tail.empty())
+      j.argv.insert(j.argv.end(), {"--tail", r.tail, "--formulation", o.ismpc_formulation});
     j.output_file = (out / (r.dir + ".stderr.txt")).string();
     j.label = RunName(r);
     all.push_back(j);
@@ -213,7 +220,8 @@ int RunCompare(const CompareOptions& in) {
     j.argv = {self, "capability", o.capability_scenario, "--controller", c.controller,
               "--direction", c.direction, "--solver", o.solver, "--max-force",
               Fixed(o.capability_max_force_n, 1), "--out", (out / c.dir).string(), "--quiet"};
-    if (!c.tail.empty()) j.argv.insert(j.argv.end(), {"--tail", c.tail});
+    if (!c.tail.empty())
+      j.argv.insert(j.argv.end(), {"--tail", c.tail, "--formulation", o.ismpc_formulation});
     j.output_file = (out / (c.dir + ".stderr.txt")).string();
     j.label = "capability " + fs::path(c.dir).filename().string();
     all.push_back(j);
@@ -342,6 +350,7 @@ int RunCapability(const CapabilityOptions& o) {
               "--solver", o.solver, "--push-force", Fixed(force, 3), "--push-direction",
               o.direction, "--out", (out / "runs" / name).string(), "--quiet"};
     if (!o.tail.empty()) j.argv.insert(j.argv.end(), {"--tail", o.tail});
+    if (!o.formulation.empty()) j.argv.insert(j.argv.end(), {"--formulation", o.formulation});
     j.output_file = (out / "runs" / (name + ".stderr.txt")).string();
     std::vector<Job> one{j};
     RunJobs(&one, 1, [](const Job&, int) {});
@@ -424,6 +433,9 @@ void AddCompareCommand(CLI::App& app) {
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
   cmd->add_option("--plants", o->plants, "Plant modes (default: ideal physical)")
       ->check(CLI::IsMember({"ideal", "physical"}));
+  cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
+                  "IS-MPC QP formulation: condensed|sparse (default: sparse)")
+      ->check(CLI::IsMember({"condensed", "sparse"}));
   cmd->add_option("--capability-scenario", o->capability_scenario,
                   "Scenario whose push timing the capability search uses "
                   "(default: seed_push_sagittal.yaml)");
@@ -461,6 +473,8 @@ void AddCapabilityCommand(CLI::App& app) {
                   "Push direction: x, y, or an angle in degrees from +x (counter-clockwise)")
       ->required();
   cmd->add_option("--solver", o->solver, "QP solver: ipopt|sparse|dense|auto (default: auto)");
+  cmd->add_option("--formulation", o->formulation, "IS-MPC QP formulation: condensed|sparse")
+      ->check(CLI::IsMember({"condensed", "sparse"}));
   cmd->add_option("--max-force", o->max_force_n, "Largest force tried [N] (default: 400)");
   cmd->add_option("--resolution", o->resolution_n, "Bisection resolution [N] (default: 1)");
   cmd->add_option("--out", o->out_dir, "Output directory DIR")->required();
