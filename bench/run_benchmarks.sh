@@ -28,8 +28,8 @@ command="bench/run_benchmarks.sh"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick=1; command="$command --quick" ;;
-    --no-build) do_build=0 ;;
-    --filter) filter="${2:?--filter needs a regex}"; shift ;;
+    --no-build) do_build=0; command="$command --no-build" ;;
+    --filter) filter="${2:?--filter needs a regex}"; command="$command --filter '$filter'"; shift ;;
     -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "run_benchmarks.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -81,6 +81,8 @@ for bin in "${binaries[@]}"; do
 done
 
 mode=full; [[ "$quick" == 1 ]] && mode=quick
+[[ -n "${BENCH_BUILD_DIR:-}" ]] && command="BENCH_BUILD_DIR=$BENCH_BUILD_DIR $command"
+[[ -n "${BENCH_SCENARIO:-}" ]] && command="BENCH_SCENARIO=$BENCH_SCENARIO $command"
 /usr/bin/python3 "$root/bench/make_report.py" --results "$results" --build-dir "$build" \
   --out "$out" --command "$command" --mode "$mode"
 exit $status

@@ -21,9 +21,14 @@
 
 namespace steplab::bench {
 
+// δ is the scenario's control period unless the section sets it (as the
+// `steplab simulate` factory does).
 inline ismpc::IsmpcSettings IsmpcSettingsOf(const scenario::Scenario& s) {
   scenario::YamlReader reader(s.ControllerSection("ismpc"), s.file, "controller.ismpc");
-  return ismpc::ParseIsmpcSettings(reader, s.ControllerSection("ismpc"));
+  const bool sets_sampling = reader.Has("sampling_time");
+  ismpc::IsmpcSettings settings = ismpc::ParseIsmpcSettings(reader, s.ControllerSection("ismpc"));
+  if (!sets_sampling) settings.sampling_s = s.timing.control_period_s;
+  return settings;
 }
 
 inline dcm::DcmSettings DcmSettingsOf(const scenario::Scenario& s) {

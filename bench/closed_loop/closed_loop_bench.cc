@@ -1,14 +1,15 @@
 // The whole closed-loop seed scenario per controller and solver
 // (docs/benchmarks.md): ticks per second and the real-time factor, simulated
 // time / wall time of the loop (SimulationResult::wall_time_s; building the
-// controller is outside it). One benchmark iteration is one run of the
+// controller is outside it), and the same on the thread's CPU time of the run
+// (which also counts resolving the pushes, a few µs). One benchmark iteration is one run of the
 // scenario from the start. IS-MPC runs with its scenario settings (C = 160,
 // anticipative tail, condensed QP unless the file says otherwise), the DCM
 // controller with its own; only the solver changes.
 //
 // Quick mode (--quick or BENCH_QUICK=1): IS-MPC only with the sparse
-// formulation and solver; the full mode adds auto, dense, the condensed QP
-// and Ipopt (~800 solves of tens of ms each).
+// formulation and solver; the full mode adds auto (the scenario's
+// formulation), Ipopt and the condensed QP.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -58,11 +59,13 @@ void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string 
   const Setup& setup = TheSetup();
   sim::SimulateOverrides flags;
   flags.controller = controller;
-  double wall_s = 0, simulated_s = 0, ticks = 0, solves = 0;
+  double wall_s = 0, cpu_s = 0, simulated_s = 0, ticks = 0, solves = 0;
   sim::RunReport last;
   for (auto _ : state) {
     auto c = Make(controller, solver, formulation);
+    const double cpu0 = ThreadCpuSeconds();
     last = sim::RunWithController(setup.scenario, setup.nominal, *c, flags);
+    cpu_s += ThreadCpuSeconds() - cpu0;
     state.SetIterationTime(last.result.wall_time_s);
     wall_s += last.result.wall_time_s;
     ticks += last.result.ticks;
@@ -72,6 +75,9 @@ void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string 
   state.counters["ticks_per_run"] = last.result.ticks;
   state.counters["ticks_per_s"] = ticks / wall_s;
   state.counters["real_time_factor"] = simulated_s / wall_s;
+  // The same on the thread's CPU time (the machine is shared; see bench_common.h).
+  state.counters["real_time_factor_cpu"] = simulated_s / cpu_s;
+  state.counters["ticks_per_cpu_s"] = ticks / cpu_s;
   state.counters["recovered"] = last.result.verdict.recovered ? 1 : 0;
   state.counters["qp_failures"] = last.result.qp_failures;
   state.counters["solves_per_run"] = solves / state.iterations();
@@ -95,9 +101,10 @@ int main(int argc, char** argv) {
     const char* formulation;
     int iterations;
   };
-  // IS-MPC runs ~800 QPs of C = 160 per scenario: one run per case, and in
-  // quick mode only the sparse formulation with the sparse solver (the
-  // fastest IS-MPC configuration of bench_ismpc).
+  // IS-MPC solves ~800 QPs of C = 160 per run (milliseconds each with the
+  // sparse formulation, a few hundred with the condensed one): one run per
+  // case, and in quick mode only the sparse formulation with the sparse
+  // solver (the fastest IS-MPC configuration of bench_ismpc).
   const int n = quick ? 3 : 10;
   std::vector<Case> cases = {
       {"dcm", "dense", "", n},  {"dcm", "sparse", "", n},
@@ -106,9 +113,8 @@ int main(int argc, char** argv) {
   };
   if (!quick) {
     cases.push_back({"ismpc", "auto", "", 1});
-    cases.push_back({"ismpc", "dense", "condensed", 1});
+    cases.push_back({"ismpc", "ipopt", "sparse", 1});
     cases.push_back({"ismpc", "sparse", "condensed", 1});
-    cases.push_back({"ismpc", "ipopt", "condensed", 1});
   }
   for (const Case& c : cases) {
     std::string name = std::string("closed_loop/") + c.controller + "/" + c.solver;

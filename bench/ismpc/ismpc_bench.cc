@@ -3,7 +3,7 @@
 // the seed scenario (docs/benchmarks.md).
 //
 // 1. Recording: for each (tail, C) the IS-MPC controller runs the scenario in
-//    closed loop (condensed QP, solved by the sparse solver, or by
+//    closed loop (sparse formulation, solved by the sparse solver, or by
 //    BENCH_RECORD_SOLVER; wrapped in a RecordingSolver) and, at each tick of
 //    a window around the push, keeps what the QP of that tick is made from:
 //    the measured plant state and the controller's footstep plan after step
@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "closed_loop/bench_common.h"
+#include "closed_loop/bench_controllers.h"
 #include "footsteps/scenario_planning.h"
 #include "ismpc/horizon.h"
 #include "ismpc/ismpc_controller.h"
@@ -89,8 +90,8 @@ Plan MakePlan(bool quick) {
     p.ipopt_tails = {TailKind::kAnticipative};
   } else {
     p.horizons = {50, 100, 160, 200};
-    p.window_ticks = 150;
-    p.ipopt_ticks = 15;
+    p.window_ticks = 60;
+    p.ipopt_ticks = 10;
     p.ipopt_tails = p.tails;
     p.dense_sparse_max_C = 100;
   }
@@ -121,21 +122,19 @@ std::string RecordingSolverName() {
   return env != nullptr && *env != '\0' ? env : "sparse";
 }
 
-ismpc::IsmpcSettings ScenarioSettings(const scenario::Scenario& s) {
-  scenario::YamlReader reader(s.ControllerSection("ismpc"), s.file, "controller.ismpc");
-  return ismpc::ParseIsmpcSettings(reader, s.ControllerSection("ismpc"));
-}
 
 Recording Record(const scenario::Scenario& s, const walk::FootstepPlan& nominal, TailKind tail,
                  int C, int first_tick, int num_ticks) {
   Recording rec;
   rec.tail = tail;
   rec.C = C;
-  rec.settings = ScenarioSettings(s);
+  rec.settings = IsmpcSettingsOf(s);
   rec.settings.tail = tail;
   rec.settings.horizon_s = C * rec.settings.sampling_s;
   rec.settings.preview_s = std::max(rec.settings.preview_s, rec.settings.horizon_s);
-  rec.settings.formulation = Formulation::kCondensed;
+  // The sparse formulation: the same minimiser as the condensed one
+  // (tests/ismpc), several times cheaper for the sparse solver.
+  rec.settings.formulation = Formulation::kSparse;
   auto owned = std::make_unique<RecordingSolver>(solvers::MakeSolver(RecordingSolverName()));
   RecordingSolver* recorder = owned.get();
   ismpc::IsmpcController controller(rec.settings, s.robot, nominal, std::move(owned));

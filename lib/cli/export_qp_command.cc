@@ -22,6 +22,7 @@
 // (exit status 2 on bad input). docs/benchmarks.md, "Exporting QPs".
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -176,7 +177,17 @@ std::unique_ptr<model::Solver> MakeNamedSolver(const std::string& name,
 ismpc::IsmpcSettings IsmpcSettingsFor(const scenario::Scenario& s, const ExportOptions& o,
                                       std::string* solver_where) {
   scenario::YamlReader reader(s.ControllerSection("ismpc"), s.file, "controller.ismpc");
+  const bool section_sets_sampling = reader.Has("sampling_time");
   ismpc::IsmpcSettings settings = ismpc::ParseIsmpcSettings(reader, s.ControllerSection("ismpc"));
+  // As `steplab simulate` (lib/cli/ismpc_controller_factory.cc): δ is the
+  // control period unless the section sets it, and then it must be equal.
+  if (!section_sets_sampling) {
+    settings.sampling_s = s.timing.control_period_s;
+  } else if (std::abs(settings.sampling_s - s.timing.control_period_s) > 1e-12) {
+    throw scenario::InputError(s.file + ": controller.ismpc.sampling_time: expected the " +
+                               "control period " + std::to_string(s.timing.control_period_s) +
+                               " s, got " + std::to_string(settings.sampling_s));
+  }
   *solver_where = s.file + ": controller.ismpc.solver";
   if (o.o_tail->count() > 0) settings.tail = ismpc::ParseTailKind(o.tail);
   if (o.o_formulation->count() > 0) settings.formulation = ismpc::ParseFormulation(o.formulation);
