@@ -341,7 +341,7 @@ def ismpc_section(benchmarks, context):
     # Correctness.
     out.append("#### Agreement with the recording run\n")
     out.append("Largest relative objective difference |f − f_rec| / max(1, |f_rec|) to the "
-               "recording run (%s solver, condensed QP) over all ticks and configurations, and "
+               "recording run (%s solver, sparse formulation) over all ticks and configurations, and "
                "failed solves. A difference far above the solvers' tolerances would mean the "
                "replay no longer rebuilds the controller's QP.\n"
                % context.get("recording_solver", "?"))
@@ -613,6 +613,14 @@ expose the `StepAdapterInput` of the tick. With an accessor
 `const StepAdapterInput& DcmController::last_adapter_input() const` (set in
 `Step` before `adapter_->Solve`) the benchmark would record the inputs and time
 `StepAdapter::Update` + solve exactly as IS-MPC's update is timed.
+
+The IS-MPC replay rebuilds each tick's QP by repeating the steps of
+`IsmpcController::Step` (horizon layout, stability constraint,
+`IsmpcProblem::Update`, shifted initial guess) on its own copies of the
+controller's parts; the objective agreement table guards against the two
+drifting apart. A public `IsmpcController::PrepareQp(const sim::PlantState&,
+const walk::FootstepPlan&)` (the part of `Step` before the solve, without the
+timing adaptation) would let the benchmark time the controller's own code.
 """
 
 
