@@ -33,3 +33,10 @@ if(TARGET steplab::qp AND TARGET steplab::solvers)
     SOURCES qp_solvers_test.cc
     DEPS steplab::qp steplab::solvers steplab::model)
 endif()
+if(TARGET steplab AND TARGET steplab::qp)
+  steplab_add_test(NAME test_robustness_cli_solve_qp
+    SOURCES cli_solve_qp_test.cc
+    DEPS steplab::qp ${MATIO_LIBRARY})
+  target_include_directories(test_robustness_cli_solve_qp PRIVATE ${MATIO_INCLUDE_DIR})
+  add_dependencies(test_robustness_cli_solve_qp steplab)
+endif()

@@ -17,6 +17,9 @@ namespace {
 
 const std::string kSagittal = STEPLAB_SOURCE_DIR "/examples/scenarios/seed_push_sagittal.yaml";
 const std::string kLateral = STEPLAB_SOURCE_DIR "/examples/scenarios/seed_push_lateral.yaml";
+// 1.5 s with a diagonal push on the physical plant: IS-MPC solves a QP per
+// tick, so its runs are kept short.
+const std::string kShort = STEPLAB_SOURCE_DIR "/tests/robustness/scenarios/short_push.yaml";
 
 // A measured time, not a result: solve_time_us, wall_time_s, any *_time_us /
 // *_time_s (max_timing_change_s is a result and is compared).
@@ -191,12 +194,13 @@ TEST(Determinism, DcmLateralPushPhysicalPlant) {
 
 TEST(Determinism, IsmpcSparse) {
   if (!HasController("ismpc")) GTEST_SKIP() << "no ismpc controller in this steplab";
-  CheckDeterministic("ismpc_sparse", kSagittal, {"--controller", "ismpc", "--solver", "sparse"});
+  CheckDeterministic("ismpc_sparse", kShort, {"--controller", "ismpc", "--solver", "sparse"});
 }
 
 TEST(Determinism, IsmpcDense) {
   if (!HasController("ismpc")) GTEST_SKIP() << "no ismpc controller in this steplab";
-  CheckDeterministic("ismpc_dense", kLateral, {"--controller", "ismpc", "--solver", "dense"});
+  CheckDeterministic("ismpc_dense", kShort,
+                     {"--controller", "ismpc", "--solver", "dense", "--formulation", "condensed"});
 }
 
 }  // namespace
