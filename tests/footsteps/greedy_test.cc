@@ -50,7 +50,8 @@ TEST(GreedyPlanner, SeedWalkMatchesTable3) {
   EXPECT_EQ(r.plan.steps[0].foot, walk::Foot::kRight);
   EXPECT_EQ(r.plan.steps[1].foot, walk::Foot::kLeft);
   EXPECT_DOUBLE_EQ(r.plan.steps[0].t_impact_s, 0.0);
-  EXPECT_DOUBLE_EQ(r.plan.steps[1].t_impact_s, 0.0);
+  // steps[1] "lands" initial_double_support after the start (walk opens in DS).
+  EXPECT_DOUBLE_EQ(r.plan.steps[1].t_impact_s, Seed().initial_double_support_s);
   // Table 3 (formulations.md §0: times in 10 ms): steady steps (footsteps
   // 3..10) are (1.6141 − 0.2481)/8 = 0.1708 m long on average and last 0.59,
   // 0.59, 0.59, 0.58, 0.58, 0.58, 0.58 s (the 404 → 578 typo excluded), y = ±0.1.
@@ -119,12 +120,12 @@ TEST(GreedyPlanner, TiesTakeTheEarliestSample) {
   s.k_x = 1e-12;
   FootstepPlanner slow(s);
   const PlanResult r1 = slow.Plan(SeedWalk(), TimingMethod::kGreedy);
-  EXPECT_NEAR(r1.plan.steps[2].t_impact_s, s.t_max_s, 1e-9);
+  EXPECT_NEAR(r1.plan.steps[2].t_impact_s - r1.plan.steps[1].t_impact_s, s.t_max_s, 1e-9);
   s = Seed();
   s.k_t = 1e-12;
   FootstepPlanner fast(s);
   const PlanResult r2 = fast.Plan(SeedWalk(), TimingMethod::kGreedy);
-  EXPECT_NEAR(r2.plan.steps[2].t_impact_s, s.t_min_s, 1e-9);
+  EXPECT_NEAR(r2.plan.steps[2].t_impact_s - r2.plan.steps[1].t_impact_s, s.t_min_s, 1e-9);
 }
 
 TEST(GreedyPlanner, ReplanningAnUnchangedPlanReproducesIt) {
