@@ -71,7 +71,7 @@ TEST_P(NominalWalk, ZmpInsideFootstepsOnPlanComBounded) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Tails, NominalWalk,
+INSTANTIATE_TEST_SUITE_P(IsmpcTails, NominalWalk,
                          ::testing::Values(TailKind::kTruncated, TailKind::kPeriodic,
                                            TailKind::kAnticipative),
                          [](const auto& info) { return std::string(ToString(info.param)); });
@@ -100,7 +100,7 @@ TEST_P(SeedPush, AnticipativeRecoversAndAdapts) {
   EXPECT_TRUE(logged);
 }
 
-INSTANTIATE_TEST_SUITE_P(Pushes, SeedPush,
+INSTANTIATE_TEST_SUITE_P(IsmpcPushes, SeedPush,
                          ::testing::Values("seed_push_sagittal", "seed_push_lateral"));
 
 TEST(IsmpcClosedLoop, SagittalPushShortensTheStep) {

@@ -119,7 +119,7 @@ TEST_P(TailTerminalForm, ConstraintBoundsTheCom) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Tails, TailTerminalForm,
+INSTANTIATE_TEST_SUITE_P(IsmpcTails, TailTerminalForm,
                          ::testing::Values(TailKind::kTruncated, TailKind::kPeriodic,
                                            TailKind::kAnticipative),
                          [](const auto& info) { return std::string(ToString(info.param)); });
