@@ -17,6 +17,7 @@ using testing::SeedTick;
 // A tick in single support on a foot of the seed walk (no double support on
 // data feet in the horizon), ZMP at the foot centre.
 void SingleSupportTick(SeedTick* t, double t_k, const Eigen::Vector2d& dcm_offset) {
+  ASSERT_FALSE(walk::PhaseAt(t->plan, t_k).double_support) << t_k;
   const Eigen::Vector2d foot = t->plan.steps[walk::PhaseAt(t->plan, t_k).stance].position;
   t->At(t_k, foot, foot + dcm_offset);
 }
@@ -125,21 +126,26 @@ TEST(IsmpcTiming, NoChangeInsideTheRegion) {
 
 TEST(IsmpcTiming, ShorterStepRestoresFeasibilityAfterAForwardPush) {
   SeedTick t(TailKind::kAnticipative, 1.6, 3.2);
-  const double t_k = 1.3;  // single support on foot 3, impact of foot 4 at 1.74 s
+  const double t_k = 1.3;  // single support on foot j, the impact of j + 1 ahead
   SingleSupportTick(&t, t_k, {0.0, 0.0});
+  const walk::SupportPhase phase = walk::PhaseAt(t.plan, t_k);
+  ASSERT_FALSE(phase.double_support);
+  const int j = phase.stance;
   const FeasibilityRegion before = t.Region();
   Eigen::Vector2d xu(before.max.x() + 0.01, 0.5 * (before.min.y() + before.max.y()));
   t.At(t_k, t.zmp, xu);
   const TimingDecision d = DecideStepTiming(TimingSettings(t), t.plan, t_k, xu, t.Region());
   ASSERT_TRUE(d.triggered);
   ASSERT_TRUE(d.change);
-  EXPECT_EQ(d.step, 4);
+  EXPECT_EQ(d.step, j + 1);
   EXPECT_LT(d.shift_s, -0.01);
-  const double old_impact = t.plan.steps[4].t_impact_s, later = t.plan.steps[5].t_impact_s;
+  const double old_impact = t.plan.steps[j + 1].t_impact_s;
+  const double later = t.plan.steps[j + 2].t_impact_s;
   ApplyStepTiming(d, &t.plan);
-  EXPECT_NEAR(t.plan.steps[4].t_impact_s, old_impact + d.shift_s, 1e-12);
-  EXPECT_NEAR(t.plan.steps[5].t_impact_s, later + d.shift_s, 1e-12);
-  EXPECT_GE(t.plan.steps[4].t_impact_s - t.plan.steps[3].t_impact_s, t.robot.t_min_s - 1e-12);
+  EXPECT_NEAR(t.plan.steps[j + 1].t_impact_s, old_impact + d.shift_s, 1e-12);
+  EXPECT_NEAR(t.plan.steps[j + 2].t_impact_s, later + d.shift_s, 1e-12);
+  EXPECT_GE(t.plan.steps[j + 1].t_impact_s - t.plan.steps[j].t_impact_s,
+            t.robot.t_min_s - 1e-12);
   // The region with the new timing contains x_u (up to the model's neglect of
   // the double-support ramp: 2 mm).
   t.At(t_k, t.zmp, xu);
@@ -159,7 +165,8 @@ TEST(IsmpcTiming, ClippedAtTheShortestStep) {
   ASSERT_TRUE(d.change);
   EXPECT_TRUE(d.clipped);
   // T_min, or the earliest the double support can start (the next sample).
-  const double t_j = t.plan.steps[3].t_impact_s, f = t.plan.double_support_fraction;
+  const int j = walk::PhaseAt(t.plan, t_k).stance;
+  const double t_j = t.plan.steps[j].t_impact_s, f = t.plan.double_support_fraction;
   const double earliest = std::max(t_j + t.robot.t_min_s, (t_k + t.delta - f * t_j) / (1 - f));
   EXPECT_NEAR(d.new_impact_s, earliest, 1e-12);
 }
