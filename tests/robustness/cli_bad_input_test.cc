@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,8 @@ std::vector<std::string> Simulate(std::vector<std::string> extra) {
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
+
+void PrintTo(const FlagCase& c, std::ostream* os) { *os << c.name; }
 
 const std::vector<FlagCase>& FlagCases() {
   static const std::vector<FlagCase> cases = {

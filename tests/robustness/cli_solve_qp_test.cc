@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,8 @@ struct BadMatCase {
   std::vector<std::string> fragments;  // besides the file name
   std::function<void(MatQp&)> change;
 };
+
+void PrintTo(const BadMatCase& c, std::ostream* os) { *os << c.name; }
 
 const std::vector<BadMatCase>& BadMatCases() {
   static const std::vector<BadMatCase> cases = {

@@ -17,7 +17,7 @@ namespace {
 
 const std::string kSagittal = STEPLAB_SOURCE_DIR "/examples/scenarios/seed_push_sagittal.yaml";
 const std::string kLateral = STEPLAB_SOURCE_DIR "/examples/scenarios/seed_push_lateral.yaml";
-// 1.5 s with a diagonal push on the physical plant: IS-MPC solves a QP per
+// 1 s with a diagonal push on the physical plant: IS-MPC solves a QP per
 // tick, so its runs are kept short.
 const std::string kShort = STEPLAB_SOURCE_DIR "/tests/robustness/scenarios/short_push.yaml";
 

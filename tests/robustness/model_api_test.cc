@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <stdexcept>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,8 @@ struct BadCall {
   const char* fragment;  // the message must contain it
   std::function<void(Fixture&)> call;
 };
+
+void PrintTo(const BadCall& c, std::ostream* os) { *os << c.name; }
 
 const std::vector<BadCall>& BadCalls() {
   static const std::vector<BadCall> calls = {

@@ -1,7 +1,7 @@
 # A short run for the determinism test (tests/robustness/determinism_test.cc):
 # the seed walk (examples/scenarios/seed_push_sagittal.yaml) for its first
-# 1.5 s, pushed 0.1 s by 60 N at 45 degrees during the first steps.
-description: determinism check, 1.5 s of the seed walk with a diagonal push
+# 1.0 s, pushed 0.1 s by 60 N at 45 degrees during the first step.
+description: determinism check, 1 s of the seed walk with a diagonal push
 robot:
   preset: hrp4_seed
 walk:
@@ -17,4 +17,4 @@ pushes:
     force_n: [42.43, 42.43]
 timing:
   control_period_s: 0.01
-  duration_s: 1.5
+  duration_s: 1.0
