@@ -19,6 +19,20 @@ int main(int argc, char** argv) {
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& c : commands) c.add(app);
+  // A misspelt subcommand: name it (CLI11 would only say one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : "|") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "steplab: expected a subcommand (" << names << "), got '" << argv[1]
+                << "'; see steplab --help\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

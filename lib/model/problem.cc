@@ -55,9 +55,9 @@ Problem::~Problem() = default;
 // ---- variables -------------------------------------------------------------
 
 BlockId Problem::AddVariables(const std::string& name, int size) {
-  return AddVariables(name, size, Eigen::VectorXd::Constant(size, -kInfinity),
-                      Eigen::VectorXd::Constant(size, kInfinity),
-                      Eigen::VectorXd::Zero(size));
+  const int n = std::max(size, 0);  // a bad size is reported by the overload below
+  return AddVariables(name, size, Eigen::VectorXd::Constant(n, -kInfinity),
+                      Eigen::VectorXd::Constant(n, kInfinity), Eigen::VectorXd::Zero(n));
 }
 
 BlockId Problem::AddVariables(const std::string& name, int size, const Eigen::VectorXd& lower,

@@ -1,5 +1,7 @@
 #include "scenario/yaml_reader.h"
 
+#include <set>
+
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -62,6 +64,16 @@ YamlReader::YamlReader(const YAML::Node& node, std::string file, std::string pat
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     throw InputError(file_ + ": " + (path_.empty() ? "<document>" : path_) +
                      ": expected a mapping, got " + Describe(node_));
+  }
+  // yaml-cpp keeps both entries of a repeated key and lookups see the first:
+  // a later value would be silently ignored, so a repeat is an error.
+  if (node_.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
+      if (!keys.insert(k).second)
+        throw InputError(file_ + ": " + KeyPath(k) + ": expected each key once, got it twice");
+    }
   }
 }
 

@@ -44,7 +44,7 @@ TEST(PlanCommand, WritesThePlanAndItsSummaryForEachMethod) {
     int lines = 0;
     for (char c : csv) lines += c == '\n';
     EXPECT_EQ(lines, 1 + 11);  // header + the initial feet + 9 steps
-    EXPECT_NE(csv.find("\n1,L,0,0.1,0,0\n"), std::string::npos) << csv;
+    EXPECT_NE(csv.find("\n1,L,0,0.1,0,0.4\n"), std::string::npos) << csv;
     const auto json = nlohmann::json::parse(Read(out / "plan.json"));
     EXPECT_EQ(json["method"], method);
     EXPECT_LE(json["cost"].get<double>(), json["greedy_cost"].get<double>() + 1e-12);
