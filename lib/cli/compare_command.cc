@@ -46,6 +46,8 @@ struct CompareOptions {
   // IS-MPC's formulation: the sparse one (states as variables) is the one
   // steplab's sparse QP solver handles fastest (docs/benchmarks.md).
   std::string ismpc_formulation = "sparse";
+  // IS-MPC tails the capability search covers (each costs ~10 runs).
+  std::vector<std::string> capability_tails{"anticipative"};
   bool capability = true;               // also the recoverable-push table
   std::string capability_scenario;      // default: seed_push_sagittal
   double capability_max_force_n = 400;  // bisection upper end
@@ -194,7 +196,8 @@ int RunCompare(const CompareOptions& in) {
   std::vector<Cap> caps;
   if (o.capability)
     for (const auto& c : o.controllers) {
-      const std::vector<std::string> tails = c == "ismpc" ? o.tails : std::vector<std::string>{""};
+      const std::vector<std::string> tails =
+          c == "ismpc" ? o.capability_tails : std::vector<std::string>{""};
       for (const auto& t : tails)
         for (const char* d : {"x", "y"})
           caps.push_back({c, t, d, "capability/" + c + (t.empty() ? "" : "-" + t) + "__" + d});
@@ -436,6 +439,9 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
                   "IS-MPC QP formulation: condensed|sparse (default: sparse)")
       ->check(CLI::IsMember({"condensed", "sparse"}));
+  cmd->add_option("--capability-tails", o->capability_tails,
+                  "IS-MPC tails of the recoverable-push search (default: anticipative, the seed's)")
+      ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
   cmd->add_option("--capability-scenario", o->capability_scenario,
                   "Scenario whose push timing the capability search uses "
                   "(default: seed_push_sagittal.yaml)");
