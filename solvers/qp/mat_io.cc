@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -40,6 +41,8 @@ std::string Dims(const matvar_t* v) {
 VarPtr ReadVar(mat_t* mat, const std::string& path, const char* name, const char* expected) {
   VarPtr v(Mat_VarRead(mat, name));
   if (!v) Fail(path, name, std::string("expected ") + expected + ", got no such variable (or an unreadable one)");
+  if (v->rank < 0 || (v->rank > 0 && v->dims == nullptr))
+    Fail(path, name, std::string("expected ") + expected + ", got an array without dimensions");
   if (v->isComplex) Fail(path, name, std::string("expected ") + expected + ", got a complex array");
   return v;
 }
@@ -69,14 +72,21 @@ Eigen::VectorXd ReadVector(mat_t* mat, const std::string& path, const char* name
   want << "a dense real vector of " << expected_size << " entries";
   VarPtr v = ReadVar(mat, path, name, want.str().c_str());
   std::size_t numel = 1;
-  for (int k = 0; k < v->rank; ++k) numel *= v->dims[k];
+  bool overflow = v->dims == nullptr && v->rank > 0;
+  for (int k = 0; k < v->rank && !overflow; ++k) {
+    if (v->dims[k] != 0 && numel > std::numeric_limits<std::size_t>::max() / v->dims[k]) overflow = true;
+    numel *= v->dims[k];
+  }
+  if (overflow) Fail(path, name, "expected " + want.str() + ", got dimensions that overflow");
   const bool is_vector = v->rank == 2 && (v->dims[0] == 1 || v->dims[1] == 1 || numel == 0);
   double probe;
   if (v->class_type == MAT_C_SPARSE || !is_vector ||
       static_cast<long>(numel) != expected_size || (numel > 0 && !DenseElement(v.get(), 0, &probe)))
     Fail(path, name, "expected " + want.str() + ", got a " + Dims(v.get()) + " array of class " +
                          std::to_string(static_cast<int>(v->class_type)));
-  if (numel > 0 && v->data == nullptr) Fail(path, name, "expected " + want.str() + ", got no data (truncated file?)");
+  if (numel > 0 && (v->data == nullptr || v->data_size <= 0 ||
+                    v->nbytes / static_cast<std::size_t>(v->data_size) < numel))
+    Fail(path, name, "expected " + want.str() + ", got no or too little data (truncated file?)");
   Eigen::VectorXd out(expected_size);
   for (long i = 0; i < expected_size; ++i) {
     DenseElement(v.get(), i, &out[i]);
@@ -101,10 +111,17 @@ double ReadScalar(mat_t* mat, const std::string& path, const char* name) {
   return value;
 }
 
+// Far above the largest Maros–Meszaros problem (BOYD2, n + m < 1e6), far
+// below what would overflow int indices or n*n.
+constexpr int kMaxSize = 100000000;
+
 int ReadSize(mat_t* mat, const std::string& path, const char* name) {
   const double v = ReadScalar(mat, path, name);
-  if (v < 0 || v != std::floor(v) || v > 2e9)
+  if (v < 0 || v != std::floor(v))
     Fail(path, name, "expected a non-negative integer, got " + std::to_string(v));
+  if (v > kMaxSize)
+    Fail(path, name, "expected a size of at most " + std::to_string(kMaxSize) + ", got " +
+                         std::to_string(v));
   return static_cast<int>(v);
 }
 
@@ -118,23 +135,41 @@ SparseMatrix ReadSparse(mat_t* mat, const std::string& path, const char* name, l
                          std::to_string(static_cast<int>(v->class_type)));
   const auto* sp = static_cast<const mat_sparse_t*>(v->data);
   if (sp == nullptr) Fail(path, name, "expected " + want.str() + ", got no data (truncated file?)");
-  if (sp->njc != static_cast<mat_uint32_t>(cols + 1) || sp->jc == nullptr)
+  // Validate the whole compressed-column structure before touching any entry:
+  // matio passes corrupt column pointers and null arrays through unchanged.
+  if (sp->jc == nullptr || static_cast<long>(sp->njc) != cols + 1)
     Fail(path, name, "expected " + std::to_string(cols + 1) + " column pointers, got " +
-                         std::to_string(sp->njc));
+                         std::to_string(sp->jc == nullptr ? 0 : sp->njc));
+  if (sp->jc[0] != 0)
+    Fail(path, name, "expected column pointer 0 to be 0, got " + std::to_string(sp->jc[0]));
+  for (long j = 0; j < cols; ++j)
+    if (sp->jc[j] > sp->jc[j + 1])
+      Fail(path, name, "expected non-decreasing column pointers, got jc(" + std::to_string(j) +
+                           ") = " + std::to_string(sp->jc[j]) + " > jc(" + std::to_string(j + 1) +
+                           ") = " + std::to_string(sp->jc[j + 1]));
   const mat_uint32_t nnz = sp->jc[cols];
-  if (nnz > sp->nir || nnz > sp->ndata || (nnz > 0 && (sp->ir == nullptr || sp->data == nullptr)))
-    Fail(path, name, "expected " + std::to_string(nnz) + " stored entries, got " +
-                         std::to_string(std::min(sp->nir, sp->ndata)) + " (truncated file?)");
-  if (v->data_type != MAT_T_DOUBLE && nnz > 0)
-    Fail(path, name, "expected double values, got data type " + std::to_string(static_cast<int>(v->data_type)));
+  if (nnz > sp->nzmax || nnz > sp->nir || nnz > sp->ndata ||
+      nnz > static_cast<mat_uint32_t>(std::numeric_limits<int>::max()))
+    Fail(path, name, "expected " + std::to_string(nnz) + " stored entries (jc(end)), got nzmax " +
+                         std::to_string(sp->nzmax) + ", " + std::to_string(sp->nir) +
+                         " row indices and " + std::to_string(sp->ndata) +
+                         " values (truncated or corrupt file?)");
+  if (nnz > 0 && sp->ir == nullptr)
+    Fail(path, name, "expected " + std::to_string(nnz) + " row indices, got none (truncated file?)");
+  if (nnz > 0 && sp->data == nullptr)
+    Fail(path, name, "expected " + std::to_string(nnz) + " values, got none (truncated file?)");
+  if (nnz > 0 && v->data_type != MAT_T_DOUBLE)
+    Fail(path, name, "expected double values, got data type " +
+                         std::to_string(static_cast<int>(v->data_type)));
+  for (mat_uint32_t k = 0; k < nnz; ++k)
+    if (static_cast<long>(sp->ir[k]) >= rows)
+      Fail(path, name, "expected row indices below " + std::to_string(rows) + ", got " +
+                           std::to_string(sp->ir[k]) + " at entry " + std::to_string(k));
   const auto* values = static_cast<const double*>(sp->data);
   std::vector<Eigen::Triplet<double, int>> triplets;
   triplets.reserve(nnz);
   for (long j = 0; j < cols; ++j) {
-    if (sp->jc[j] > sp->jc[j + 1]) Fail(path, name, "expected non-decreasing column pointers, got a corrupt matrix");
     for (mat_uint32_t k = sp->jc[j]; k < sp->jc[j + 1]; ++k) {
-      if (static_cast<long>(sp->ir[k]) >= rows)
-        Fail(path, name, "expected row indices below " + std::to_string(rows) + ", got " + std::to_string(sp->ir[k]));
       if (!std::isfinite(values[k])) {
         std::ostringstream s;
         s << "expected finite values, got " << values[k] << " at (" << sp->ir[k] << "," << j << ")";
