@@ -7,7 +7,9 @@
 // and all three residuals are ≤ --eps (the qpbenchmark "mid accuracy" for
 // 1e-6). docs/qp-solvers.md.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -35,15 +37,15 @@ struct Row {
   model::QpResiduals res;
   double objective = 0, time_s = 0;
   bool solved = false;
+  std::string rejected;  // non-empty: the problem itself is bad input (why)
 };
 
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-Row SolveOne(const std::string& file, const std::string& solver, double time_limit_s,
-             double eps) {
-  const model::QpData qp = qp::ReadQpMat(file);
+Row SolveOne(const std::string& file, const model::QpData& qp, const std::string& solver,
+             double time_limit_s, double eps) {
   Row row;
   row.name = qp::QpNameFromPath(file);
   row.n = qp.n();
@@ -70,6 +72,8 @@ Row SolveOne(const std::string& file, const std::string& solver, double time_lim
         gi.Solve(qp, &r);
       }
       status = r.status;
+      if (status == model::SolveStatus::kInvalidProblem)
+        row.rejected = r.message.empty() ? std::string(r.detail) : r.message;
       row.iterations = r.iterations;
       x = r.x;
       y = r.y;
@@ -80,6 +84,8 @@ Row SolveOne(const std::string& file, const std::string& solver, double time_lim
           solver, {{"tol", eps}, {"max_cpu_time", time_limit_s > 0 ? time_limit_s : 1e6}});
       model::Solution sol;
       status = backend->Solve(problem, &sol);
+      if (status == model::SolveStatus::kInvalidProblem)
+        row.rejected = "rejected by " + solver + " as an invalid problem";
       row.iterations = sol.iterations;
       x = sol.x;
       y.resize(qp.m());
@@ -122,21 +128,57 @@ void AddSolveQpCommand(CLI::App& app) {
   cmd->add_option("--eps", args->eps, "tolerance on primal, dual residual and gap (absolute)")
       ->check(CLI::PositiveNumber);
   cmd->callback([args] {
+    if (!std::isfinite(args->eps))
+      throw scenario::InputError("--eps: expected a finite positive number, got " +
+                                 std::to_string(args->eps));
+    if (!std::isfinite(args->time_limit_s))
+      throw scenario::InputError("--time-limit: expected a finite non-negative number, got " +
+                                 std::to_string(args->time_limit_s));
+    const bool single_file = std::filesystem::is_regular_file(args->path);
     const std::vector<std::string> files = qp::ListQpFiles(args->path);
+    std::vector<Row> rows;
+    if (single_file) {
+      // One file: anything wrong with it is bad input (exit 2 via InputError),
+      // detected before any output is written.
+      const model::QpData qp = qp::ReadQpMat(files.front());
+      Row r = SolveOne(files.front(), qp, args->solver, args->time_limit_s, args->eps);
+      if (!r.rejected.empty())
+        throw scenario::InputError(files.front() + ": expected a valid convex QP, got: " +
+                                   r.rejected);
+      rows.push_back(std::move(r));
+    }
     std::printf("%-10s %7s %7s  %-20s %5s %9s %9s %9s %16s %9s %s\n", "problem", "n", "m",
                 "status", "iter", "primal", "dual", "gap", "objective", "time_s", "ok");
-    std::vector<Row> rows;
     int solved = 0;
     double total_s = 0;
-    for (const std::string& f : files) {
-      Row r = SolveOne(f, args->solver, args->time_limit_s, args->eps);
+    const auto print_row = [&](const Row& r) {
       solved += r.solved;
       total_s += r.time_s;
       std::printf("%-10s %7d %7d  %-20s %5d %9.2e %9.2e %9.2e %16.9e %9.3f %s\n", r.name.c_str(),
                   r.n, r.m, r.status.substr(0, 20).c_str(), r.iterations, r.res.primal, r.res.dual,
                   r.res.gap, r.objective, r.time_s, r.solved ? "yes" : "no");
       std::fflush(stdout);
-      rows.push_back(std::move(r));
+    };
+    if (single_file) {
+      print_row(rows.front());
+    } else {
+      // A directory: a bad problem is one failed row of the table.
+      for (const std::string& f : files) {
+        Row r;
+        try {
+          const model::QpData qp = qp::ReadQpMat(f);
+          r = SolveOne(f, qp, args->solver, args->time_limit_s, args->eps);
+          if (!r.rejected.empty()) std::fprintf(stderr, "steplab: %s: %s\n", f.c_str(), r.rejected.c_str());
+        } catch (const scenario::InputError& e) {
+          r = Row{};
+          r.name = qp::QpNameFromPath(f);
+          r.status = "bad_input";
+          r.rejected = e.what();
+          std::fprintf(stderr, "steplab: %s\n", e.what());
+        }
+        print_row(r);
+        rows.push_back(std::move(r));
+      }
     }
     std::printf("total: %d / %zu solved to %.0e (%s), %.2f s\n", solved, rows.size(), args->eps,
                 args->solver.c_str(), total_s);
@@ -145,16 +187,34 @@ void AddSolveQpCommand(CLI::App& app) {
       j["solver"] = args->solver;
       j["eps"] = args->eps;
       j["time_limit_s"] = args->time_limit_s;
-      for (const Row& r : rows)
-        j["problems"].push_back({{"name", r.name}, {"n", r.n}, {"m", r.m}, {"status", r.status},
-                                 {"iterations", r.iterations}, {"primal_residual", r.res.primal},
-                                 {"dual_residual", r.res.dual}, {"duality_gap", r.res.gap},
-                                 {"objective", r.objective}, {"time_s", r.time_s},
-                                 {"solved", r.solved}});
+      for (const Row& r : rows) {
+        nlohmann::json p = {{"name", r.name}, {"n", r.n}, {"m", r.m}, {"status", r.status},
+                            {"iterations", r.iterations}, {"primal_residual", r.res.primal},
+                            {"dual_residual", r.res.dual}, {"duality_gap", r.res.gap},
+                            {"objective", r.objective}, {"time_s", r.time_s},
+                            {"solved", r.solved}};
+        if (!r.rejected.empty()) p["rejected"] = r.rejected;
+        j["problems"].push_back(p);
+      }
       j["total"] = {{"problems", rows.size()}, {"solved", solved}, {"time_s", total_s}};
-      std::ofstream out(args->json);
-      if (!out) throw scenario::InputError(args->json + ": expected a writable file");
-      out << j.dump(2) << "\n";
+      // Atomically: a temporary next to the target, renamed when complete.
+      const std::string tmp = args->json + ".tmp";
+      {
+        std::ofstream out(tmp);
+        if (!out) throw scenario::InputError(args->json + ": expected a writable file");
+        out << j.dump(2) << "\n";
+        out.close();
+        if (!out) {
+          std::filesystem::remove(tmp);
+          throw scenario::InputError(args->json + ": expected a writable file, got a write error");
+        }
+      }
+      std::error_code ec;
+      std::filesystem::rename(tmp, args->json, ec);
+      if (ec) {
+        std::filesystem::remove(tmp, ec);
+        throw scenario::InputError(args->json + ": expected a writable file, got " + ec.message());
+      }
     }
   });
 }
