@@ -102,7 +102,7 @@ Row SolveOne(const std::string& file, const model::QpData& qp, const std::string
   }
   row.time_s = Since(start);
   row.status = model::ToString(status);
-  if (x.size() == qp.n() && y.size() == qp.m()) {
+  if (row.rejected.empty() && x.size() == qp.n() && y.size() == qp.m()) {
     row.res = model::ComputeQpResiduals(qp, x, y);
     row.objective = model::QpObjective(qp, x);
   }
