@@ -69,6 +69,7 @@ std::string TestName(const testing::TestParamInfo<std::string>& info) {
 // sanitizer run.
 INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat_slow", ".mat")),
                          TestName);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(BadScenario);  // scenarios: the fast executable
 #else
 INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(BadInputFiles("scenario", ".yaml")),
                          TestName);
