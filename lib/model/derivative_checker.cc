@@ -53,6 +53,26 @@ bool PatternInRange(const std::vector<SparsityEntry>& pattern, int rows, int col
   return true;
 }
 
+// Central differences of a vector function: column j is
+// (f(x + h e_j) − f(x − h e_j)) / 2h with h = step · max(1, |x_j|).
+// `f(x, out)` writes `rows` values.
+template <typename F>
+Eigen::MatrixXd CentralDifferences(const Eigen::VectorXd& x_local, int rows, double step, F f) {
+  const int n = static_cast<int>(x_local.size());
+  Eigen::MatrixXd numeric(rows, n);
+  Eigen::VectorXd x = x_local, fp(rows), fm(rows);
+  for (int j = 0; j < n; ++j) {
+    const double h = step * std::max(1.0, std::abs(x_local[j]));
+    x[j] = x_local[j] + h;
+    f(x, fp);
+    x[j] = x_local[j] - h;
+    f(x, fm);
+    x[j] = x_local[j];
+    numeric.col(j) = (fp - fm) / (2 * h);
+  }
+  return numeric;
+}
+
 }  // namespace
 
 DerivativeCheck CheckJacobian(const NonlinearConstraint& term, const Eigen::VectorXd& x_local,
@@ -69,17 +89,8 @@ DerivativeCheck CheckJacobian(const NonlinearConstraint& term, const Eigen::Vect
     analytic(pattern[k].first, pattern[k].second) += values[k];
     declared.insert(pattern[k]);
   }
-  Eigen::MatrixXd numeric(m, n);
-  Eigen::VectorXd x = x_local, gp(m), gm(m);
-  for (int j = 0; j < n; ++j) {
-    const double h = step * std::max(1.0, std::abs(x_local[j]));
-    x[j] = x_local[j] + h;
-    term.Evaluate(x, gp);
-    x[j] = x_local[j] - h;
-    term.Evaluate(x, gm);
-    x[j] = x_local[j];
-    numeric.col(j) = (gp - gm) / (2 * h);
-  }
+  const Eigen::MatrixXd numeric = CentralDifferences(
+      x_local, m, step, [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) { term.Evaluate(x, g); });
   return Compare(analytic, numeric, declared, tolerance,
                  "Jacobian of '" + term.name() + "'");
 }
@@ -155,17 +166,8 @@ DerivativeCheck CheckHessian(const NonlinearConstraint& term, const Eigen::Vecto
     for (size_t k = 0; k < jp.size(); ++k) g[jp[k].second] += lambda[jp[k].first] * jv[k];
     return g;
   };
-  Eigen::MatrixXd numeric(n, n);
-  Eigen::VectorXd x = x_local;
-  for (int j = 0; j < n; ++j) {
-    const double h = step * std::max(1.0, std::abs(x_local[j]));
-    x[j] = x_local[j] + h;
-    const Eigen::VectorXd gp = grad(x);
-    x[j] = x_local[j] - h;
-    const Eigen::VectorXd gm = grad(x);
-    x[j] = x_local[j];
-    numeric.col(j) = (gp - gm) / (2 * h);
-  }
+  const Eigen::MatrixXd numeric = CentralDifferences(
+      x_local, n, step, [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) { g = grad(x); });
   return Compare(analytic, numeric, declared, tolerance, "Hessian of '" + term.name() + "'");
 }
 
@@ -185,17 +187,10 @@ DerivativeCheck CheckHessian(const NonlinearCost& term, const Eigen::VectorXd& x
   term.FillHessian(x_local, values.data());
   std::set<std::pair<int, int>> declared;
   const Eigen::MatrixXd analytic = SymmetricFromUpper(pattern, values, n, &declared);
-  Eigen::MatrixXd numeric(n, n);
-  Eigen::VectorXd x = x_local, gp(n), gm(n);
-  for (int j = 0; j < n; ++j) {
-    const double h = step * std::max(1.0, std::abs(x_local[j]));
-    x[j] = x_local[j] + h;
-    term.FillGradient(x, gp);
-    x[j] = x_local[j] - h;
-    term.FillGradient(x, gm);
-    x[j] = x_local[j];
-    numeric.col(j) = (gp - gm) / (2 * h);
-  }
+  const Eigen::MatrixXd numeric =
+      CentralDifferences(x_local, n, step, [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+        term.FillGradient(x, g);
+      });
   return Compare(analytic, numeric, declared, tolerance, "Hessian of '" + term.name() + "'");
 }
 
