@@ -7,8 +7,9 @@
 #   ./setup.sh main     ... and run the main job (the push-recovery comparison)
 #   ./setup.sh test     ... and run the whole test suite: in Release (build/),
 #                       under ASan+UBSan+LeakSanitizer (build-asan/; tests
-#                       labelled "slow" are skipped there), then the fuzzers
-#                       scenario-loader fuzzer for FUZZ_SECONDS (default 60)
+#                       labelled "slow" are skipped there), then both fuzzers
+#                       (scenario loader, MAT reader) for FUZZ_SECONDS each
+#                       (default 60)
 #
 # Environment: JOBS (parallel build jobs, default: number of cores).
 set -euo pipefail
@@ -18,7 +19,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev coinor-libipopt-dev libsuitesparse-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libmatio-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libmatio-dev zlib1g-dev
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev
 )
@@ -69,11 +70,10 @@ case "${1:-}" in
     (cd build && ctest --output-on-failure -j "$jobs")
     build build-asan -DCMAKE_BUILD_TYPE=Debug -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
     (cd build-asan && ctest --output-on-failure -j "$jobs" -LE slow)
-    # libFuzzer (clang, ASan+UBSan) for a bounded time (FUZZ_SECONDS). Only the
-    # scenario loader: the MAT fuzzer still finds matio allocating gigabytes on
-    # small corrupt compressed files (docs/robustness.md); run it by hand with
-    # `.ci/fuzz.sh mat`.
-    .ci/fuzz.sh scenario
+    # libFuzzer (clang, ASan+UBSan): the scenario loader and the MAT reader,
+    # FUZZ_SECONDS (default 60) each; fails on any crash, leak, timeout, OOM
+    # or broken property (docs/robustness.md).
+    .ci/fuzz.sh
     ;;
   *) echo "usage: ./setup.sh [build|main|test]" >&2; exit 2 ;;
 esac

@@ -18,9 +18,14 @@
 
 namespace steplab::qp {
 
-// Reads `path`. Throws scenario::InputError "<path>: <variable>: expected ...,
-// got ..." for a missing, truncated or corrupt file, a missing variable, a
-// wrong type or size, NaN, a non-symmetric P or l > u.
+// Reads `path`, a MATLAB 5 MAT file (7.3/HDF5 and version 4 are rejected).
+// Before matio reads anything, the file's structure is checked against its
+// own declared sizes (dimensions, element sizes, inflated sizes, at most
+// 256 MiB inflated; mat_io.cc, docs/robustness.md), so a corrupt file fails
+// fast instead of making matio allocate what it claims. Throws
+// scenario::InputError "<path>: <variable>: expected ..., got ..." for a
+// missing, truncated or corrupt file, a missing variable, a wrong type or
+// size, NaN, a non-symmetric P or l > u.
 model::QpData ReadQpMat(const std::string& path);
 
 // Writes `qp` (P given as its upper triangle) in the same layout, P stored

@@ -34,6 +34,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_path(MATIO_INCLUDE_DIR matio.h REQUIRED)
 find_library(MATIO_LIBRARY matio REQUIRED)
+find_package(ZLIB REQUIRED)
 
 set(SANITIZERS address,undefined)
 add_compile_options(-fsanitize=fuzzer-no-link,${SANITIZERS} -fno-sanitize-recover=undefined
@@ -57,7 +58,7 @@ add_library(fuzz_mat_lib STATIC
   ${STEPLAB_ROOT}/solvers/qp/mat_io.cc)
 target_include_directories(fuzz_mat_lib PUBLIC ${STEPLAB_ROOT}/lib ${STEPLAB_ROOT}/solvers
                            PRIVATE ${MATIO_INCLUDE_DIR})
-target_link_libraries(fuzz_mat_lib PUBLIC Eigen3::Eigen ${MATIO_LIBRARY})
+target_link_libraries(fuzz_mat_lib PUBLIC Eigen3::Eigen ${MATIO_LIBRARY} ZLIB::ZLIB)
 
 function(steplab_add_fuzzer name source lib)
   add_executable(${name} ${source})

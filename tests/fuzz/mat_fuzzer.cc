@@ -3,8 +3,10 @@
 //
 // The property (issue 10): ReadQpMat either returns a QP that passes
 // model::ValidateQpData, or throws scenario::InputError whose message names
-// the file. Any other exception, a crash, a sanitizer report or a hang is a
-// defect.
+// the file. Any other exception, a crash, a sanitizer report, a hang or an
+// oversized allocation (ReadQpMat checks every size the file declares before
+// matio allocates; ASan's default is to abort on a malloc it cannot serve) is
+// a defect.
 #include <matio.h>
 #include <unistd.h>
 
@@ -41,10 +43,6 @@ struct RemoveAtExit {
 } remove_at_exit;
 
 }  // namespace
-
-// Under ASan a malloc too large to serve aborts by default; a normal build
-// gets NULL, which matio handles. Fuzz the behaviour users get.
-extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
 
 // matio logs every problem it meets on stderr; that would drown libFuzzer's
 // output (and slow it down). FUZZ_MAT_VERBOSE=1 keeps the messages.

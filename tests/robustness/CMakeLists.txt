@@ -4,11 +4,6 @@
 steplab_add_test(NAME test_robustness_bad_inputs
   SOURCES bad_inputs_test.cc
   DEPS steplab::scenario steplab::qp steplab::model)
-steplab_add_test(NAME test_robustness_bad_inputs_slow
-  SOURCES bad_inputs_test.cc
-  DEPS steplab::scenario steplab::qp steplab::model
-  LABELS slow)
-target_compile_definitions(test_robustness_bad_inputs_slow PRIVATE STEPLAB_BAD_INPUTS_SLOW)
 steplab_add_test(NAME test_robustness_model_api
   SOURCES model_api_test.cc
   DEPS steplab::model)

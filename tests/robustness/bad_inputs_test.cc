@@ -15,10 +15,9 @@
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 
-// Under AddressSanitizer a malloc too large to serve aborts by default; in a
-// normal build it returns NULL, which matio handles. Behave like the normal
-// build so that the corrupt-size MAT files test the reader, not ASan.
-extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+// No allocator_may_return_null here: ReadQpMat checks every size a MAT file
+// declares before matio allocates (mat_io.cc), so an oversized malloc under
+// ASan is a defect this test must see.
 
 namespace steplab::robustness {
 namespace {
@@ -63,14 +62,6 @@ std::string TestName(const testing::TestParamInfo<std::string>& info) {
   return name;
 }
 
-#ifdef STEPLAB_BAD_INPUTS_SLOW
-// Inputs that make matio allocate gigabytes or spin for seconds before the
-// reader rejects them (docs/robustness.md): labelled slow, skipped in the
-// sanitizer run.
-INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat_slow", ".mat")),
-                         TestName);
-GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(BadScenario);  // scenarios: the fast executable
-#else
 INSTANTIATE_TEST_SUITE_P(Files, BadScenario, testing::ValuesIn(BadInputFiles("scenario", ".yaml")),
                          TestName);
 INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat", ".mat")), TestName);
@@ -80,7 +71,6 @@ INSTANTIATE_TEST_SUITE_P(Files, BadMat, testing::ValuesIn(BadInputFiles("mat", "
 TEST(BadInputCorpus, HasFiles) {
   EXPECT_GE(BadInputFiles("scenario", ".yaml").size(), 10u);
   EXPECT_GE(BadInputFiles("mat", ".mat").size(), 3u);
-  EXPECT_GE(BadInputFiles("mat_slow", ".mat").size(), 1u);
 }
 
 TEST(BadInputCorpus, MissingFilesAreInputErrors) {
@@ -89,7 +79,6 @@ TEST(BadInputCorpus, MissingFilesAreInputErrors) {
   EXPECT_THROW(qp::ReadQpMat(BadInputsDir() + "/no_such_file.mat"), InputError);
   EXPECT_THROW(qp::ReadQpMat(BadInputsDir()), InputError);  // a directory
 }
-#endif
 
 }  // namespace
 }  // namespace steplab::robustness
