@@ -37,16 +37,27 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
                                 " (use the sparse solver for large QPs)");
   n_ = n;
   m_ = m;
-  for (Eigen::MatrixXd* M : {&G_, &L_, &J0_, &J_, &R_}) M->setZero(n, n);
+  for (Eigen::MatrixXd* M : {&L_, &R_}) M->setZero(n, n);
   Ad_.setZero(n, m);
-  for (Eigen::VectorXd* v : {&a_, &x_, &x_center_, &d_, &z_, &r_, &np_, &rpx_, &raty_})
+  B_.setZero(n, m);
+  for (Eigen::VectorXd* v : {&a_, &at_, &x_, &x_center_, &w_, &z_, &l_diag_, &rpx_, &raty_})
     v->setZero(n);
-  u_.setZero(n + 1);
+  for (Eigen::VectorXd* v : {&v_, &rt_, &r_, &u_}) v->setZero(n + 1);
   for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_}) v->setZero(m);
   active_.assign(n + 1, Side{0, 1.0});
   warm_.assign(n + 1, Side{0, 1.0});
   is_active_lo_.assign(m, 0);
   is_active_up_.assign(m, 0);
+  b_valid_.assign(m, 0);
+  // Pattern caches, sized for this structure (a later Solve with more
+  // nonzeros still works, uncached).
+  p_outer_.assign(n + 1, 0);
+  p_inner_.assign(qp.P.nonZeros(), 0);
+  p_values_.assign(qp.P.nonZeros(), 0.0);
+  a_outer_.assign(n + 1, 0);
+  a_inner_.assign(qp.A.nonZeros(), 0);
+  factor_valid_ = false;
+  pattern_cached_ = false;
   q_ = 0;
   num_warm_ = 0;
 }
@@ -59,29 +70,153 @@ void DenseActiveSetSolver::SetWarmStartFromDuals(const Eigen::VectorXd& y) {
     if (y[i] != 0) warm_[num_warm_++] = Side{i, y[i] < 0 ? 1.0 : -1.0};
 }
 
-bool DenseActiveSetSolver::Factorise() {
+namespace {
+
+// Whether the pattern (outer, inner) of M equals the cached one; copies it
+// into the cache when it differs and fits. `cached` says whether the cache
+// now holds M's pattern.
+bool SamePattern(const model::SparseMatrix& M, std::vector<int>* outer, std::vector<int>* inner,
+                 bool* cached) {
+  const int cols = static_cast<int>(M.cols());
+  const int nnz = static_cast<int>(M.nonZeros());
+  const int* mo = M.outerIndexPtr();
+  const int* mi = M.innerIndexPtr();
+  bool same = *cached && static_cast<int>(outer->size()) == cols + 1 && (*outer)[cols] == nnz &&
+              M.isCompressed();
+  for (int j = 0; same && j <= cols; ++j) same = (*outer)[j] == mo[j];
+  for (int k = 0; same && k < nnz; ++k) same = (*inner)[k] == mi[k];
+  if (same) return true;
+  *cached = M.isCompressed() && static_cast<int>(outer->size()) == cols + 1 &&
+            static_cast<int>(inner->size()) >= nnz;
+  if (*cached) {
+    std::copy(mo, mo + cols + 1, outer->begin());
+    std::copy(mi, mi + nnz, inner->begin());
+  }
+  return false;
+}
+
+}  // namespace
+
+bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result) {
   const int n = n_;
-  for (int j = 0; j < n; ++j) {
-    double s = G_(j, j);
-    for (int k = 0; k < j; ++k) s -= L_(j, k) * L_(j, k);
-    if (!(s > 0)) return false;
-    const double ljj = std::sqrt(s);
-    L_(j, j) = ljj;
-    for (int i = j + 1; i < n; ++i) {
-      double t = G_(i, j);
-      for (int k = 0; k < j; ++k) t -= L_(i, k) * L_(j, k);
-      L_(i, j) = t / ljj;
+  bool finite = qp.q.allFinite();
+  for (int i = 0; i < m_; ++i)
+    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]) || qp.l[i] > qp.u[i]) finite = false;
+  // P: unchanged pattern and values keep the factorisation.
+  bool p_cached = factor_valid_;
+  const bool p_same = SamePattern(qp.P, &p_outer_, &p_inner_, &p_cached);
+  const int p_nnz = static_cast<int>(qp.P.nonZeros());
+  const double* pv = qp.P.valuePtr();
+  bool p_changed = !p_same || !factor_valid_;
+  for (int k = 0; k < p_nnz; ++k) {
+    finite = finite && std::isfinite(pv[k]);
+    if (!p_changed && pv[k] != p_values_[k]) p_changed = true;
+  }
+  // A: the dense copy is rewritten only where the values change; the
+  // transformed normal of a changed row is recomputed when next used.
+  const bool a_same = SamePattern(qp.A, &a_outer_, &a_inner_, &pattern_cached_);
+  if (!a_same) {
+    Ad_.setZero();
+    std::fill(b_valid_.begin(), b_valid_.end(), 0);
+  }
+  for (int j = 0; j < n; ++j)
+    for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it) {
+      const double v = it.value();
+      finite = finite && std::isfinite(v);
+      double& d = Ad_(j, it.row());
+      if (d != v) {
+        d = v;
+        b_valid_[it.row()] = 0;
+      }
+    }
+  if (!finite) {
+    result->message = "P, q or A has a non-finite value, or l has NaN or l > u";
+    factor_valid_ = false;
+    return false;
+  }
+  if (!p_changed) return true;
+  factor_valid_ = false;
+  std::fill(b_valid_.begin(), b_valid_.end(), 0);
+  if (p_cached && p_nnz <= static_cast<int>(p_values_.size()))
+    std::copy(pv, pv + p_nnz, p_values_.begin());
+  diag_max_ = 1.0;
+  diagonal_ = true;
+  for (int j = 0; j < n; ++j)
+    for (model::SparseMatrix::InnerIterator it(qp.P, j); it; ++it) {
+      if (it.row() == j) diag_max_ = std::max(diag_max_, std::abs(it.value()));
+      else if (it.value() != 0) diagonal_ = false;
+    }
+  // P itself when it is numerically positive definite, else P + εI.
+  if (Factorise(qp.P, 0.0)) {
+    eps_reg_ = 0;
+  } else {
+    eps_reg_ = settings_.regularisation * diag_max_;
+    if (!Factorise(qp.P, eps_reg_)) {
+      std::ostringstream s;
+      s << "P is not positive semidefinite: the Cholesky factorisation of P + eps*I (eps = "
+        << eps_reg_ << ") failed; the dense solver accepts convex QPs only";
+      result->message = s.str();
+      return false;
     }
   }
-  // J0 = L⁻ᵀ (upper triangular): solve Lᵀ J0 = I column by column.
-  J0_.setZero();
-  for (int c = 0; c < n; ++c)
-    for (int i = c; i >= 0; --i) {
-      double v = (i == c) ? 1.0 : 0.0;
-      for (int k = i + 1; k <= c; ++k) v -= L_(k, i) * J0_(k, c);
-      J0_(i, c) = v / L_(i, i);
-    }
+  factor_valid_ = p_cached;
+  // Uncacheable pattern: factorise again next time.
   return true;
+}
+
+bool DenseActiveSetSolver::Factorise(const model::SparseMatrix& P, double eps) {
+  const int n = n_;
+  // Lower triangle of G = P + eps I (P is stored as its upper triangle),
+  // then a left-looking Cholesky in place.
+  L_.setZero();
+  for (int j = 0; j < n; ++j) L_(j, j) = eps;
+  for (int j = 0; j < n; ++j)
+    for (model::SparseMatrix::InnerIterator it(P, j); it; ++it) L_(j, it.row()) += it.value();
+  const double tol = eps > 0 ? 0.0 : settings_.pd_tolerance;
+  for (int j = 0; j < n; ++j) {
+    const double gjj = L_(j, j);
+    if (j > 0) {
+      L_.col(j).tail(n - j).noalias() -=
+          L_.block(j, 0, n - j, j) * L_.row(j).head(j).transpose();
+    }
+    const double s = L_(j, j);
+    if (!(s > tol * std::abs(gjj)) || !(s > 0)) return false;
+    const double ljj = std::sqrt(s);
+    L_(j, j) = ljj;
+    L_.col(j).tail(n - j - 1) /= ljj;
+    l_diag_[j] = ljj;
+  }
+  // Keep the upper triangle zero so that L_ reads as L.
+  for (int j = 1; j < n; ++j) L_.col(j).head(j).setZero();
+  return true;
+}
+
+void DenseActiveSetSolver::SolveL(double* v) const {
+  Eigen::Map<Eigen::VectorXd> x(v, n_);
+  if (diagonal_) {
+    x.array() /= l_diag_.array();
+  } else {
+    L_.triangularView<Eigen::Lower>().solveInPlace(x);
+  }
+}
+
+void DenseActiveSetSolver::SolveLt(double* v) const {
+  Eigen::Map<Eigen::VectorXd> x(v, n_);
+  if (diagonal_) {
+    x.array() /= l_diag_.array();
+  } else {
+    L_.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
+  }
+}
+
+const double* DenseActiveSetSolver::Normal(int row) {
+  double* b = B_.col(row).data();
+  if (!b_valid_[row]) {
+    B_.col(row) = Ad_.col(row);
+    SolveL(b);
+    b_valid_[row] = 1;
+  }
+  return b;
 }
 
 double DenseActiveSetSolver::Slack(const Side& s, const model::QpData& qp) const {
@@ -98,38 +233,81 @@ bool DenseActiveSetSolver::Violated(const Side& s, const model::QpData& qp, doub
   return *slack < -1e-3 * settings_.eps_abs;
 }
 
-void DenseActiveSetSolver::AddConstraint(const Side& s, double u_plus) {
+double DenseActiveSetSolver::Project(const double* b_raw, double sign) {
   const int n = n_, q = q_;
-  // Rotate d[q..n-1] into d[q], applying the rotations to J's columns.
-  for (int j = n - 1; j > q; --j) {
-    const double a = d_[j - 1], b = d_[j];
-    if (b == 0.0) continue;
-    const double h = std::hypot(a, b), c = a / h, sn = b / h;
-    d_[j - 1] = h;
-    d_[j] = 0.0;
-    for (int k = 0; k < n; ++k) {
-      const double p = J_(k, j - 1), t = J_(k, j);
-      J_(k, j - 1) = c * p + sn * t;
-      J_(k, j) = -sn * p + c * t;
-    }
+  Eigen::Map<const Eigen::VectorXd> b(b_raw, n);
+  w_ = sign * b;
+  const double b_norm = w_.norm();
+  rt_.head(q).setZero();
+  r_.head(q).setZero();
+  for (int pass = 0; pass < 2; ++pass) {
+    if (q == 0) break;
+    for (int j = 0; j < q; ++j)
+      v_[j] = active_[j].sign * B_.col(active_[j].row).dot(w_);
+    auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+    R.transpose().solveInPlace(v_.head(q));  // v ← R⁻ᵀ B_Wᵀ w
+    rt_.head(q) += v_.head(q);
+    R.solveInPlace(v_.head(q));  // v ← R⁻¹ R⁻ᵀ B_Wᵀ w
+    r_.head(q) += v_.head(q);
+    for (int j = 0; j < q; ++j) w_.noalias() -= (active_[j].sign * v_[j]) * B_.col(active_[j].row);
+    // Twice is enough (Kahan–Parlett): repeat only after heavy cancellation.
+    if (w_.norm() > 0.5 * b_norm) break;
   }
-  for (int k = 0; k <= q; ++k) R_(k, q) = d_[k];
+  return w_.norm();
+}
+
+void DenseActiveSetSolver::Append(const Side& s, double rho, double u_plus) {
+  const int q = q_;
+  R_.col(q).head(q) = rt_.head(q);
+  R_(q, q) = rho;
   active_[q] = s;
   u_[q] = u_plus;
   (s.sign > 0 ? is_active_lo_ : is_active_up_)[s.row] = 1;
   ++q_;
 }
 
+bool DenseActiveSetSolver::TryAppend(const Side& s) {
+  if (q_ >= n_) return false;
+  const double* b = Normal(s.row);
+  const double rho = Project(b, s.sign);
+  const double b_norm = Eigen::Map<const Eigen::VectorXd>(b, n_).norm();
+  if (!(rho > 1e-10 * std::max(1.0, b_norm))) return false;
+  Append(s, rho, 0.0);
+  return true;
+}
+
+void DenseActiveSetSolver::ComputeMultipliers(const model::QpData& qp) {
+  // RᵀR u = β_W + B_Wᵀ ã, with β the bounds of the active sides.
+  const int q = q_;
+  if (q == 0) return;
+  for (int j = 0; j < q; ++j) {
+    const Side& s = active_[j];
+    const double beta = s.sign > 0 ? qp.l[s.row] : -qp.u[s.row];
+    u_[j] = beta + s.sign * B_.col(s.row).dot(at_);
+  }
+  auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+  R.transpose().solveInPlace(u_.head(q));
+  R.solveInPlace(u_.head(q));
+}
+
+void DenseActiveSetSolver::ComputePrimal() {
+  // y = −ã + B_W u, x = L⁻ᵀ y.
+  x_ = -at_;
+  for (int j = 0; j < q_; ++j) x_.noalias() += (active_[j].sign * u_[j]) * B_.col(active_[j].row);
+  SolveLt(x_.data());
+}
+
 void DenseActiveSetSolver::DropConstraint(int k) {
-  const int n = n_, q = q_;
+  const int q = q_;
   const Side gone = active_[k];
   (gone.sign > 0 ? is_active_lo_ : is_active_up_)[gone.row] = 0;
   for (int c = k; c < q - 1; ++c) {
     active_[c] = active_[c + 1];
     u_[c] = u_[c + 1];
-    for (int i = 0; i < q; ++i) R_(i, c) = R_(i, c + 1);
+    R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
   }
-  // R is upper Hessenberg from column k on: restore it with rotations.
+  // R is upper Hessenberg from column k on: restore it with rotations of
+  // its rows (the implicit Q absorbs them).
   for (int j = k; j < q - 1; ++j) {
     const double a = R_(j, j), b = R_(j + 1, j);
     if (b == 0.0) continue;
@@ -140,52 +318,67 @@ void DenseActiveSetSolver::DropConstraint(int k) {
       R_(j + 1, col) = -sn * p + c * t;
     }
     R_(j + 1, j) = 0.0;
-    for (int r = 0; r < n; ++r) {
-      const double p = J_(r, j), t = J_(r, j + 1);
-      J_(r, j) = c * p + sn * t;
-      J_(r, j + 1) = -sn * p + c * t;
-    }
   }
-  for (int i = 0; i < q; ++i) R_(i, q - 1) = 0.0;
+  R_.col(q - 1).head(q).setZero();
   --q_;
 }
 
 bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, bool* limit) {
-  const int n = n_, m = m_;
+  const int m = m_;
   *limit = false;
-  // Unconstrained minimum x = −G⁻¹a = −J0 J0ᵀ a.
-  d_.noalias() = J0_.transpose() * a_;
-  x_.noalias() = -J0_ * d_;
-  J_ = J0_;
+  at_ = a_;
+  SolveL(at_.data());
   q_ = 0;
   std::fill(is_active_lo_.begin(), is_active_lo_.end(), 0);
   std::fill(is_active_up_.begin(), is_active_up_.end(), 0);
-  ax_.noalias() = Ad_.transpose() * x_;
-  int eq_next = 0, warm_next = 0;
+  // Install the equalities and the warm-start sides at once (no primal
+  // steps), skipping dependent normals; then drop negative multipliers.
+  for (int i = 0; i < m; ++i)
+    if (qp.l[i] == qp.u[i]) TryAppend(Side{i, 1.0});
   const int num_warm = settings_.warm_start ? num_warm_ : 0;
+  for (int k = 0; k < num_warm; ++k) {
+    const Side w = warm_[k];
+    if (w.row >= m || qp.l[w.row] == qp.u[w.row]) continue;
+    if (w.sign > 0 ? IsInfiniteBound(qp.l[w.row]) : IsInfiniteBound(qp.u[w.row])) continue;
+    if (is_active_lo_[w.row] || is_active_up_[w.row]) continue;
+    TryAppend(w);
+  }
+  for (;;) {
+    ComputeMultipliers(qp);
+    int worst = -1;
+    double u_min = 0;
+    for (int j = 0; j < q_; ++j) {
+      const int i = active_[j].row;
+      if (qp.l[i] != qp.u[i] && u_[j] < u_min) {
+        u_min = u_[j];
+        worst = j;
+      }
+    }
+    if (worst < 0) break;
+    DropConstraint(worst);
+  }
+  ComputePrimal();
+  SparseProduct(qp.A, qp.A.valuePtr(), x_.data(), ax_.data());
+  int eq_next = 0;
   for (;;) {
     if (*iterations >= settings_.max_iter ||
         (settings_.time_limit_s > 0 && Now() > deadline_s_)) {
       *limit = true;
       return true;
     }
-    // Choose the constraint to add: equalities, then the warm-start list,
-    // then the most violated side.
+    // Choose the constraint to add: an equality left out as dependent that
+    // is not satisfied, then the most violated side.
     Side p{-1, 1.0};
     bool is_eq = false;
-    double s_p = 0;
     while (eq_next < m && p.row < 0) {
       const int i = eq_next++;
-      if (qp.l[i] == qp.u[i]) {
+      if (qp.l[i] == qp.u[i] && !is_active_lo_[i] && !is_active_up_[i]) {
         const double s0 = ax_[i] - qp.l[i];
-        p = Side{i, s0 > 0 ? -1.0 : 1.0};
-        is_eq = true;
+        if (std::abs(s0) > 1e-3 * settings_.eps_abs) {
+          p = Side{i, s0 > 0 ? -1.0 : 1.0};
+          is_eq = true;
+        }
       }
-    }
-    while (p.row < 0 && warm_next < num_warm) {
-      const Side w = warm_[warm_next++];
-      double s;
-      if (w.row < m && Violated(w, qp, &s)) p = w;
     }
     if (p.row < 0) {
       double worst = 0;
@@ -199,19 +392,14 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
         }
     }
     if (p.row < 0) return true;  // no violated constraint: optimal
-    s_p = Slack(p, qp);
+    double s_p = Slack(p, qp);
     double u_plus = 0;
     for (;;) {
       ++*iterations;
-      np_ = p.sign * Ad_.col(p.row);
-      d_.noalias() = J_.transpose() * np_;
+      const double* b = Normal(p.row);
+      const double b_norm = Eigen::Map<const Eigen::VectorXd>(b, n_).norm();
+      const double rho = Project(b, p.sign);
       const int q = q_;
-      z_.noalias() = J_.rightCols(n - q) * d_.tail(n - q);
-      for (int j = q - 1; j >= 0; --j) {  // r = R⁻¹ d[0:q]
-        double v = d_[j];
-        for (int k = j + 1; k < q; ++k) v -= R_(j, k) * r_[k];
-        r_[j] = v / R_(j, j);
-      }
       double t1 = kInf;
       int drop = -1;
       for (int j = 0; j < q; ++j) {
@@ -222,8 +410,7 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
           drop = j;
         }
       }
-      const double dq = d_.tail(n - q).norm();
-      const bool dependent = !(dq > 1e-12 * std::max(1.0, d_.norm()));
+      const bool dependent = !(rho > 1e-12 * std::max(1.0, b_norm)) || q >= n_;
       if (dependent) {
         if (is_eq && std::abs(s_p) <= 1e-3 * settings_.eps_abs) break;  // consistent, redundant
         if (drop < 0) return false;  // no step possible: infeasible
@@ -232,15 +419,18 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
         DropConstraint(drop);
         continue;
       }
-      const double t2 = -s_p / z_.dot(np_);
+      // Primal step direction z = L⁻ᵀ w, with zᵀn_p = ‖w‖².
+      const double t2 = -s_p / (rho * rho);
       const double t = std::min(t1, t2);
+      z_ = w_;
+      SolveLt(z_.data());
       x_ += t * z_;
-      az_.noalias() = Ad_.transpose() * z_;
+      SparseProduct(qp.A, qp.A.valuePtr(), z_.data(), az_.data());
       ax_ += t * az_;
       for (int j = 0; j < q; ++j) u_[j] -= t * r_[j];
       u_plus += t;
       if (t2 <= t1) {
-        AddConstraint(p, u_plus);
+        Append(p, rho, u_plus);
         break;
       }
       DropConstraint(drop);
@@ -270,41 +460,9 @@ SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* resul
     result->solve_s = Now() - start;
     return status;
   };
-  // Dense data; reject non-finite values.
-  G_.setZero();
-  double diag_max = 1.0;
-  bool finite = qp.q.allFinite();
-  for (int j = 0; j < n_; ++j)
-    for (model::SparseMatrix::InnerIterator it(qp.P, j); it; ++it) {
-      finite = finite && std::isfinite(it.value());
-      if (it.row() == j) {
-        G_(j, j) += it.value();
-        diag_max = std::max(diag_max, std::abs(it.value()));
-      } else {
-        G_(it.row(), j) += it.value();
-        G_(j, it.row()) += it.value();
-      }
-    }
-  Ad_.setZero();
-  for (int j = 0; j < n_; ++j)
-    for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it) {
-      finite = finite && std::isfinite(it.value());
-      Ad_(j, it.row()) += it.value();
-    }
-  for (int i = 0; i < m_; ++i)
-    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]) || qp.l[i] > qp.u[i]) finite = false;
-  if (!finite) {
-    result->message = "P, q or A has a non-finite value, or l has NaN or l > u";
-    return finish(SolveStatus::kInvalidProblem, "invalid values");
-  }
-  eps_reg_ = settings_.regularisation * diag_max;
-  for (int j = 0; j < n_; ++j) G_(j, j) += eps_reg_;
-  if (!Factorise()) {
-    std::ostringstream s;
-    s << "P is not positive semidefinite: the Cholesky factorisation of P + eps*I (eps = "
-      << eps_reg_ << ") failed; the dense solver accepts convex QPs only";
-    result->message = s.str();
-    return finish(SolveStatus::kInvalidProblem, "non-convex P");
+  if (!UpdateData(qp, result)) {
+    const bool non_convex = result->message.rfind("P is not", 0) == 0;
+    return finish(SolveStatus::kInvalidProblem, non_convex ? "non-convex P" : "invalid values");
   }
   if (!settings_.warm_start) {
     x_center_.setZero();
@@ -315,8 +473,14 @@ SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* resul
   int iterations = 0;
   SolveStatus status = SolveStatus::kIterationLimit;
   const char* detail = "proximal iteration limit reached";
-  for (int k = 0; k < settings_.max_proximal_iter; ++k) {
-    a_ = qp.q - eps_reg_ * x_center_;
+  // Positive definite P: one run. Otherwise proximal-point iterations.
+  const int max_runs = eps_reg_ > 0 ? settings_.max_proximal_iter : 1;
+  for (int k = 0; k < max_runs; ++k) {
+    if (eps_reg_ > 0) {
+      a_ = qp.q - eps_reg_ * x_center_;
+    } else {
+      a_ = qp.q;
+    }
     bool limit = false;
     const bool feasible = RunDual(qp, &iterations, &limit);
     if (!feasible) {
@@ -349,11 +513,10 @@ SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* resul
     // the recession cone of [l, u]) means the objective is unbounded.
     if (k >= 2) {
       const double nd = step;
-      rpx_.noalias() = G_ * z_;
-      rpx_ -= eps_reg_ * z_;
-      az_.noalias() = Ad_.transpose() * z_;
+      SymmetricUpperProduct(qp.P, qp.P.valuePtr(), z_.data(), rpx_.data());  // P z
+      SparseProduct(qp.A, qp.A.valuePtr(), z_.data(), az_.data());
       bool recession = qp.q.dot(z_) < -1e-9 * nd * std::max(1.0, qp.q.lpNorm<Eigen::Infinity>()) &&
-                       rpx_.lpNorm<Eigen::Infinity>() <= 1e-9 * nd * diag_max;
+                       rpx_.lpNorm<Eigen::Infinity>() <= 1e-9 * nd * diag_max_;
       for (int i = 0; recession && i < m_; ++i) {
         const double tol = 1e-9 * nd * std::max(1.0, Ad_.col(i).lpNorm<Eigen::Infinity>());
         if (!IsInfiniteBound(qp.u[i]) && az_[i] > tol) recession = false;

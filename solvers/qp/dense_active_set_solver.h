@@ -6,23 +6,41 @@
 //   minimise ½xᵀPx + qᵀx + r   subject to   l ≤ Ax ≤ u
 //
 // Equality rows (l = u) are added first and never dropped; a two-sided row
-// gives two inequality sides, a free row none. The method keeps J = L⁻ᵀQ and
-// the triangular R of the active normals, updated by Givens rotations when a
-// constraint is added or dropped (O(n²) per change).
+// gives two inequality sides, a free row none.
 //
-// Goldfarb–Idnani needs a positive definite Hessian. The solver factorises
-// G = P + εI with ε = regularisation · max(1, max_j |P_jj|); if that
-// Cholesky fails, P has an eigenvalue below −ε and the problem is rejected as
-// non-convex (kInvalidProblem). To solve the problem with P itself (P only
+// Factorisation (range-space form of the method). With G = L Lᵀ (Cholesky)
+// and the active normals N, the solver keeps only the q×q triangular R with
+// RᵀR = (L⁻¹N)ᵀ(L⁻¹N), i.e. the R of the QR factorisation of L⁻¹N whose Q is
+// never formed, and the transformed normals b_i = L⁻¹A_iᵀ of the rows it has
+// used. Projections onto the active normals are computed with R and one
+// re-orthogonalisation when cancellation makes it necessary (corrected
+// semi-normal equations), so that a change of the active set costs O(nq)
+// plus one triangular solve with L (O(n) when P is diagonal) and one sparse
+// product with A, instead of O(n²) rotations of a dense n×n matrix.
+//
+// Hessian. If the Cholesky factorisation of P itself succeeds with every
+// pivot above pd_tolerance times its diagonal entry, G = P and one run of the
+// method solves the problem. Otherwise G = P + εI with
+// ε = regularisation · max(1, max_j |P_jj|); if that Cholesky fails too, P
+// has an eigenvalue below −ε and the problem is rejected as non-convex
+// (kInvalidProblem). To solve the problem with P itself (P only
 // semidefinite, e.g. an LP), the regularised QP is solved in proximal-point
 // iterations  x_{k+1} = argmin ½xᵀPx + qᵀx + ½ε‖x − x_k‖²  s.t. the constraints,
 // each warm-started from the previous active set, until ε‖x_{k+1} − x_k‖∞
-// (exactly the dual residual it leaves) is below eps_abs / 10. For positive
-// definite P one or two iterations suffice.
+// (exactly the dual residual it leaves) is below eps_abs / 10.
+//
+// Caching across solves: L is kept while P's pattern and values are
+// unchanged (compared entry by entry, O(nnz)), and b_i while row i of A is
+// (O(nnz(A)) per solve); a controller whose P is constant between ticks pays
+// for one factorisation.
 //
 // Warm start: the active set of the previous solve (or one given from duals)
-// is tried first, in order, before the most violated constraint rule.
-// Real time: after Setup, Solve allocates no heap memory.
+// is installed at once -- its normals are appended to R in order (equalities
+// first), skipping linearly dependent ones, the multipliers of the
+// equality-constrained minimiser are computed, and the inequality with the
+// most negative multiplier is dropped until all are nonnegative -- which is a
+// dual-feasible start for the method; then the most violated constraint rule
+// continues. Real time: after Setup, Solve allocates no heap memory.
 #ifndef STEPLAB_QP_DENSE_ACTIVE_SET_SOLVER_H_
 #define STEPLAB_QP_DENSE_ACTIVE_SET_SOLVER_H_
 
@@ -39,6 +57,7 @@ struct DenseActiveSetSettings {
   int max_iter = 10000;           // active-set changes, over all proximal iterations
   int max_proximal_iter = 200;    // proximal-point iterations
   double regularisation = 1e-7;   // ε relative to max(1, max |P_jj|)
+  double pd_tolerance = 1e-9;     // P itself is used when every Cholesky pivot > this · P_jj
   bool warm_start = true;         // start from the previous active set
   int max_variables = 3000;       // larger problems are rejected (dense n×n, n×m storage)
   double time_limit_s = 0.0;      // 0: no limit
@@ -71,19 +90,39 @@ class DenseActiveSetSolver {
     int row;
     double sign;  // +1: A_i x ≥ l_i (or equality), −1: −A_i x ≥ −u_i
   };
-  bool Factorise();                       // G → L, J0 = L⁻ᵀ
+  // Copies P's and A's values into the dense workspace, refactorising G and
+  // invalidating transformed normals only where the values changed. Returns
+  // false (with result->message set) for non-finite data or non-convex P.
+  bool UpdateData(const model::QpData& qp, QpResult* result);
+  // L_ ← Cholesky factor of G = P + eps I; false if a pivot is not positive
+  // (eps > 0) or not above pd_tolerance times its diagonal entry (eps = 0).
+  bool Factorise(const model::SparseMatrix& P, double eps);
+  void SolveL(double* v) const;   // v ← L⁻¹ v
+  void SolveLt(double* v) const;  // v ← L⁻ᵀ v
+  const double* Normal(int row);  // b_row = L⁻¹ A_rowᵀ (computed once per values)
   // One Goldfarb–Idnani run for gradient a_. Returns false if infeasible.
   bool RunDual(const model::QpData& qp, int* iterations, bool* limit);
+  // v ← B_Wᵀ b, rt ← R⁻ᵀ v, r ← R⁻¹ rt, w ← b − B_W r (one correction if
+  // cancellation). Returns ‖w‖.
+  double Project(const double* b, double sign);
+  bool TryAppend(const Side& s);  // structural add (no primal step); false if dependent
+  void Append(const Side& s, double rho, double u_plus);  // R column [rt_; rho]
+  void ComputeMultipliers(const model::QpData& qp);  // u of the equality-constrained minimiser of W
+  void ComputePrimal();       // x (and ax_) from u
   double Slack(const Side& s, const model::QpData& qp) const;
-  void AddConstraint(const Side& s, double u_plus);
   void DropConstraint(int k);
   bool Violated(const Side& s, const model::QpData& qp, double* slack) const;
 
   DenseActiveSetSettings settings_;
   int n_ = -1, m_ = 0;
-  double eps_reg_ = 0;
-  Eigen::MatrixXd G_, L_, J0_, J_, R_, Ad_;  // Ad_ column i = A_iᵀ
-  Eigen::VectorXd a_, x_, x_center_, d_, z_, r_, u_, ax_, az_, np_;
+  double eps_reg_ = 0, diag_max_ = 1;
+  bool factor_valid_ = false, diagonal_ = false, pattern_cached_ = false;
+  Eigen::MatrixXd L_, R_, Ad_, B_;  // Ad_ column i = A_iᵀ, B_ column i = L⁻¹A_iᵀ
+  Eigen::VectorXd l_diag_;          // L's diagonal
+  std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;  // cached patterns
+  std::vector<double> p_values_;
+  std::vector<unsigned char> b_valid_;
+  Eigen::VectorXd a_, at_, x_, x_center_, w_, z_, v_, rt_, r_, u_, ax_, az_;
   std::vector<Side> active_, warm_;
   std::vector<unsigned char> is_active_lo_, is_active_up_;
   int q_ = 0, num_warm_ = 0;
