@@ -43,19 +43,56 @@ void SparseTransposeProduct(const model::SparseMatrix& A, const double* values, 
   }
 }
 
+void CscProduct(const CscView& A, const double* x, double* out) {
+  for (int i = 0; i < A.rows; ++i) out[i] = 0.0;
+  for (int j = 0; j < A.cols; ++j) {
+    const double xj = x[j];
+    for (int k = A.ptr[j]; k < A.ptr[j + 1]; ++k) out[A.idx[k]] += A.val[k] * xj;
+  }
+}
+
+void CscTransposeProduct(const CscView& A, const double* y, double* out) {
+  for (int j = 0; j < A.cols; ++j) {
+    double s = 0.0;
+    for (int k = A.ptr[j]; k < A.ptr[j + 1]; ++k) s += A.val[k] * y[A.idx[k]];
+    out[j] = s;
+  }
+}
+
+void CscProducts(const CscView& A, const double* x, const double* y, double* ax, double* aty) {
+  for (int i = 0; i < A.rows; ++i) ax[i] = 0.0;
+  for (int j = 0; j < A.cols; ++j) {
+    const double xj = x[j];
+    double s = 0.0;
+    for (int k = A.ptr[j]; k < A.ptr[j + 1]; ++k) {
+      const int i = A.idx[k];
+      ax[i] += A.val[k] * xj;
+      s += A.val[k] * y[i];
+    }
+    aty[j] = s;
+  }
+}
+
 model::QpResiduals ComputeResiduals(const model::QpData& qp, const Eigen::VectorXd& x,
                                     const Eigen::VectorXd& y, Eigen::VectorXd* Ax,
                                     Eigen::VectorXd* Px, Eigen::VectorXd* Aty,
                                     ResidualScales* scales) {
-  const int n = qp.n(), m = qp.m();
   SparseProduct(qp.A, qp.A.valuePtr(), x.data(), Ax->data());
   SymmetricUpperProduct(qp.P, qp.P.valuePtr(), x.data(), Px->data());
   SparseTransposeProduct(qp.A, qp.A.valuePtr(), y.data(), Aty->data());
+  return ResidualsFromProducts(qp, x, y, *Ax, *Px, *Aty, scales);
+}
+
+model::QpResiduals ResidualsFromProducts(const model::QpData& qp, const Eigen::VectorXd& x,
+                                         const Eigen::VectorXd& y, const Eigen::VectorXd& Ax,
+                                         const Eigen::VectorXd& Px, const Eigen::VectorXd& Aty,
+                                         ResidualScales* scales) {
+  const int n = qp.n(), m = qp.m();
   model::QpResiduals res;
   ResidualScales sc;
   double support = 0.0;
   for (int i = 0; i < m; ++i) {
-    const double ax = (*Ax)[i];
+    const double ax = Ax[i];
     double proj = ax;
     if (!model::IsInfiniteBound(qp.u[i]) && ax > qp.u[i]) proj = qp.u[i];
     if (!model::IsInfiniteBound(qp.l[i]) && ax < qp.l[i]) proj = qp.l[i];
@@ -66,10 +103,10 @@ model::QpResiduals ComputeResiduals(const model::QpData& qp, const Eigen::Vector
   }
   double xPx = 0.0, qx = 0.0;
   for (int j = 0; j < n; ++j) {
-    const double g = (*Px)[j] + qp.q[j] + (*Aty)[j];
+    const double g = Px[j] + qp.q[j] + Aty[j];
     res.dual = std::max(res.dual, std::abs(g));
-    sc.dual = std::max({sc.dual, std::abs((*Px)[j]), std::abs((*Aty)[j]), std::abs(qp.q[j])});
-    xPx += x[j] * (*Px)[j];
+    sc.dual = std::max({sc.dual, std::abs(Px[j]), std::abs(Aty[j]), std::abs(qp.q[j])});
+    xPx += x[j] * Px[j];
     qx += qp.q[j] * x[j];
   }
   res.gap = std::abs(xPx + qx + support);

@@ -26,6 +26,21 @@ void SparseProduct(const model::SparseMatrix& A, const double* values, const dou
 void SparseTransposeProduct(const model::SparseMatrix& A, const double* values, const double* y,
                             double* out);
 
+// A compressed-column matrix given by raw arrays (for instance the nonzeros of
+// a model::SparseMatrix copied into a solver's workspace).
+struct CscView {
+  int rows = 0, cols = 0;
+  const int* ptr = nullptr;   // cols + 1 column starts
+  const int* idx = nullptr;   // row of each entry
+  const double* val = nullptr;
+};
+// out = A x.
+void CscProduct(const CscView& A, const double* x, double* out);
+// out = Aᵀ y.
+void CscTransposeProduct(const CscView& A, const double* y, double* out);
+// ax = A x and aty = Aᵀ y in one pass over A.
+void CscProducts(const CscView& A, const double* x, const double* y, double* ax, double* aty);
+
 // Norms the relative tolerances refer to, next to the residuals.
 struct ResidualScales {
   double primal = 0;  // max(‖Ax‖∞, ‖Π(Ax)‖∞)
@@ -39,6 +54,12 @@ model::QpResiduals ComputeResiduals(const model::QpData& qp, const Eigen::Vector
                                     const Eigen::VectorXd& y, Eigen::VectorXd* Ax,
                                     Eigen::VectorXd* Px, Eigen::VectorXd* Aty,
                                     ResidualScales* scales);
+
+// The same residuals from the products Ax, Px and Aᵀy computed elsewhere.
+model::QpResiduals ResidualsFromProducts(const model::QpData& qp, const Eigen::VectorXd& x,
+                                         const Eigen::VectorXd& y, const Eigen::VectorXd& Ax,
+                                         const Eigen::VectorXd& Px, const Eigen::VectorXd& Aty,
+                                         ResidualScales* scales);
 
 // ½xᵀPx + qᵀx + r given Px.
 inline double ObjectiveFromProduct(const model::QpData& qp, const Eigen::VectorXd& x,

@@ -49,53 +49,117 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   Pw_ = qp.P;
   Aw_ = qp.A;
 
-  // KKT upper triangle: columns j < n hold P(:, j) and the diagonal; column
-  // n + i holds row i of A (entries (j, n + i)) and the diagonal.
+  // Which rows stay in the KKT system: by the row types of `qp` and the
+  // number of entries (see the header). Free rows with many entries stay
+  // too (masked), so that they may become constrained later.
   const int nnzP = static_cast<int>(P_inner_.size()), nnzA = static_cast<int>(A_inner_.size());
-  K_ptr_.assign(N + 1, 0);
-  K_idx_.clear();
-  K_idx_.reserve(nnzP + nnzA + N);
-  K_of_P_.assign(nnzP, 0);
-  K_of_A_.assign(nnzA, 0);
-  K_diag_.assign(N, -1);
-  for (int j = 0; j < n; ++j) {
-    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
-      const int i = P_inner_[k];
-      if (i == j && K_diag_[j] >= 0) {  // duplicate diagonal (uncompressed input)
-        K_of_P_[k] = K_diag_[j];
-        continue;
-      }
-      K_of_P_[k] = static_cast<int>(K_idx_.size());
-      if (i == j) K_diag_[j] = K_of_P_[k];
-      K_idx_.push_back(i);
-    }
-    if (K_diag_[j] < 0) {
-      K_diag_[j] = static_cast<int>(K_idx_.size());
-      K_idx_.push_back(j);
-    }
-    K_ptr_[j + 1] = static_cast<int>(K_idx_.size());
-  }
-  // Rows of A: CSR positions of every CSC entry.
   std::vector<int> row_ptr(m + 1, 0);
   for (int k = 0; k < nnzA; ++k) ++row_ptr[A_inner_[k] + 1];
   for (int i = 0; i < m; ++i) row_ptr[i + 1] += row_ptr[i];
+  eliminated_.assign(m, 0);
+  kept_rows_.clear();
+  const int max_entries = settings_.eliminate_max_row_entries;
+  for (int i = 0; i < m; ++i) {
+    const int entries = row_ptr[i + 1] - row_ptr[i];
+    const bool equal = !IsInfiniteBound(qp.l[i]) && qp.l[i] == qp.u[i];
+    if (max_entries > 0 && entries <= max_entries && (!equal || entries <= 1))
+      eliminated_[i] = 1;
+    else
+      kept_rows_.push_back(i);
+  }
+  const int mk = static_cast<int>(kept_rows_.size()), Nr = n + mk;
+  // Eliminated rows, row-wise (columns ascending).
+  E_ptr_.assign(m + 1, 0);
+  for (int k = 0; k < nnzA; ++k)
+    if (eliminated_[A_inner_[k]]) ++E_ptr_[A_inner_[k] + 1];
+  for (int i = 0; i < m; ++i) E_ptr_[i + 1] += E_ptr_[i];
+  E_col_.assign(E_ptr_[m], 0);
+  E_val_.assign(E_ptr_[m], 0);
+  {
+    std::vector<int> next(E_ptr_.begin(), E_ptr_.end() - 1);
+    for (int j = 0; j < n; ++j)
+      for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
+        const int i = A_inner_[k];
+        if (!eliminated_[i]) continue;
+        E_col_[next[i]] = j;
+        E_val_[next[i]++] = k;
+      }
+  }
+  // Columns j < n: P(:, j), the diagonal and the entries (a, j), a ≤ j, of
+  // A_EᵀA_E; column n + r: kept row r of A and the diagonal.
+  std::vector<std::vector<int>> columns(n);
+  for (int j = 0; j < n; ++j) {
+    columns[j].push_back(j);
+    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) columns[j].push_back(P_inner_[k]);
+  }
+  for (int i = 0; i < m; ++i)
+    for (int p = E_ptr_[i]; p < E_ptr_[i + 1]; ++p)
+      for (int q = p; q < E_ptr_[i + 1]; ++q) columns[E_col_[q]].push_back(E_col_[p]);
+  K_ptr_.assign(Nr + 1, 0);
+  K_idx_.clear();
+  for (int j = 0; j < n; ++j) {
+    std::vector<int>& c = columns[j];
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    K_idx_.insert(K_idx_.end(), c.begin(), c.end());
+    K_ptr_[j + 1] = static_cast<int>(K_idx_.size());
+  }
+  auto position = [&](int i, int j) {  // of entry (i, j), i ≤ j < n
+    return static_cast<int>(std::lower_bound(K_idx_.begin() + K_ptr_[j],
+                                             K_idx_.begin() + K_ptr_[j + 1], i) -
+                            K_idx_.begin());
+  };
+  K_diag_.assign(n + m, -1);
+  K_of_P_.assign(nnzP, 0);
+  K_of_A_.assign(nnzA, -1);
+  for (int j = 0; j < n; ++j) {
+    K_diag_[j] = position(j, j);
+    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) K_of_P_[k] = position(P_inner_[k], j);
+  }
+  E_pair_ptr_.assign(m + 1, 0);
+  E_pair_pos_.clear();
+  for (int i = 0; i < m; ++i) {
+    for (int p = E_ptr_[i]; p < E_ptr_[i + 1]; ++p)
+      for (int q = p; q < E_ptr_[i + 1]; ++q) E_pair_pos_.push_back(position(E_col_[p], E_col_[q]));
+    E_pair_ptr_[i + 1] = static_cast<int>(E_pair_pos_.size());
+  }
+  // Kept rows: row-wise entries of A, then the diagonal.
+  std::vector<int> slot(m, -1);
+  for (int r = 0; r < mk; ++r) slot[kept_rows_[r]] = r;
   const int base = static_cast<int>(K_idx_.size());
-  K_idx_.resize(base + nnzA + m);
-  std::vector<int> next(m);
-  for (int i = 0; i < m; ++i) next[i] = base + row_ptr[i] + i;  // i diagonals before row i
+  std::vector<int> next(mk);
+  int offset = base;
+  for (int r = 0; r < mk; ++r) {
+    const int i = kept_rows_[r];
+    next[r] = offset;
+    offset += row_ptr[i + 1] - row_ptr[i] + 1;
+    K_ptr_[n + r + 1] = offset;
+  }
+  K_idx_.resize(offset);
   for (int j = 0; j < n; ++j)
     for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
-      const int i = A_inner_[k];
-      K_of_A_[k] = next[i];
-      K_idx_[next[i]++] = j;
+      const int r = slot[A_inner_[k]];
+      if (r < 0) continue;
+      K_of_A_[k] = next[r];
+      K_idx_[next[r]++] = j;
     }
-  for (int i = 0; i < m; ++i) {
-    K_diag_[n + i] = next[i];
-    K_idx_[next[i]] = n + i;
-    K_ptr_[n + i + 1] = next[i] + 1;
+  for (int r = 0; r < mk; ++r) {
+    K_diag_[n + kept_rows_[r]] = next[r];
+    K_idx_[next[r]] = n + r;
   }
   K_val_.assign(K_idx_.size(), 0.0);
-  kkt_.Analyze(N, K_ptr_, K_idx_);
+  kkt_.Analyze(Nr, K_ptr_, K_idx_);
+  kkt_sign_.assign(Nr, -1);
+  std::fill(kkt_sign_.begin(), kkt_sign_.begin() + n, 1);
+  red_.setZero(Nr);
+  w_elim_.setZero(m);
+  Ac_ptr_.assign(n + 1, 0);
+  Ac_idx_.assign(nnzA, 0);
+  Ac_val_.assign(nnzA, 0.0);
+  Ec_ptr_.assign(m + 1, 0);
+  Ec_col_.assign(E_ptr_[m], 0);
+  Ec_val_.assign(E_ptr_[m], 0.0);
+  Ac_ = CscView{m, n, Ac_ptr_.data(), Ac_idx_.data(), Ac_val_.data()};
 
   // P + ρ_c I for the convexity check.
   C_ptr_.assign(n + 1, 0);
@@ -130,8 +194,6 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
                              &kdiag_true_, &rcl_, &rcu_, &yu_, &axu_, &best_y_, &tmp_m_})
     v->setZero(m);
   for (Eigen::VectorXd* v : {&rhs_, &sol_, &res_, &corr_, &kv_}) v->setZero(N);
-  kkt_sign_.assign(N, -1);
-  std::fill(kkt_sign_.begin(), kkt_sign_.begin() + n, 1);
   type_.assign(m, kFree);
 }
 
@@ -248,6 +310,32 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
   }
 }
 
+void SparseIpmSolver::CompactA() {
+  const double* av = Aw_.valuePtr();
+  int c = 0;
+  for (int j = 0; j < n_; ++j) {
+    Ac_ptr_[j] = c;
+    for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
+      const int i = A_inner_[k];
+      if (av[k] == 0.0 || type_[i] == kFree) continue;
+      Ac_idx_[c] = i;
+      Ac_val_[c++] = av[k];
+    }
+  }
+  Ac_ptr_[n_] = c;
+  c = 0;
+  for (int i = 0; i < m_; ++i) {
+    Ec_ptr_[i] = c;
+    if (type_[i] == kFree) continue;
+    for (int p = E_ptr_[i]; p < E_ptr_[i + 1]; ++p) {
+      if (av[E_val_[p]] == 0.0) continue;
+      Ec_col_[c] = E_col_[p];
+      Ec_val_[c++] = av[E_val_[p]];
+    }
+  }
+  Ec_ptr_[m_] = c;
+}
+
 bool SparseIpmSolver::CheckConvexity(QpResult* result) {
   if (P_inner_.empty()) return true;
   const double* pv = Pw_.valuePtr();
@@ -284,19 +372,61 @@ bool SparseIpmSolver::FactorKkt(double reg) {
   std::fill(K_val_.begin(), K_val_.end(), 0.0);
   for (std::size_t k = 0; k < P_inner_.size(); ++k) K_val_[K_of_P_[k]] += pv[k];
   for (std::size_t k = 0; k < A_inner_.size(); ++k)
-    K_val_[K_of_A_[k]] += av[k] * row_on_[A_inner_[k]];
+    if (K_of_A_[k] >= 0) K_val_[K_of_A_[k]] += av[k] * row_on_[A_inner_[k]];
   for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
-  for (int i = 0; i < m_; ++i) K_val_[K_diag_[n_ + i]] += kdiag_true_[i] - reg;
+  for (int i = 0; i < m_; ++i) {
+    if (!eliminated_[i]) {
+      K_val_[K_diag_[n_ + i]] += kdiag_true_[i] - reg;
+      continue;
+    }
+    // W̃ = 1 / (W⁻¹ + δ); the pairs a_p a_q of the row into the (1,1) block.
+    const double w = row_on_[i] / (reg - kdiag_true_[i]);
+    w_elim_[i] = w;
+    if (w == 0) continue;
+    const int end = E_ptr_[i + 1];
+    int t = E_pair_ptr_[i];
+    for (int p = E_ptr_[i]; p < end; t += end - p, ++p) {
+      const double wa = w * av[E_val_[p]];
+      if (wa == 0) continue;  // explicit zeros (patterns shared across ticks)
+      for (int q = p; q < end; ++q) K_val_[E_pair_pos_[t + q - p]] += wa * av[E_val_[q]];
+    }
+  }
   const int replaced = kkt_.FactorSigned(K_val_.data(), kkt_sign_.data(), 1e-13, 1e-7);
   if (replaced < 0) return false;
   reg_used_ = reg;
   return true;
 }
 
+// rhs, sol in the full layout (x, then every row of A).
+void SparseIpmSolver::SolveReduced(const double* rhs, double* sol) {
+  const int n = n_;
+  for (int j = 0; j < n; ++j) red_[j] = rhs[j];
+  for (int i = 0; i < m_; ++i) {
+    if (!eliminated_[i]) continue;
+    const double t = w_elim_[i] * rhs[n + i];
+    if (t == 0) continue;
+    for (int p = Ec_ptr_[i]; p < Ec_ptr_[i + 1]; ++p) red_[Ec_col_[p]] += Ec_val_[p] * t;
+  }
+  const int mk = static_cast<int>(kept_rows_.size());
+  for (int r = 0; r < mk; ++r) red_[n + r] = rhs[n + kept_rows_[r]];
+  kkt_.Solve(red_.data());
+  for (int j = 0; j < n; ++j) sol[j] = red_[j];
+  for (int i = 0; i < m_; ++i) {
+    if (!eliminated_[i]) continue;
+    if (w_elim_[i] == 0) {  // free: −Δy = rhs
+      sol[n + i] = -rhs[n + i];
+      continue;
+    }
+    double ax = 0;
+    for (int p = Ec_ptr_[i]; p < Ec_ptr_[i + 1]; ++p) ax += Ec_val_[p] * red_[Ec_col_[p]];
+    sol[n + i] = w_elim_[i] * (ax - rhs[n + i]);
+  }
+  for (int r = 0; r < mk; ++r) sol[n + kept_rows_[r]] = red_[n + r];
+}
+
 void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
   const int N = n_ + m_;
-  std::copy(rhs, rhs + N, sol);
-  kkt_.Solve(sol);
+  SolveReduced(rhs, sol);
   // Residual norm with row n + i divided by max(1, |K_ii|): rows of inactive
   // constraints (huge s/z) must not hide the error in the other rows.
   auto weight = [&](int k) { return k < n_ ? 1.0 : 1.0 / std::max(1.0, -kdiag_true_[k - n_]); };
@@ -305,23 +435,20 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
   double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < settings_.refinement_iterations; ++it) {
     // kv = K_true sol.
+    // (free rows have no entries in Ac_)
     SymmetricUpperProduct(Pw_, Pw_.valuePtr(), sol, kv_.data());
-    for (int i = 0; i < m_; ++i) tmp_m_[i] = row_on_[i] * sol[n_ + i];
-    SparseTransposeProduct(Aw_, Aw_.valuePtr(), tmp_m_.data(), res_.data());
+    CscProducts(Ac_, sol, sol + n_, tmp_m_.data(), res_.data());
     for (int j = 0; j < n_; ++j) kv_[j] += res_[j];
-    SparseProduct(Aw_, Aw_.valuePtr(), sol, tmp_m_.data());
-    for (int i = 0; i < m_; ++i)
-      kv_[n_ + i] = row_on_[i] * tmp_m_[i] + kdiag_true_[i] * sol[n_ + i];
+    for (int i = 0; i < m_; ++i) kv_[n_ + i] = tmp_m_[i] + kdiag_true_[i] * sol[n_ + i];
     double norm = 0;
     for (int k = 0; k < N; ++k) {
       res_[k] = rhs[k] - kv_[k];
       norm = std::max(norm, std::abs(res_[k]) * weight(k));
     }
     if (settings_.verbose >= 2) std::printf("   refine %d: %.3e (rhs %.3e)\n", it, norm, rhs_norm);
-    if (norm <= 1e-15 * (1.0 + rhs_norm) || norm >= 0.9 * last) break;
+    if (norm <= settings_.refinement_tolerance * rhs_norm + 1e-15 || norm >= 0.9 * last) break;
     last = norm;
-    corr_ = res_;
-    kkt_.Solve(corr_.data());
+    SolveReduced(res_.data(), corr_.data());
     for (int k = 0; k < N; ++k) sol[k] += corr_[k];
   }
 }
@@ -329,9 +456,8 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
 void SparseIpmSolver::Residuals() {
   for (int i = 0; i < m_; ++i)
     if (type_[i] != kEqual) y_[i] = zu_[i] - zl_[i];
-  SparseProduct(Aw_, Aw_.valuePtr(), x_.data(), ax_.data());
+  CscProducts(Ac_, x_.data(), y_.data(), ax_.data(), aty_.data());
   SymmetricUpperProduct(Pw_, Pw_.valuePtr(), x_.data(), px_.data());
-  SparseTransposeProduct(Aw_, Aw_.valuePtr(), y_.data(), aty_.data());
   rd_ = px_ + qs_ + aty_;
   double comp = 0;
   for (int i = 0; i < m_; ++i) {
@@ -374,7 +500,7 @@ void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
   }
   SolveKkt(rhs_.data(), sol_.data());
   for (int j = 0; j < n; ++j) dx_[j] = sol_[j];
-  SparseProduct(Aw_, Aw_.valuePtr(), dx_.data(), adx_.data());
+  CscProduct(Ac_, dx_.data(), adx_.data());
   // Each side's (Δs, Δz) comes from the better-conditioned pair of its two
   // equations: an inactive side (s ≥ z) takes Δs = ±(AΔx) + r from the
   // primal row and Δz from complementarity z Δs + s Δz = r_c; an active side
@@ -452,7 +578,7 @@ bool SparseIpmSolver::PrimalInfeasible(const model::QpData& /*qp*/) {
   if (IsFarkasCertificate(y_, aty_)) return true;
   // The last dual direction (interior-point steps on an infeasible problem
   // stall or blow up along the certificate).
-  SparseTransposeProduct(Aw_, Aw_.valuePtr(), dy_.data(), kv_.data());
+  CscTransposeProduct(Ac_, dy_.data(), kv_.data());
   return IsFarkasCertificate(dy_, kv_.head(n_));
 }
 
@@ -511,6 +637,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   };
   if (!CheckValues(qp, result)) return finish(result->status, result->detail);
   Scale(qp);
+  CompactA();
   if (settings_.check_convexity && !CheckConvexity(result))
     return finish(result->status, result->detail);
 
@@ -545,7 +672,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   }
   SolveKkt(rhs_.data(), sol_.data());
   x_ = sol_.head(n_);
-  SparseProduct(Aw_, Aw_.valuePtr(), x_.data(), ax_.data());
+  CscProduct(Ac_, x_.data(), ax_.data());
   for (int i = 0; i < m_; ++i) {
     const unsigned char t = type_[i];
     sl_[i] = zl_[i] = su_[i] = zu_[i] = 0;
@@ -591,8 +718,8 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
       best_scales = scales;
     }
     if (s.verbose)
-      std::printf("ipm %3d  mu %.2e  prim %.2e  dual %.2e  gap %.2e  reg %.0e  |rd| %.1e |rp| %.1e\n",
-                  iter, mu_, res.primal, res.dual, res.gap, reg_used_,
+      std::printf("ipm %3d  mu %.2e  prim %.2e  dual %.2e  gap %.2e  reg %.0e  step %.2e sigma %.1e |rd| %.1e |rp| %.1e\n",
+                  iter, mu_, res.primal, res.dual, res.gap, reg_used_, last_alpha_, last_sigma_,
                   rd_.lpNorm<Eigen::Infinity>(),
                   std::max(rl_.lpNorm<Eigen::Infinity>(), ru_.lpNorm<Eigen::Infinity>()));
     if (res.primal <= s.eps_abs + s.eps_rel * scales.primal &&
@@ -658,9 +785,11 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
         rcu_[i] = (t == kUpper || t == kBoth)
                       ? sigma * mu_ - su_[i] * zu_[i] - dsu_[i] * dzu_[i] : 0.0;
       }
+      last_sigma_ = sigma;
       NewtonDirection(true, sigma * mu_);
       alpha = std::min(1.0, kStepFraction * StepToBoundary());
     }
+    last_alpha_ = alpha;
     x_ += alpha * dx_;
     sl_ += alpha * dsl_;
     zl_ += alpha * dzl_;

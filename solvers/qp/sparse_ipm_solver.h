@@ -12,9 +12,22 @@
 //   [ P + ρI        Aᵀ        ] [Δx]   [r_x]
 //   [ A       −(W⁻¹ + δI)     ] [Δy] = [r_y]
 //
-// by sparse LDLᵀ (sparse_ldl.h: AMD ordering and symbolic analysis once in
-// Setup, numeric refactorisation per iteration), with iterative refinement
-// against the unregularised system. The data are equilibrated by Ruiz
+// in a reduced form: free rows drop out, and the short inequality rows (by
+// default the single-entry rows: variable bounds), E, are eliminated into the (1,1) block, Δy_E =
+// W̃_E (A_E Δx − r_E) with W̃ = (W⁻¹ + δI)⁻¹, leaving
+//
+//   [ P + ρI + A_EᵀW̃_E A_E    A_Kᵀ        ] [Δx  ]   [r_x + A_EᵀW̃_E r_E]
+//   [ A_K                −(W_K⁻¹ + δI)    ] [Δy_K] = [r_K             ]
+//
+// for the kept rows K (equalities, long rows), which is still quasi-definite.
+// Which rows are eliminated depends on the pattern and on the row types
+// given to Setup only; a row that changes type later is still handled
+// (an eliminated equality gets W̃ = 1/δ). It is factorised by sparse LDLᵀ
+// (sparse_ldl.h: AMD ordering and symbolic analysis once in Setup, numeric
+// refactorisation per iteration), with iterative refinement against the
+// full unregularised system. Entries that are exactly zero (a pattern shared
+// by many QPs, as a controller's, holds many) cost nothing in the
+// factorisation or the products: Solve keeps a copy of A's nonzeros. The data are equilibrated by Ruiz
 // scaling (Ruiz 2001, as in OSQP, Stellato et al. 2020) plus a cost scaling;
 // tolerances are checked on the unscaled residuals of qp_kernels.h.
 // Infeasibility is detected from the iterates (Farkas certificates, as in
@@ -30,6 +43,7 @@
 #include <vector>
 
 #include "model/qp_data.h"
+#include "qp/qp_kernels.h"
 #include "qp/qp_result.h"
 #include "qp/sparse_ldl.h"
 
@@ -43,7 +57,13 @@ struct SparseIpmSettings {
   double time_limit_s = 0.0;     // 0: no limit
   double regularisation = 1e-9;  // static ρ and δ of the KKT system (scaled data)
   int scaling_iterations = 10;   // Ruiz iterations, 0: no scaling
-  int refinement_iterations = 10;
+  int refinement_iterations = 10;     // at most; see refinement_tolerance
+  double refinement_tolerance = 1e-10;  // stop at ‖residual‖∞ ≤ tol·‖rhs‖∞ (weighted)
+  // Inequality rows (and rows with a single entry) with at most this many
+  // entries are eliminated into the (1,1) block of the KKT system; 0: none.
+  // Longer rows cost accuracy on degenerate LPs (Maros–Meszaros QRECIPE,
+  // QSC205 fail with 16) and gain little once exact zeros are skipped.
+  int eliminate_max_row_entries = 1;
   bool check_convexity = true;   // LDLᵀ of P + ρ_c I before solving
   int verbose = 0;               // 1: one line per iteration on stdout
 };
@@ -75,10 +95,12 @@ class SparseIpmSolver {
   bool PatternMatches(const model::QpData& qp) const;
   bool CheckValues(const model::QpData& qp, QpResult* result);
   void Scale(const model::QpData& qp);
+  void CompactA();
   bool CheckConvexity(QpResult* result);
   void Residuals();
   bool FactorKkt(double reg);
   void SolveKkt(const double* rhs, double* sol);
+  void SolveReduced(const double* rhs, double* sol);  // full layout in and out
   void NewtonDirection(bool corrector, double sigma_mu);
   double StepToBoundary() const;
   void Unscale(const model::QpData& qp);
@@ -93,9 +115,21 @@ class SparseIpmSolver {
   std::vector<int> P_outer_, P_inner_, A_outer_, A_inner_;
   model::SparseMatrix Pw_, Aw_;  // scaled copies (same pattern as the input)
 
-  // KKT pattern (upper triangle) and where each input value goes.
+  // Reduced KKT pattern (upper triangle; x, then the kept rows) and where
+  // each input value goes (K_of_A_ is −1 for entries of rows not kept).
   std::vector<int> K_ptr_, K_idx_, K_of_P_, K_of_A_, K_diag_;
   std::vector<double> K_val_;
+  std::vector<int> kept_rows_;                  // row of each kept KKT row
+  std::vector<unsigned char> eliminated_;       // per row of A
+  std::vector<int> E_ptr_, E_col_, E_val_;      // eliminated rows, row-wise (A value index)
+  std::vector<int> E_pair_ptr_, E_pair_pos_;    // per eliminated row: K positions of its pairs
+  Eigen::VectorXd w_elim_;                      // W̃ of the rows in the factorisation
+  // The nonzeros of the scaled A in rows that are not free, per Solve (the
+  // products of the iterations): CSC, and the eliminated rows row-wise.
+  std::vector<int> Ac_ptr_, Ac_idx_, Ec_ptr_, Ec_col_;
+  std::vector<double> Ac_val_, Ec_val_;
+  CscView Ac_;
+  Eigen::VectorXd red_;                         // reduced right-hand side / solution
   SparseLdl kkt_;
   std::vector<signed char> kkt_sign_;  // +1 for x, −1 for y pivots
   double reg_used_ = 0;
@@ -118,6 +152,7 @@ class SparseIpmSolver {
   Eigen::VectorXd ax_, adx_, px_, aty_, rd_, rl_, ru_, w_, kdiag_true_;
   Eigen::VectorXd rcl_, rcu_, rhs_, sol_, res_, corr_, kv_, tmp_m_;
   double mu_ = 0;
+  double last_alpha_ = 0, last_sigma_ = 0;  // for the verbose log
   // Unscaled point and products.
   Eigen::VectorXd xu_, yu_, axu_, pxu_, atyu_;
   Eigen::VectorXd best_x_, best_y_;

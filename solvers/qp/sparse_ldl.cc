@@ -110,6 +110,12 @@ bool SparseLdl::Factor(const double* values) {
 
 // Up-looking LDLᵀ (Davis, "Direct Methods for Sparse Linear Systems", SIAM
 // 2006, §4.7; the algorithm of the LDL package) with a pivot safeguard.
+// Entries that are exactly zero are left out of the row patterns: row k of L
+// is the reach of the nonzeros of column k in the elimination tree of the
+// full pattern, a superset of its true pattern (L(r, i) ≠ 0 makes r an
+// ancestor of i), visited in a topological order of that tree, so the factor
+// is the same and costs only what the nonzero structure needs. Lnz_[j]
+// counts the entries column j really holds (at most Lp_[j+1] − Lp_[j]).
 int SparseLdl::FactorSigned(const double* values, const signed char* sign, double eps,
                             double delta) {
   const int N = N_;
@@ -123,6 +129,7 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
     Flag_[k] = k;
     Lnz_[k] = 0;
     for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      if (Cx_[p] == 0.0) continue;
       int i = Ci_[p];
       Y_[i] += Cx_[p];
       int len = 0;
@@ -156,12 +163,27 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
   return replaced;
 }
 
+// L y = b, D z = y, Lᵀ x = z over the entries each column holds (Lnz_).
 void SparseLdl::Solve(double* b) {
-  for (int j = 0; j < N_; ++j) work_[pinv_[j]] = b[j];
-  ldl_lsolve(N_, work_.data(), Lp_.data(), Li_.data(), Lx_.data());
-  ldl_dsolve(N_, work_.data(), D_.data());
-  ldl_ltsolve(N_, work_.data(), Lp_.data(), Li_.data(), Lx_.data());
-  for (int j = 0; j < N_; ++j) b[j] = work_[pinv_[j]];
+  const int N = N_;
+  double* x = work_.data();
+  const int* Lp = Lp_.data();
+  const int* Lnz = Lnz_.data();
+  const int* Li = Li_.data();
+  const double* Lx = Lx_.data();
+  for (int j = 0; j < N; ++j) x[pinv_[j]] = b[j];
+  for (int j = 0; j < N; ++j) {
+    const double xj = x[j];
+    if (xj == 0.0) continue;
+    for (int p = Lp[j], end = Lp[j] + Lnz[j]; p < end; ++p) x[Li[p]] -= Lx[p] * xj;
+  }
+  for (int j = 0; j < N; ++j) x[j] /= D_[j];
+  for (int j = N - 1; j >= 0; --j) {
+    double xj = x[j];
+    for (int p = Lp[j], end = Lp[j] + Lnz[j]; p < end; ++p) xj -= Lx[p] * x[Li[p]];
+    x[j] = xj;
+  }
+  for (int j = 0; j < N; ++j) b[j] = x[pinv_[j]];
 }
 
 }  // namespace steplab::qp
