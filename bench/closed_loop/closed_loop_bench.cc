@@ -5,7 +5,8 @@
 // (which also counts resolving the pushes, a few µs). One benchmark iteration is one run of the
 // scenario from the start. IS-MPC runs with its scenario settings (C = 160,
 // anticipative tail, condensed QP unless the file says otherwise), the DCM
-// controller with its own; only the solver changes.
+// controller with its own; only the solver changes. Both are built by the
+// `steplab simulate` factories (lib/cli/*_controller_factory.cc).
 //
 // Quick mode (--quick or BENCH_QUICK=1): IS-MPC only with the sparse
 // formulation and solver; the full mode adds auto (the scenario's
@@ -16,13 +17,11 @@
 #include <string>
 
 #include "closed_loop/bench_common.h"
-#include "closed_loop/bench_controllers.h"
 #include "footsteps/scenario_planning.h"
-#include "ismpc/ismpc_controller.h"
 #include "scenario/scenario.h"
+#include "sim/controller_registry.h"
 #include "sim/run.h"
 #include "sim/simulate_overrides.h"
-#include "solvers/registry.h"
 
 namespace steplab::bench {
 namespace {
@@ -41,17 +40,11 @@ const Setup& TheSetup() {
   return setup;
 }
 
-std::unique_ptr<sim::Controller> Make(const std::string& controller, const std::string& solver,
-                                      const std::string& formulation) {
+// The controller as `steplab simulate --controller C --solver S
+// [--formulation F]` builds it (sim/controller_registry.h).
+sim::BuiltController Make(const sim::SimulateOverrides& flags) {
   const Setup& setup = TheSetup();
-  if (controller == "dcm")
-    return MakeDcmController(setup.scenario, setup.nominal, solvers::MakeSolver(solver));
-  ismpc::IsmpcSettings settings = IsmpcSettingsOf(setup.scenario);
-  settings.solver = solver;
-  if (!formulation.empty()) settings.formulation = ismpc::ParseFormulation(formulation);
-  return std::make_unique<ismpc::IsmpcController>(settings, setup.scenario.robot, setup.nominal,
-                                                  solvers::MakeSolver(solver,
-                                                                      settings.solver_options));
+  return sim::BuildController(flags.controller, setup.scenario, setup.nominal, flags);
 }
 
 void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string solver,
@@ -59,12 +52,14 @@ void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string 
   const Setup& setup = TheSetup();
   sim::SimulateOverrides flags;
   flags.controller = controller;
+  flags.solver = solver;
+  if (!formulation.empty()) flags.formulation = formulation;
   double wall_s = 0, cpu_s = 0, simulated_s = 0, ticks = 0, solves = 0;
   sim::RunReport last;
   for (auto _ : state) {
-    auto c = Make(controller, solver, formulation);
+    sim::BuiltController c = Make(flags);
     const double cpu0 = ThreadCpuSeconds();
-    last = sim::RunWithController(setup.scenario, setup.nominal, *c, flags);
+    last = sim::RunWithController(setup.scenario, setup.nominal, *c.controller, flags);
     cpu_s += ThreadCpuSeconds() - cpu0;
     state.SetIterationTime(last.result.wall_time_s);
     wall_s += last.result.wall_time_s;

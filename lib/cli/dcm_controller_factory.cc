@@ -3,7 +3,8 @@
 // settings from the scenario's controller.dcm section, --solver NAME
 // overriding its `solver:` (dcm/dcm_from_scenario.h). IS-MPC-only flags
 // (--tail, --horizon, --preview, --formulation, --timing-adaptation) are
-// errors with this controller, never silently ignored.
+// errors with this controller, never silently ignored. Shows the step
+// adapter's QP (sim::BuiltController::qp; none with adapt_steps: false).
 #include <memory>
 #include <string>
 
@@ -21,15 +22,25 @@ void RejectFlag(bool given, const char* flag) {
   }
 }
 
-std::unique_ptr<sim::Controller> MakeDcm(const scenario::Scenario& s,
-                                         const walk::FootstepPlan& nominal,
-                                         const sim::SimulateOverrides& flags) {
+sim::BuiltController MakeDcm(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
+                             const sim::SimulateOverrides& flags) {
   RejectFlag(flags.tail.has_value(), "--tail");
   RejectFlag(flags.horizon_s.has_value(), "--horizon");
   RejectFlag(flags.preview_s.has_value(), "--preview");
   RejectFlag(flags.formulation.has_value(), "--formulation");
   RejectFlag(flags.timing_adaptation.has_value(), "--timing-adaptation");
-  return dcm::MakeDcmController(s, nominal, flags.solver);
+  std::unique_ptr<dcm::DcmController> controller = dcm::MakeDcmController(s, nominal, flags.solver);
+  sim::BuiltController built;
+  if (const dcm::StepAdapter* adapter = controller->step_adapter()) {
+    // DcmController shows its adapter only as const; the adapter is not
+    // (it is owned, non-const, by the controller built here).
+    auto* owned = const_cast<dcm::StepAdapter*>(adapter);
+    built.qp.problem = &owned->problem();
+    built.qp.solution = &owned->solution();
+    built.qp.solver = &owned->solver();
+  }
+  built.controller = std::move(controller);
+  return built;
 }
 
 }  // namespace

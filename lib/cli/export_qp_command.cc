@@ -35,10 +35,6 @@
 #include <vector>
 
 #include "cli/command_registry.h"
-#include "dcm/dcm_controller.h"
-#include "dcm/dcm_settings.h"
-#include "footsteps/planner.h"
-#include "footsteps/scenario_planning.h"
 #include "ismpc/ismpc_controller.h"
 #include "ismpc/ismpc_settings.h"
 #include "model/qp_data.h"
@@ -46,12 +42,11 @@
 #include "qp/mat_io.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
-#include "scenario/yaml_reader.h"
-#include "sim/controller.h"
+#include "sim/controller_registry.h"
 #include "sim/plan_provider.h"
+#include "sim/qp_observer.h"
 #include "sim/run.h"
 #include "sim/simulate_overrides.h"
-#include "solvers/registry.h"
 
 namespace steplab::cli {
 namespace {
@@ -99,129 +94,19 @@ struct ExportedQp {
   model::Solution solution;
 };
 
-// Forwards to the real solver; inside the tick range, keeps a copy of the
-// lowered QP and of the solution.
-class ExportingSolver : public model::Solver {
- public:
-  ExportingSolver(std::unique_ptr<model::Solver> inner, TickRange range)
-      : inner_(std::move(inner)), range_(range) {}
-  const char* name() const override { return inner_->name(); }
-  bool Supports(model::ProblemType type) const override { return inner_->Supports(type); }
-  model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
-    if (tick_ < range_.first || tick_ > range_.last) return inner_->Solve(problem, solution);
-    ExportedQp e;
-    e.tick = tick_;
-    e.t_s = t_s_;
-    e.qp = problem.LowerToQp();
-    const model::SolveStatus status = inner_->Solve(problem, solution);
-    e.solution = *solution;
-    exported.push_back(std::move(e));
-    return status;
-  }
-  void SetTick(int tick, double t_s) {
-    tick_ = tick;
-    t_s_ = t_s;
-  }
-  std::vector<ExportedQp> exported;
+struct StopAfterRange {};
 
- private:
-  std::unique_ptr<model::Solver> inner_;
-  TickRange range_;
-  int tick_ = -1;
-  double t_s_ = 0;
-};
-
-// Tells the solver which tick it is in, and stops the run after the range.
-class TickingController : public sim::Controller {
- public:
-  TickingController(std::unique_ptr<sim::Controller> inner, ExportingSolver* solver,
-                    int last_tick)
-      : inner_(std::move(inner)), solver_(solver), last_tick_(last_tick) {}
-  struct Done {};
-  std::string name() const override { return inner_->name(); }
-  std::vector<std::string> LogColumns() const override { return inner_->LogColumns(); }
-  void Step(const sim::PlantState& state, sim::ControlCommand* command,
-            double* log_values) override {
-    if (tick_ > last_tick_) throw Done{};
-    solver_->SetTick(tick_, state.t_s);
-    inner_->Step(state, command, log_values);
-    ++tick_;
-  }
-  const walk::FootstepPlan& plan() const override { return inner_->plan(); }
-  int ticks() const { return tick_; }
-
- private:
-  std::unique_ptr<sim::Controller> inner_;
-  ExportingSolver* solver_;
-  int last_tick_;
-  int tick_ = 0;
-};
-
-void Reject(const CLI::Option* o, const char* flag) {
-  if (o->count() > 0)
-    throw scenario::InputError(std::string("command line: ") + flag +
-                               ": expected no value with --controller dcm (an IS-MPC option)");
-}
-
-std::unique_ptr<model::Solver> MakeNamedSolver(const std::string& name,
-                                               const model::SolverOptions& options,
-                                               const std::string& where) {
-  try {
-    return solvers::MakeSolver(name, options);
-  } catch (const std::invalid_argument& e) {
-    throw scenario::InputError(where + ": " + e.what());
-  }
-}
-
-// The IS-MPC settings of the scenario with the flags applied (as simulate).
-ismpc::IsmpcSettings IsmpcSettingsFor(const scenario::Scenario& s, const ExportOptions& o,
-                                      std::string* solver_where) {
-  scenario::YamlReader reader(s.ControllerSection("ismpc"), s.file, "controller.ismpc");
-  const bool section_sets_sampling = reader.Has("sampling_time");
-  ismpc::IsmpcSettings settings = ismpc::ParseIsmpcSettings(reader, s.ControllerSection("ismpc"));
-  // As `steplab simulate` (lib/cli/ismpc_controller_factory.cc): δ is the
-  // control period unless the section sets it, and then it must be equal.
-  if (!section_sets_sampling) {
-    settings.sampling_s = s.timing.control_period_s;
-  } else if (std::abs(settings.sampling_s - s.timing.control_period_s) > 1e-12) {
-    throw scenario::InputError(s.file + ": controller.ismpc.sampling_time: expected the " +
-                               "control period " + std::to_string(s.timing.control_period_s) +
-                               " s, got " + std::to_string(settings.sampling_s));
-  }
-  *solver_where = s.file + ": controller.ismpc.solver";
-  if (o.o_tail->count() > 0) settings.tail = ismpc::ParseTailKind(o.tail);
-  if (o.o_formulation->count() > 0) settings.formulation = ismpc::ParseFormulation(o.formulation);
-  if (o.o_horizon->count() > 0) {
-    settings.horizon_s = o.horizon_s;
-    // As in the scenario file: the preview grows with the horizon unless given.
-    if (o.o_preview->count() == 0) settings.preview_s = std::max(settings.preview_s, o.horizon_s);
-  }
-  if (o.o_preview->count() > 0) settings.preview_s = o.preview_s;
-  if (o.o_timing->count() > 0) settings.timing_adaptation = o.timing_adaptation == "on";
-  if (o.o_solver->count() > 0) {
-    settings.solver = o.solver;
-    *solver_where = "command line: --solver";
-  }
-  ismpc::ValidateIsmpcSettings(settings, "command line (--horizon, --preview, scenario)");
-  return settings;
-}
-
-std::unique_ptr<sim::Controller> MakeDcmController(const scenario::Scenario& s,
-                                                   const walk::FootstepPlan& nominal,
-                                                   dcm::DcmSettings settings,
-                                                   std::unique_ptr<model::Solver> solver) {
-  dcm::LaterStepsPlanner planner;
-  if (settings.later_steps == dcm::LaterSteps::kPlanner) {
-    auto footstep_planner = std::make_shared<footsteps::FootstepPlanner>(
-        footsteps::PlannerSettingsFromScenario(s));
-    const footsteps::WalkRequest walk = footsteps::WalkFromScenario(s);
-    planner = [footstep_planner, walk](const walk::FootstepPlan& plan, int last_kept) {
-      return footstep_planner->Replan(plan, last_kept, walk, footsteps::TimingMethod::kGreedy)
-          .plan;
-    };
-  }
-  return std::make_unique<dcm::DcmController>(s.robot, nominal, settings, std::move(solver),
-                                              std::move(planner), s.timing.control_period_s);
+// The flags as `steplab simulate` takes them, for the controller factory.
+sim::SimulateOverrides OverridesOf(const ExportOptions& o) {
+  sim::SimulateOverrides f;
+  f.controller = o.controller;
+  if (o.o_tail->count() > 0) f.tail = o.tail;
+  if (o.o_solver->count() > 0) f.solver = o.solver;
+  if (o.o_formulation->count() > 0) f.formulation = o.formulation;
+  if (o.o_horizon->count() > 0) f.horizon_s = o.horizon_s;
+  if (o.o_preview->count() > 0) f.preview_s = o.preview_s;
+  if (o.o_timing->count() > 0) f.timing_adaptation = o.timing_adaptation == "on";
+  return f;
 }
 
 std::vector<double> ToVector(const Eigen::VectorXd& v) {
@@ -271,7 +156,8 @@ nlohmann::json SolutionJson(const ExportedQp& e, const std::string& controller,
 }
 
 void RunExport(const ExportOptions& o) {
-  // 1. Every input is checked before anything runs or is written.
+  // 1. Every input is checked before anything runs or is written; the
+  // controller comes from the `steplab simulate` factory (flags checked there).
   const scenario::Scenario s = scenario::LoadScenario(o.scenario);
   const TickRange range = ParseTicks(o.ticks, s.timing.ticks());
   std::error_code ec;
@@ -279,63 +165,42 @@ void RunExport(const ExportOptions& o) {
     throw scenario::InputError("command line: --out: expected a directory, got the file '" +
                                o.out + "'");
   }
-  std::unique_ptr<model::Solver> inner;
-  ismpc::IsmpcSettings ismpc_settings;
-  dcm::DcmSettings dcm_settings;
-  if (o.controller == "dcm") {
-    Reject(o.o_tail, "--tail");
-    Reject(o.o_formulation, "--formulation");
-    Reject(o.o_horizon, "--horizon");
-    Reject(o.o_preview, "--preview");
-    Reject(o.o_timing, "--timing-adaptation");
-    scenario::YamlReader reader(s.ControllerSection("dcm"), s.file, "controller.dcm");
-    dcm_settings = dcm::ParseDcmSettings(reader, s.robot);
-    std::string where = s.file + ": controller.dcm.solver";
-    if (o.o_solver->count() > 0) {
-      dcm_settings.solver = o.solver;
-      where = "command line: --solver";
-    }
-    if (!dcm_settings.adapt_steps) {
-      throw scenario::InputError(s.file +
-                                 ": controller.dcm.adapt_steps: expected true for export-qp "
-                                 "(without the step adapter the DCM controller solves no QP)");
-    }
-    inner = MakeNamedSolver(dcm_settings.solver, dcm_settings.solver_options, where);
-  } else {
-    std::string where;
-    ismpc_settings = IsmpcSettingsFor(s, o, &where);
-    inner = MakeNamedSolver(ismpc_settings.solver, ismpc_settings.solver_options, where);
-  }
-  if (!inner->Supports(model::ProblemType::kQP)) {
-    throw scenario::InputError(std::string("command line: --solver: expected a QP solver, got '") +
-                               inner->name() + "'");
-  }
-  const std::string solver_name = inner->name();
+  const sim::SimulateOverrides flags = OverridesOf(o);
   const walk::FootstepPlan nominal = sim::NominalPlan(s);
-
-  // 2. The closed loop, stopped after tick B.
-  auto owned = std::make_unique<ExportingSolver>(std::move(inner), range);
-  ExportingSolver* exporter = owned.get();
-  std::unique_ptr<sim::Controller> controller;
-  if (o.controller == "dcm") {
-    controller = MakeDcmController(s, nominal, dcm_settings, std::move(owned));
-  } else {
-    controller = std::make_unique<ismpc::IsmpcController>(ismpc_settings, s.robot, nominal,
-                                                          std::move(owned));
+  sim::BuiltController built = sim::BuildController(o.controller, s, nominal, flags);
+  if (!built.qp.available()) {
+    throw scenario::InputError(s.file +
+                               ": controller.dcm.step_adapter.enabled: expected true for export-qp "
+                               "(without the step adapter the DCM controller solves no QP)");
   }
-  TickingController ticking(std::move(controller), exporter, range.last);
-  sim::SimulateOverrides flags;
-  flags.controller = o.controller;
+  if (!built.qp.solver->Supports(model::ProblemType::kQP)) {
+    throw scenario::InputError(std::string("command line: --solver: expected a QP solver, got '") +
+                               built.qp.solver->name() + "'");
+  }
+  const std::string solver_name = built.qp.solver->name();
+
+  // 2. The closed loop, stopped after tick B, keeping the QPs of A..B.
+  std::vector<ExportedQp> exported;
+  sim::QpObserver observer(
+      built,
+      [&](int tick, const sim::PlantState& state, model::Problem& problem,
+          const model::Solution& solution) {
+        if (tick < range.first || tick > range.last) return;
+        exported.push_back({tick, state.t_s, problem.LowerToQp(), solution});
+      },
+      [&](int tick, const sim::PlantState&) {
+        if (tick > range.last) throw StopAfterRange{};
+      });
   bool fell = false;
   try {
-    const sim::RunReport report = sim::RunWithController(s, nominal, ticking, flags);
+    const sim::RunReport report = sim::RunWithController(s, nominal, observer, flags);
     fell = report.result.verdict.fell;
-  } catch (const TickingController::Done&) {
+  } catch (const StopAfterRange&) {
   }
-  if (exporter->exported.empty()) {
+  if (exported.empty()) {
     throw ExitStatus(1, "export-qp: no QP was solved in ticks " + std::to_string(range.first) +
                             ":" + std::to_string(range.last) + " (the run has " +
-                            std::to_string(ticking.ticks()) +
+                            std::to_string(observer.ticks()) +
                             " ticks; the DCM step adapter solves only in single support)");
   }
 
@@ -345,18 +210,19 @@ void RunExport(const ExportOptions& o) {
   manifest["scenario"] = o.scenario;
   manifest["controller"] = o.controller;
   manifest["solver"] = solver_name;
-  if (o.controller == "ismpc") {
-    manifest["tail"] = ismpc::ToString(ismpc_settings.tail);
-    manifest["formulation"] = ismpc::ToString(ismpc_settings.formulation);
-    manifest["horizon_s"] = ismpc_settings.horizon_s;
-    manifest["preview_s"] = ismpc_settings.preview_s;
-    manifest["timing_adaptation"] = ismpc_settings.timing_adaptation;
+  if (const auto* ismpc = dynamic_cast<const ismpc::IsmpcController*>(built.controller.get())) {
+    const ismpc::IsmpcSettings& settings = ismpc->settings();
+    manifest["tail"] = ismpc::ToString(settings.tail);
+    manifest["formulation"] = ismpc::ToString(settings.formulation);
+    manifest["horizon_s"] = settings.horizon_s;
+    manifest["preview_s"] = settings.preview_s;
+    manifest["timing_adaptation"] = settings.timing_adaptation;
   }
   manifest["ticks_requested"] = {range.first, range.last};
-  manifest["ticks_run"] = ticking.ticks();
+  manifest["ticks_run"] = observer.ticks();
   manifest["fell"] = fell;
   manifest["layout"] = "Maros-Meszaros MAT (P full symmetric, q, r, A, l, u, n, m)";
-  for (const ExportedQp& e : exporter->exported) {
+  for (const ExportedQp& e : exported) {
     char base[32];
     std::snprintf(base, sizeof(base), "tick_%06d", e.tick);
     const std::filesystem::path dir(o.out);
@@ -372,11 +238,11 @@ void RunExport(const ExportOptions& o) {
   }
   WriteText(std::filesystem::path(o.out) / "export.json", manifest.dump(2) + "\n");
   if (!o.quiet) {
-    std::cerr << "steplab export-qp: " << exporter->exported.size() << " QPs of ticks "
-              << range.first << ":" << range.last << " (" << o.controller << ", " << solver_name
+    std::cerr << "steplab export-qp: " << exported.size() << " QPs of ticks " << range.first
+              << ":" << range.last << " (" << o.controller << ", " << solver_name
               << ") written to " << o.out << "/tick_*.{mat,solution.json}\n";
-    if (ticking.ticks() <= range.last)
-      std::cerr << "steplab export-qp: the run ended at tick " << ticking.ticks()
+    if (observer.ticks() <= range.last)
+      std::cerr << "steplab export-qp: the run ended at tick " << observer.ticks()
                 << (fell ? " (the robot fell)" : "") << "\n";
   }
 }

@@ -4,6 +4,10 @@
 // --preview, --formulation, --timing-adaptation and --solver. The sampling
 // time is the scenario's control period unless the section sets it (then it
 // must be equal). Bad values: scenario::InputError naming the flag or key.
+// Shows its QP (the IS-MPC problem and solution) and its tail
+// (sim::BuiltController).
+#include "cli/ismpc_controller_factory.h"
+
 #include <cmath>
 #include <memory>
 #include <string>
@@ -23,9 +27,10 @@ namespace {
   throw scenario::InputError("command line: " + flag + ": expected " + expected + ", got " + got);
 }
 
-std::unique_ptr<sim::Controller> MakeIsmpc(const scenario::Scenario& s,
-                                           const walk::FootstepPlan& nominal,
-                                           const sim::SimulateOverrides& flags) {
+}  // namespace
+
+ismpc::IsmpcSettings IsmpcSettingsFromScenario(const scenario::Scenario& s,
+                                               const sim::SimulateOverrides& flags) {
   const YAML::Node section = s.ControllerSection("ismpc");
   scenario::YamlReader reader(section, s.file, "controller.ismpc");
   const bool section_sets_sampling = reader.Has("sampling_time");
@@ -64,14 +69,31 @@ std::unique_ptr<sim::Controller> MakeIsmpc(const scenario::Scenario& s,
   if (flags.timing_adaptation) settings.timing_adaptation = *flags.timing_adaptation;
   if (flags.solver) settings.solver = *flags.solver;
   ismpc::ValidateIsmpcSettings(settings, "command line / " + s.file + ": controller.ismpc");
+  return settings;
+}
+
+namespace {
+
+sim::BuiltController MakeIsmpc(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
+                               const sim::SimulateOverrides& flags) {
+  const ismpc::IsmpcSettings settings = IsmpcSettingsFromScenario(s, flags);
   std::unique_ptr<model::Solver> solver;
   try {
     solver = solvers::MakeSolver(settings.solver, settings.solver_options);
   } catch (const std::invalid_argument& e) {
-    throw scenario::InputError(std::string("command line / controller.ismpc: solver: ") +
-                               e.what());
+    const std::string where =
+        flags.solver ? "command line: --solver" : s.file + ": controller.ismpc.solver";
+    throw scenario::InputError(where + ": " + e.what());
   }
-  return std::make_unique<ismpc::IsmpcController>(settings, s.robot, nominal, std::move(solver));
+  auto controller =
+      std::make_unique<ismpc::IsmpcController>(settings, s.robot, nominal, std::move(solver));
+  sim::BuiltController built;
+  built.qp.problem = &controller->qp().problem();
+  built.qp.solution = &controller->solution();
+  built.qp.solver = &controller->solver();
+  built.tail = ismpc::ToString(settings.tail);
+  built.controller = std::move(controller);
+  return built;
 }
 
 }  // namespace

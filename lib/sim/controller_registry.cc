@@ -32,10 +32,9 @@ std::vector<std::string> RegisteredControllers() {
   return names;
 }
 
-std::unique_ptr<Controller> MakeController(const std::string& name,
-                                           const scenario::Scenario& scenario,
-                                           const walk::FootstepPlan& nominal_plan,
-                                           const SimulateOverrides& flags) {
+BuiltController BuildController(const std::string& name, const scenario::Scenario& scenario,
+                                const walk::FootstepPlan& nominal_plan,
+                                const SimulateOverrides& flags) {
   const auto it = Registry().find(name);
   if (it == Registry().end()) {
     std::string known;
@@ -46,9 +45,18 @@ std::unique_ptr<Controller> MakeController(const std::string& name,
                        : "one of " + known) +
         ", got '" + name + "'");
   }
-  std::unique_ptr<Controller> c = it->second(scenario, nominal_plan, flags);
-  if (!c) throw std::runtime_error("controller factory '" + name + "' returned nothing");
-  return c;
+  BuiltController built = it->second(scenario, nominal_plan, flags);
+  if (!built.controller) {
+    throw std::runtime_error("controller factory '" + name + "' returned nothing");
+  }
+  return built;
+}
+
+std::unique_ptr<Controller> MakeController(const std::string& name,
+                                           const scenario::Scenario& scenario,
+                                           const walk::FootstepPlan& nominal_plan,
+                                           const SimulateOverrides& flags) {
+  return BuildController(name, scenario, nominal_plan, flags).controller;
 }
 
 }  // namespace steplab::sim

@@ -239,8 +239,10 @@ RunReport RunSimulation(const scenario::Scenario& s, const SimulateOverrides& fl
   }
   const walk::FootstepPlan nominal = NominalPlan(s);
   ResolvePushes(s, nominal);  // input errors before the controller is built
-  std::unique_ptr<Controller> controller = MakeController(f.controller, s, nominal, f);
-  return RunWithController(s, nominal, *controller, f, progress);
+  BuiltController built = BuildController(f.controller, s, nominal, f);
+  RunReport report = RunWithController(s, nominal, *built.controller, f, progress);
+  if (built.tail) report.tail = built.tail;  // the tail used, given or default
+  return report;
 }
 
 }  // namespace steplab::sim
