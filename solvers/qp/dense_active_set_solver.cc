@@ -37,7 +37,7 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
                                 " (use the sparse solver for large QPs)");
   n_ = n;
   m_ = m;
-  for (Eigen::MatrixXd* M : {&L_, &R_}) M->setZero(n, n);
+  for (Eigen::MatrixXd* M : {&L_, &R_, &BW_}) M->setZero(n, n);
   Ad_.setZero(n, m);
   B_.setZero(n, m);
   for (Eigen::VectorXd* v : {&a_, &at_, &x_, &x_center_, &w_, &z_, &l_diag_, &rpx_, &raty_})
@@ -46,6 +46,7 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_}) v->setZero(m);
   active_.assign(n + 1, Side{0, 1.0});
   warm_.assign(n + 1, Side{0, 1.0});
+  reinstall_.assign(n + 1, Side{0, 1.0});
   is_active_lo_.assign(m, 0);
   is_active_up_.assign(m, 0);
   b_valid_.assign(m, 0);
@@ -56,8 +57,31 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   p_values_.assign(qp.P.nonZeros(), 0.0);
   a_outer_.assign(n + 1, 0);
   a_inner_.assign(qp.A.nonZeros(), 0);
+  a_values_.assign(qp.A.nonZeros(), 0.0);
+  // Rows with one entry in the pattern (variable bounds) apart.
+  std::vector<int> count(m, 0);
+  for (int j = 0; j < n; ++j)
+    for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it) ++count[it.row()];
+  single_col_.assign(m, -1);
+  for (int j = 0; j < n; ++j)
+    for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it)
+      if (count[it.row()] == 1) single_col_[it.row()] = j;
+  multi_rows_.clear();
+  multi_pos_.assign(m, -1);
+  for (int i = 0; i < m; ++i)
+    if (single_col_[i] < 0) {
+      multi_pos_[i] = static_cast<int>(multi_rows_.size());
+      multi_rows_.push_back(i);
+    }
+  Ad_multi_.setZero(n, static_cast<int>(multi_rows_.size()));
+  multi_out_.setZero(static_cast<int>(multi_rows_.size()));
+  single_value_.setZero(m);
+  std::copy(qp.A.outerIndexPtr(), qp.A.outerIndexPtr() + n + 1, a_outer_.begin());
+  std::copy(qp.A.innerIndexPtr(), qp.A.innerIndexPtr() + qp.A.nonZeros(), a_inner_.begin());
+  pattern_cached_ = qp.A.isCompressed();
+  split_valid_ = pattern_cached_;
   factor_valid_ = false;
-  pattern_cached_ = false;
+  keep_active_ = false;
   q_ = 0;
   num_warm_ = 0;
 }
@@ -66,6 +90,7 @@ void DenseActiveSetSolver::SetWarmStartFromDuals(const Eigen::VectorXd& y) {
   if (!is_setup() || y.size() != m_)
     throw std::invalid_argument("DenseActiveSetSolver::SetWarmStartFromDuals: y must have m entries");
   num_warm_ = 0;
+  keep_active_ = false;
   for (int i = 0; i < m_ && num_warm_ < n_; ++i)
     if (y[i] != 0) warm_[num_warm_++] = Side{i, y[i] < 0 ? 1.0 : -1.0};
 }
@@ -116,19 +141,36 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
   // transformed normal of a changed row is recomputed when next used.
   const bool a_same = SamePattern(qp.A, &a_outer_, &a_inner_, &pattern_cached_);
   if (!a_same) {
+    split_valid_ = false;  // the split follows Setup's pattern only
     Ad_.setZero();
     std::fill(b_valid_.begin(), b_valid_.end(), 0);
   }
-  for (int j = 0; j < n; ++j)
-    for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it) {
-      const double v = it.value();
-      finite = finite && std::isfinite(v);
-      double& d = Ad_(j, it.row());
-      if (d != v) {
-        d = v;
-        b_valid_[it.row()] = 0;
+  const int a_nnz = static_cast<int>(qp.A.nonZeros());
+  const double* av = qp.A.valuePtr();
+  if (a_same) {
+    // Compare with the cached values in storage order; touch the dense
+    // copies only where a value changed.
+    for (int k = 0; k < a_nnz; ++k) finite = finite && std::isfinite(av[k]);
+    for (int j = 0; j < n; ++j)
+      for (int k = a_outer_[j]; k < a_outer_[j + 1]; ++k) {
+        if (av[k] == a_values_[k]) continue;
+        const int i = a_inner_[k];
+        a_values_[k] = av[k];
+        Ad_(j, i) = av[k];
+        b_valid_[i] = 0;
+        if (split_valid_) {
+          if (single_col_[i] >= 0) single_value_[i] = av[k];
+          else Ad_multi_(j, multi_pos_[i]) = av[k];
+        }
       }
-    }
+  } else {
+    for (int j = 0; j < n; ++j)
+      for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it) {
+        finite = finite && std::isfinite(it.value());
+        Ad_(j, it.row()) += it.value();
+      }
+    if (pattern_cached_) std::copy(av, av + a_nnz, a_values_.begin());
+  }
   if (!finite) {
     result->message = "P, q or A has a non-finite value, or l has NaN or l > u";
     factor_valid_ = false;
@@ -136,6 +178,7 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
   }
   if (!p_changed) return true;
   factor_valid_ = false;
+  keep_active_ = false;
   std::fill(b_valid_.begin(), b_valid_.end(), 0);
   if (p_cached && p_nnz <= static_cast<int>(p_values_.size()))
     std::copy(pv, pv + p_nnz, p_values_.begin());
@@ -219,6 +262,36 @@ const double* DenseActiveSetSolver::Normal(int row) {
   return b;
 }
 
+bool DenseActiveSetSolver::RefreshActiveSet(const model::QpData& qp) {
+  if (!keep_active_ || !settings_.warm_start) return false;
+  // Sides whose row of A changed are taken out and put back with their new
+  // normal; sides whose bound became infinite are taken out.
+  int num_back = 0;
+  for (int j = q_ - 1; j >= 0; --j) {
+    const Side s = active_[j];
+    const bool unbounded = s.sign > 0 ? IsInfiniteBound(qp.l[s.row]) : IsInfiniteBound(qp.u[s.row]);
+    if (b_valid_[s.row] && !unbounded) continue;
+    DropConstraint(j);
+    if (!unbounded) reinstall_[num_back++] = s;
+  }
+  for (int k = num_back - 1; k >= 0; --k) TryAppend(reinstall_[k]);
+  return true;
+}
+
+void DenseActiveSetSolver::ProductA(const double* x_raw, double* out_raw) {
+  Eigen::Map<const Eigen::VectorXd> x(x_raw, n_);
+  Eigen::Map<Eigen::VectorXd> out(out_raw, m_);
+  if (!split_valid_) {
+    out.noalias() = Ad_.transpose() * x;
+    return;
+  }
+  multi_out_.noalias() = Ad_multi_.transpose() * x;
+  for (int i = 0; i < m_; ++i) {
+    const int j = single_col_[i];
+    out[i] = j >= 0 ? single_value_[i] * x[j] : multi_out_[multi_pos_[i]];
+  }
+}
+
 double DenseActiveSetSolver::Slack(const Side& s, const model::QpData& qp) const {
   return s.sign > 0 ? ax_[s.row] - qp.l[s.row] : qp.u[s.row] - ax_[s.row];
 }
@@ -240,18 +313,19 @@ double DenseActiveSetSolver::Project(const double* b_raw, double sign) {
   const double b_norm = w_.norm();
   rt_.head(q).setZero();
   r_.head(q).setZero();
+  if (q == 0) return b_norm;
+  const auto BW = BW_.leftCols(q);
+  auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
   for (int pass = 0; pass < 2; ++pass) {
-    if (q == 0) break;
-    for (int j = 0; j < q; ++j)
-      v_[j] = active_[j].sign * B_.col(active_[j].row).dot(w_);
-    auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+    v_.head(q).noalias() = BW.transpose() * w_;
     R.transpose().solveInPlace(v_.head(q));  // v ← R⁻ᵀ B_Wᵀ w
     rt_.head(q) += v_.head(q);
     R.solveInPlace(v_.head(q));  // v ← R⁻¹ R⁻ᵀ B_Wᵀ w
     r_.head(q) += v_.head(q);
-    for (int j = 0; j < q; ++j) w_.noalias() -= (active_[j].sign * v_[j]) * B_.col(active_[j].row);
+    w_.noalias() -= BW * v_.head(q);
     // Twice is enough (Kahan–Parlett): repeat only after heavy cancellation.
-    if (w_.norm() > 0.5 * b_norm) break;
+    const double w_norm = w_.norm();
+    if (w_norm > 0.5 * b_norm) return w_norm;
   }
   return w_.norm();
 }
@@ -260,6 +334,7 @@ void DenseActiveSetSolver::Append(const Side& s, double rho, double u_plus) {
   const int q = q_;
   R_.col(q).head(q) = rt_.head(q);
   R_(q, q) = rho;
+  BW_.col(q) = s.sign * B_.col(s.row);
   active_[q] = s;
   u_[q] = u_plus;
   (s.sign > 0 ? is_active_lo_ : is_active_up_)[s.row] = 1;
@@ -283,8 +358,9 @@ void DenseActiveSetSolver::ComputeMultipliers(const model::QpData& qp) {
   for (int j = 0; j < q; ++j) {
     const Side& s = active_[j];
     const double beta = s.sign > 0 ? qp.l[s.row] : -qp.u[s.row];
-    u_[j] = beta + s.sign * B_.col(s.row).dot(at_);
+    u_[j] = beta;
   }
+  u_.head(q).noalias() += BW_.leftCols(q).transpose() * at_;
   auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
   R.transpose().solveInPlace(u_.head(q));
   R.solveInPlace(u_.head(q));
@@ -293,7 +369,7 @@ void DenseActiveSetSolver::ComputeMultipliers(const model::QpData& qp) {
 void DenseActiveSetSolver::ComputePrimal() {
   // y = −ã + B_W u, x = L⁻ᵀ y.
   x_ = -at_;
-  for (int j = 0; j < q_; ++j) x_.noalias() += (active_[j].sign * u_[j]) * B_.col(active_[j].row);
+  x_.noalias() += BW_.leftCols(q_) * u_.head(q_);
   SolveLt(x_.data());
 }
 
@@ -305,6 +381,7 @@ void DenseActiveSetSolver::DropConstraint(int k) {
     active_[c] = active_[c + 1];
     u_[c] = u_[c + 1];
     R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
+    BW_.col(c) = BW_.col(c + 1);
   }
   // R is upper Hessenberg from column k on: restore it with rotations of
   // its rows (the implicit Q absorbs them).
@@ -328,21 +405,26 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
   *limit = false;
   at_ = a_;
   SolveL(at_.data());
-  q_ = 0;
-  std::fill(is_active_lo_.begin(), is_active_lo_.end(), 0);
-  std::fill(is_active_up_.begin(), is_active_up_.end(), 0);
-  // Install the equalities and the warm-start sides at once (no primal
-  // steps), skipping dependent normals; then drop negative multipliers.
-  for (int i = 0; i < m; ++i)
-    if (qp.l[i] == qp.u[i]) TryAppend(Side{i, 1.0});
-  const int num_warm = settings_.warm_start ? num_warm_ : 0;
-  for (int k = 0; k < num_warm; ++k) {
-    const Side w = warm_[k];
-    if (w.row >= m || qp.l[w.row] == qp.u[w.row]) continue;
-    if (w.sign > 0 ? IsInfiniteBound(qp.l[w.row]) : IsInfiniteBound(qp.u[w.row])) continue;
-    if (is_active_lo_[w.row] || is_active_up_[w.row]) continue;
-    TryAppend(w);
+  if (!RefreshActiveSet(qp)) {
+    // Install the equalities and the warm-start sides at once (no primal
+    // steps), skipping dependent normals.
+    q_ = 0;
+    std::fill(is_active_lo_.begin(), is_active_lo_.end(), 0);
+    std::fill(is_active_up_.begin(), is_active_up_.end(), 0);
+    for (int i = 0; i < m; ++i)
+      if (qp.l[i] == qp.u[i]) TryAppend(Side{i, 1.0});
+    const int num_warm = settings_.warm_start ? num_warm_ : 0;
+    for (int k = 0; k < num_warm; ++k) {
+      const Side w = warm_[k];
+      if (w.row >= m || qp.l[w.row] == qp.u[w.row]) continue;
+      if (w.sign > 0 ? IsInfiniteBound(qp.l[w.row]) : IsInfiniteBound(qp.u[w.row])) continue;
+      if (is_active_lo_[w.row] || is_active_up_[w.row]) continue;
+      TryAppend(w);
+    }
   }
+  keep_active_ = settings_.warm_start;
+  // Dual feasibility: drop the inequality with the most negative multiplier
+  // until none is left.
   for (;;) {
     ComputeMultipliers(qp);
     int worst = -1;
@@ -358,7 +440,7 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
     DropConstraint(worst);
   }
   ComputePrimal();
-  SparseProduct(qp.A, qp.A.valuePtr(), x_.data(), ax_.data());
+  ProductA(x_.data(), ax_.data());
   int eq_next = 0;
   for (;;) {
     if (*iterations >= settings_.max_iter ||
@@ -425,7 +507,7 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
       z_ = w_;
       SolveLt(z_.data());
       x_ += t * z_;
-      SparseProduct(qp.A, qp.A.valuePtr(), z_.data(), az_.data());
+      ProductA(z_.data(), az_.data());
       ax_ += t * az_;
       for (int j = 0; j < q; ++j) u_[j] -= t * r_[j];
       u_plus += t;

@@ -82,7 +82,10 @@ class DenseActiveSetSolver {
   // Replaces the remembered active set by the rows where |y_i| > 0 (side
   // from the sign, the layer's convention). y must have m entries.
   void SetWarmStartFromDuals(const Eigen::VectorXd& y);
-  void ClearWarmStart() { num_warm_ = 0; }
+  void ClearWarmStart() {
+    num_warm_ = 0;
+    keep_active_ = false;
+  }
   int active_set_size() const { return q_; }
 
  private:
@@ -117,13 +120,28 @@ class DenseActiveSetSolver {
   int n_ = -1, m_ = 0;
   double eps_reg_ = 0, diag_max_ = 1;
   bool factor_valid_ = false, diagonal_ = false, pattern_cached_ = false;
+  // R_, BW_ and active_ still factorise the last active set for the current
+  // L: the next run may start from it without re-installing it.
+  bool keep_active_ = false;
+  // Starts from the kept active set, its changed normals re-appended; false
+  // if there is none to keep.
+  bool RefreshActiveSet(const model::QpData& qp);
   Eigen::MatrixXd L_, R_, Ad_, B_;  // Ad_ column i = A_iᵀ, B_ column i = L⁻¹A_iᵀ
+  Eigen::MatrixXd BW_;              // column j = sign_j · b_{row_j} of active side j
+  // A x computed as a dense product over the rows with several entries in
+  // Setup's pattern (Ad_multi_ column k = A_{multi_rows_[k]}ᵀ) and one
+  // multiplication per single-entry row (variable bounds).
+  Eigen::MatrixXd Ad_multi_;
+  Eigen::VectorXd multi_out_, single_value_;
+  std::vector<int> multi_rows_, multi_pos_, single_col_;  // single_col_ −1: several entries
+  bool split_valid_ = false;
+  void ProductA(const double* x, double* out);  // out = A x
   Eigen::VectorXd l_diag_;          // L's diagonal
   std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;  // cached patterns
-  std::vector<double> p_values_;
+  std::vector<double> p_values_, a_values_;
   std::vector<unsigned char> b_valid_;
   Eigen::VectorXd a_, at_, x_, x_center_, w_, z_, v_, rt_, r_, u_, ax_, az_;
-  std::vector<Side> active_, warm_;
+  std::vector<Side> active_, warm_, reinstall_;
   std::vector<unsigned char> is_active_lo_, is_active_up_;
   int q_ = 0, num_warm_ = 0;
   // Residual work vectors.

@@ -113,12 +113,17 @@ template <>
 void QpAdapter<SparseIpmSolver>::WarmStart(const model::Solution*, int, int) {}
 
 // The dense solver starts from the active set of the duals it is given, when
-// sized for this problem and warm_start is on; otherwise from its own last one.
+// sized for this problem and warm_start is on; otherwise from its own last
+// one. Duals equal to the ones it returned last name that same set: it is
+// kept (with its order and factorisation) rather than rebuilt from the duals.
 template <>
 void QpAdapter<DenseActiveSetSolver>::WarmStart(const model::Solution* solution, int rows, int n) {
   if (!core_.settings().warm_start) return;
   if (solution->y_rows.size() != rows || solution->y_bounds.size() != n) return;
   if (solution->status == model::SolveStatus::kNotSolved) return;
+  if (result_.y.size() == rows + n && solution->y_rows == result_.y.head(rows) &&
+      solution->y_bounds == result_.y.tail(n))
+    return;
   y_warm_.head(rows) = solution->y_rows;
   y_warm_.tail(n) = solution->y_bounds;
   core_.SetWarmStartFromDuals(y_warm_);

@@ -7,3 +7,4 @@ steplab_add_test(NAME test_qp_adapters SOURCES adapters_test.cc DEPS steplab::qp
 steplab_add_test(NAME test_qp_allocation SOURCES allocation_test.cc DEPS steplab::qp)
 target_link_options(test_qp_allocation PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 steplab_add_test(NAME test_qp_maros_meszaros SOURCES maros_meszaros_test.cc DEPS steplab::qp)
+steplab_add_test(NAME test_qp_dense_warm_start SOURCES dense_warm_start_test.cc DEPS steplab::qp)

@@ -1,0 +1,223 @@
+// The dense Goldfarb–Idnani solver across solves: P used as it is when
+// positive definite, its factorisation kept while P is unchanged, the active
+// set of the previous solve (or of given duals) installed at once, and the
+// adapter keeping that set along a sequence of problems as a controller
+// solves them. Each warm solve is checked against a fresh cold solver.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "model/problem.h"
+#include "model/qp_data.h"
+#include "qp/dense_active_set_solver.h"
+#include "qp/qp_problem.h"
+#include "qp/qp_solvers.h"
+#include "test_problems.h"
+
+namespace steplab::qp {
+namespace {
+
+using model::SolveStatus;
+
+QpResult SolveCold(const model::QpData& qp) {
+  DenseActiveSetSettings s;
+  s.warm_start = false;
+  DenseActiveSetSolver solver(s);
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  return r;
+}
+
+void ExpectSameSolution(const QpResult& warm, const QpResult& cold) {
+  ASSERT_EQ(warm.status, SolveStatus::kSolved) << warm.detail;
+  ASSERT_EQ(cold.status, SolveStatus::kSolved) << cold.detail;
+  EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-8 * std::max(1.0, std::abs(cold.objective)));
+  EXPECT_LE(warm.residuals.primal, 1e-6);
+  EXPECT_LE(warm.residuals.dual, 1e-6);
+  EXPECT_LE(warm.residuals.gap, 1e-6);
+}
+
+// A sequence of QPs as an MPC solves them: the same P, bounds drifting, and
+// a few entries of A changing from one "tick" to the next.
+struct Drift {
+  std::mt19937 gen;
+  explicit Drift(unsigned seed) : gen(seed) {}
+  void Step(model::QpData* qp, bool change_rows) {
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (int i = 0; i < qp->m(); ++i) {
+      const double d = 0.05 * U(gen);
+      if (!model::IsInfiniteBound(qp->l[i])) qp->l[i] += d;
+      if (!model::IsInfiniteBound(qp->u[i])) qp->u[i] += d;
+    }
+    qp->q *= 1.0 + 0.05 * U(gen);
+    if (change_rows) {
+      double* v = qp->A.valuePtr();
+      for (int k = 0; k < qp->A.nonZeros(); k += 7) v[k] *= 1.0 + 0.1 * U(gen);
+    }
+  }
+};
+
+TEST(DenseWarmStart, SolvesADefiniteQpInOneRunWithoutRegularisation) {
+  // P positive definite: the equality-constrained steps are exact, so the
+  // active-set changes are those of a single run (no proximal rounds that
+  // each re-add the active set).
+  const model::QpData qp = testing::RandomQp(30, 20, 30, 11);
+  const QpResult r = SolveCold(qp);
+  ASSERT_EQ(r.status, SolveStatus::kSolved) << r.detail;
+  int active = 0;
+  for (int i = 0; i < qp.m(); ++i) active += r.y[i] != 0;
+  EXPECT_LE(r.iterations, 3 * active);
+  EXPECT_LE(r.residuals.dual, 1e-9);  // no ε‖x − x_k‖ left in the dual residual
+}
+
+TEST(DenseWarmStart, SameQpFromItsOwnActiveSetNeedsNoChange) {
+  const model::QpData qp = testing::RandomQp(25, 18, 25, 3);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult cold, warm;
+  ASSERT_EQ(solver.Solve(qp, &cold), SolveStatus::kSolved);
+  ASSERT_GT(cold.iterations, 0);
+  ASSERT_EQ(solver.Solve(qp, &warm), SolveStatus::kSolved);
+  EXPECT_EQ(warm.iterations, 0);
+  ExpectSameSolution(warm, cold);
+}
+
+TEST(DenseWarmStart, SameQpFromItsDualsNeedsNoChange) {
+  const model::QpData qp = testing::RandomQp(25, 18, 25, 4);
+  const QpResult cold = SolveCold(qp);
+  ASSERT_EQ(cold.status, SolveStatus::kSolved);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  solver.SetWarmStartFromDuals(cold.y);
+  QpResult warm;
+  ASSERT_EQ(solver.Solve(qp, &warm), SolveStatus::kSolved);
+  EXPECT_EQ(warm.iterations, 0);
+  ExpectSameSolution(warm, cold);
+}
+
+TEST(DenseWarmStart, WrongDualsStillGiveTheSolution) {
+  // Duals naming constraints that are not active at the solution (negative
+  // multipliers once installed) are dropped again.
+  const model::QpData qp = testing::RandomQp(20, 15, 20, 5);
+  const QpResult cold = SolveCold(qp);
+  ASSERT_EQ(cold.status, SolveStatus::kSolved);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(qp.m());
+  for (int i = 0; i < qp.m(); ++i)
+    if (cold.y[i] == 0) y[i] = (i % 2 == 0) ? 1.0 : -1.0;  // every inactive row, either side
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  solver.SetWarmStartFromDuals(y);
+  QpResult warm;
+  solver.Solve(qp, &warm);
+  ExpectSameSolution(warm, cold);
+}
+
+TEST(DenseWarmStart, SequenceWithDriftingBoundsAndRowsMatchesColdSolves) {
+  model::QpData qp = testing::RandomQp(40, 30, 40, 6);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult warm;
+  ASSERT_EQ(solver.Solve(qp, &warm), SolveStatus::kSolved);
+  Drift drift(6);
+  long warm_iterations = 0, cold_iterations = 0;
+  for (int tick = 0; tick < 20; ++tick) {
+    drift.Step(&qp, /*change_rows=*/tick % 3 == 0);
+    ASSERT_EQ(solver.Solve(qp, &warm), SolveStatus::kSolved) << "tick " << tick;
+    const QpResult cold = SolveCold(qp);
+    ExpectSameSolution(warm, cold);
+    warm_iterations += warm.iterations;
+    cold_iterations += cold.iterations;
+  }
+  EXPECT_LT(warm_iterations, cold_iterations);
+}
+
+TEST(DenseWarmStart, ChangedPIsRefactorised) {
+  model::QpData qp = testing::RandomQp(20, 12, 20, 7);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  // New values on the same pattern: a kept factorisation would give the
+  // solution of the old P.
+  double* v = qp.P.valuePtr();
+  for (int k = 0; k < qp.P.nonZeros(); ++k) v[k] *= 3.0;
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  ExpectSameSolution(r, SolveCold(qp));
+}
+
+TEST(DenseWarmStart, NonConvexValuesAfterACachedFactorisationAreRejected) {
+  model::QpData qp = testing::InequalityQp();
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  qp.P.coeffRef(1, 1) = -1.0;  // same pattern, now indefinite
+  EXPECT_EQ(solver.Solve(qp, &r), SolveStatus::kInvalidProblem);
+  EXPECT_NE(r.message.find("not positive semidefinite"), std::string::npos) << r.message;
+  qp.P.coeffRef(1, 1) = 1.0;  // and back
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  EXPECT_NEAR(r.x[0], 0.5, 1e-9);
+  EXPECT_NEAR(r.x[1], 0.5, 1e-9);
+}
+
+TEST(DenseWarmStart, InfeasibilityAfterAWarmSolveIsReported) {
+  model::QpData qp = testing::PrimalInfeasibleQp();
+  qp.u[0] = 1.0;  // x1 + x2 ≤ 1 with x ≥ 0: feasible
+  qp.q = Eigen::Vector2d(-2, -2);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  qp.u[0] = -1.0;  // infeasible again, from the kept active set
+  EXPECT_EQ(solver.Solve(qp, &r), SolveStatus::kPrimalInfeasible);
+}
+
+TEST(DenseWarmStart, SemidefiniteAndLinearProblemsStillUseTheProximalLoop) {
+  // P = 0: the Cholesky of P fails, the proximal iterations solve the LP.
+  const model::QpData lp = testing::SmallLp();
+  DenseActiveSetSolver solver;
+  solver.Setup(lp);
+  QpResult r;
+  ASSERT_EQ(solver.Solve(lp, &r), SolveStatus::kSolved) << r.detail;
+  EXPECT_NEAR(r.x[0], 1.6, 1e-6);
+  EXPECT_NEAR(r.x[1], 1.2, 1e-6);
+  ASSERT_EQ(solver.Solve(lp, &r), SolveStatus::kSolved);  // warm, same answer
+  EXPECT_NEAR(r.objective, -2.8, 1e-6);
+  // Rank-deficient P (rank 10 of 30).
+  const model::QpData semi = testing::RandomQp(30, 20, 10, 4);
+  DenseActiveSetSolver s2;
+  s2.Setup(semi);
+  ASSERT_EQ(s2.Solve(semi, &r), SolveStatus::kSolved) << r.detail;
+  EXPECT_LE(r.residuals.dual, 1e-6);
+}
+
+TEST(DenseWarmStart, AdapterKeepsItsActiveSetAlongASequence) {
+  // Through the layer as a controller solves: the Solution of the previous
+  // tick is handed back; the same QP again then needs no active-set change.
+  model::Problem p;
+  BuildProblemFromQp(testing::RandomQp(20, 12, 20, 9), &p);
+  auto solver = MakeDenseSolver();
+  model::Solution sol;
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  ASSERT_GT(sol.iterations, 0);
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  EXPECT_EQ(sol.iterations, 0);
+  // Duals from elsewhere (here: the same ones with a row flipped off) are
+  // used as the warm start instead, and still give the solution.
+  const Eigen::VectorXd x = sol.x;
+  int flipped = -1;
+  for (int i = 0; i < sol.y_rows.size() && flipped < 0; ++i)
+    if (sol.y_rows[i] != 0) flipped = i;
+  ASSERT_GE(flipped, 0);
+  sol.y_rows[flipped] = 0;
+  ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
+  EXPECT_GT(sol.iterations, 0);
+  EXPECT_LE((sol.x - x).lpNorm<Eigen::Infinity>(), 1e-7);
+}
+
+}  // namespace
+}  // namespace steplab::qp
