@@ -882,19 +882,33 @@ void WriteSparse(mat_t* mat, const std::string& path, const char* name, const Sp
 
 void WriteQpMat(const std::string& path, const model::QpData& qp) {
   model::ValidateQpData(qp, path);
-  MatPtr mat(Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5));
-  if (!mat) throw InputError(path + ": expected a writable file, got an error creating it");
   const SparseMatrix strict = qp.P.triangularView<Eigen::StrictlyUpper>();
   SparseMatrix P_full =
       SparseMatrix(qp.P.triangularView<Eigen::Upper>()) + SparseMatrix(strict.transpose());
-  WriteScalar(mat.get(), path, "n", qp.n());
-  WriteScalar(mat.get(), path, "m", qp.m());
-  WriteSparse(mat.get(), path, "P", P_full);
-  WriteDense(mat.get(), path, "q", qp.q);
-  WriteScalar(mat.get(), path, "r", qp.r);
-  WriteSparse(mat.get(), path, "A", qp.A);
-  WriteDense(mat.get(), path, "l", qp.l);
-  WriteDense(mat.get(), path, "u", qp.u);
+  // Written next to `path` and renamed once complete: a failed write leaves
+  // neither a partial file nor the temporary one.
+  const std::string partial = path + ".partial";
+  try {
+    MatPtr mat(Mat_CreateVer(partial.c_str(), nullptr, MAT_FT_MAT5));
+    if (!mat) throw InputError(path + ": expected a writable file, got an error creating it");
+    WriteScalar(mat.get(), path, "n", qp.n());
+    WriteScalar(mat.get(), path, "m", qp.m());
+    WriteSparse(mat.get(), path, "P", P_full);
+    WriteDense(mat.get(), path, "q", qp.q);
+    WriteScalar(mat.get(), path, "r", qp.r);
+    WriteSparse(mat.get(), path, "A", qp.A);
+    WriteDense(mat.get(), path, "l", qp.l);
+    WriteDense(mat.get(), path, "u", qp.u);
+    if (Mat_Close(mat.release()) != 0)
+      throw InputError(path + ": expected the file to be written, got an error closing it");
+    std::error_code ec;
+    std::filesystem::rename(partial, path, ec);
+    if (ec) throw InputError(path + ": expected to write the file, got " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
 }
 
 std::string QpNameFromPath(const std::string& path) {

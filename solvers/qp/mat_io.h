@@ -29,8 +29,10 @@ namespace steplab::qp {
 model::QpData ReadQpMat(const std::string& path);
 
 // Writes `qp` (P given as its upper triangle) in the same layout, P stored
-// full symmetric, infinite bounds as ±1e20. Throws scenario::InputError if
-// the file cannot be written, std::invalid_argument if `qp` is inconsistent.
+// full symmetric, infinite bounds as ±1e20, uncompressed. Throws
+// scenario::InputError if the file cannot be written (leaving no file behind:
+// it is written as "<path>.partial" and renamed), std::invalid_argument if
+// `qp` is inconsistent.
 void WriteQpMat(const std::string& path, const model::QpData& qp);
 
 // The problem name of a MAT file: its file name without directory and ".mat".

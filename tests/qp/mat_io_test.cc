@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <matio.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -371,6 +372,31 @@ TEST(MatIoStructure, OnlyMatlab5FilesAreRead) {
   ExpectRejected("text.mat", std::string(100, 'x'), "a 128-byte header");
   ExpectRejected("top_level_int.mat", b.Header() + b.Ints({1, 2}),
                  "expected a miMATRIX (14) or miCOMPRESSED (15) element, got type 5");
+}
+
+TEST(MatIo, AFailedWriteLeavesNoFile) {
+  const model::QpData qp = testing::InequalityQp();
+  const fs::path dir = TempPath("no_such_dir");
+  fs::remove_all(dir);
+  const std::string path = (dir / "qp.mat").string();
+  EXPECT_THROW(WriteQpMat(path, qp), scenario::InputError);
+  EXPECT_FALSE(fs::exists(dir));
+  model::QpData nan_qp = qp;
+  nan_qp.q[0] = std::nan("");
+  const std::string nan_path = TempPath("nan.mat");
+  fs::remove(nan_path);
+  EXPECT_THROW(WriteQpMat(nan_path, nan_qp), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(nan_path));
+  EXPECT_FALSE(fs::exists(nan_path + ".partial"));
+}
+
+TEST(MatIo, AWriteReplacesTheFileAndLeavesNoTemporary) {
+  const std::string path = TempPath("replace.mat");
+  std::ofstream(path) << "old contents";
+  WriteQpMat(path, testing::InequalityQp());
+  EXPECT_FALSE(fs::exists(path + ".partial"));
+  EXPECT_EQ(ReadQpMat(path).n(), 2);
+  fs::remove(path);
 }
 
 TEST(MatIo, ListsDirectories) {
