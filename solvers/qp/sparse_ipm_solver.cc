@@ -23,6 +23,8 @@ constexpr double kStepFraction = 0.99;
 // Primal residual (scaled data) below which an active side may take its
 // slack step from complementarity (see NewtonDirection).
 constexpr double kResidualFloor = 1e-8;
+// Polish is tried once the residuals are within this factor of the tolerances.
+constexpr double kPolishMerit = 1e8;
 
 double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -155,6 +157,7 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   w_elim_.setZero(m);
   Ac_ptr_.assign(n + 1, 0);
   Ac_idx_.assign(nnzA, 0);
+  Ac_src_.assign(nnzA, 0);
   Ac_val_.assign(nnzA, 0.0);
   Ec_ptr_.assign(m + 1, 0);
   Ec_col_.assign(E_ptr_[m], 0);
@@ -195,6 +198,9 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
     v->setZero(m);
   for (Eigen::VectorXd* v : {&rhs_, &sol_, &res_, &corr_, &kv_}) v->setZero(N);
   type_.assign(m, kFree);
+  active_.assign(m, 0);
+  pol_side_.assign(m, 0);
+  pol_y_.setZero(m);
 }
 
 bool SparseIpmSolver::PatternMatches(const model::QpData& qp) const {
@@ -235,12 +241,47 @@ bool SparseIpmSolver::CheckValues(const model::QpData& qp, QpResult* result) {
   return true;
 }
 
+// Row types; Ac_ = the nonzeros of A in rows that are not free (exact
+// zeros and free rows cost nothing from here on); Ruiz equilibration of P
+// and Ac_; the scaled values back into Aw_ (zero elsewhere), the eliminated
+// rows row-wise (Ec_), the scaled bounds.
 void SparseIpmSolver::Scale(const model::QpData& qp) {
   const int n = n_, m = m_;
+  num_pairs_ = 0;
+  for (int i = 0; i < m; ++i) {
+    const bool lo = !IsInfiniteBound(qp.l[i]), up = !IsInfiniteBound(qp.u[i]);
+    if (lo && up && qp.l[i] == qp.u[i]) {
+      type_[i] = kEqual;
+    } else if (lo && up) {
+      type_[i] = kBoth;
+      num_pairs_ += 2;
+    } else if (lo) {
+      type_[i] = kLower;
+      ++num_pairs_;
+    } else if (up) {
+      type_[i] = kUpper;
+      ++num_pairs_;
+    } else {
+      type_[i] = kFree;
+    }
+    row_on_[i] = type_[i] == kFree ? 0.0 : 1.0;
+  }
   double* pv = Pw_.valuePtr();
-  double* av = Aw_.valuePtr();
   std::copy(qp.P.valuePtr(), qp.P.valuePtr() + P_inner_.size(), pv);
-  std::copy(qp.A.valuePtr(), qp.A.valuePtr() + A_inner_.size(), av);
+  const double* a_in = qp.A.valuePtr();
+  int c = 0;
+  for (int j = 0; j < n; ++j) {
+    Ac_ptr_[j] = c;
+    for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
+      const int i = A_inner_[k];
+      if (a_in[k] == 0.0 || type_[i] == kFree) continue;
+      Ac_idx_[c] = i;
+      Ac_src_[c] = k;
+      Ac_val_[c++] = a_in[k];
+    }
+  }
+  Ac_ptr_[n] = c;
+  double* av = Ac_val_.data();
   D_.setOnes();
   E_.setOnes();
   for (int it = 0; it < settings_.scaling_iterations; ++it) {
@@ -252,10 +293,10 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
         col_norm_[j] = std::max(col_norm_[j], a);
         col_norm_[P_inner_[k]] = std::max(col_norm_[P_inner_[k]], a);
       }
-      for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
+      for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) {
         const double a = std::abs(av[k]);
         col_norm_[j] = std::max(col_norm_[j], a);
-        row_norm_[A_inner_[k]] = std::max(row_norm_[A_inner_[k]], a);
+        row_norm_[Ac_idx_[k]] = std::max(row_norm_[Ac_idx_[k]], a);
       }
     }
     for (int j = 0; j < n; ++j) col_norm_[j] = 1.0 / std::sqrt(ClipNorm(col_norm_[j]));
@@ -263,8 +304,7 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
     for (int j = 0; j < n; ++j) {
       for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
         pv[k] *= col_norm_[P_inner_[k]] * col_norm_[j];
-      for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k)
-        av[k] *= row_norm_[A_inner_[k]] * col_norm_[j];
+      for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) av[k] *= row_norm_[Ac_idx_[k]] * col_norm_[j];
     }
     D_.array() *= col_norm_.array();
     E_.array() *= row_norm_.array();
@@ -287,53 +327,23 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
   for (std::size_t k = 0; k < P_inner_.size(); ++k) pv[k] *= cost_scale_;
   qs_ = cost_scale_ * D_.cwiseProduct(qp.q);
 
-  num_pairs_ = 0;
-  for (int i = 0; i < m; ++i) {
-    const bool lo = !IsInfiniteBound(qp.l[i]), up = !IsInfiniteBound(qp.u[i]);
-    ls_[i] = lo ? E_[i] * qp.l[i] : 0.0;
-    us_[i] = up ? E_[i] * qp.u[i] : 0.0;
-    if (lo && up && qp.l[i] == qp.u[i]) {
-      type_[i] = kEqual;
-    } else if (lo && up) {
-      type_[i] = kBoth;
-      num_pairs_ += 2;
-    } else if (lo) {
-      type_[i] = kLower;
-      ++num_pairs_;
-    } else if (up) {
-      type_[i] = kUpper;
-      ++num_pairs_;
-    } else {
-      type_[i] = kFree;
-    }
-    row_on_[i] = type_[i] == kFree ? 0.0 : 1.0;
-  }
-}
-
-void SparseIpmSolver::CompactA() {
-  const double* av = Aw_.valuePtr();
-  int c = 0;
-  for (int j = 0; j < n_; ++j) {
-    Ac_ptr_[j] = c;
-    for (int k = A_outer_[j]; k < A_outer_[j + 1]; ++k) {
-      const int i = A_inner_[k];
-      if (av[k] == 0.0 || type_[i] == kFree) continue;
-      Ac_idx_[c] = i;
-      Ac_val_[c++] = av[k];
-    }
-  }
-  Ac_ptr_[n_] = c;
+  double* aw = Aw_.valuePtr();
+  std::fill(aw, aw + A_inner_.size(), 0.0);
+  for (int k = 0; k < c; ++k) aw[Ac_src_[k]] = av[k];
   c = 0;
-  for (int i = 0; i < m_; ++i) {
+  for (int i = 0; i < m; ++i) {
     Ec_ptr_[i] = c;
-    if (type_[i] == kFree) continue;
     for (int p = E_ptr_[i]; p < E_ptr_[i + 1]; ++p) {
-      if (av[E_val_[p]] == 0.0) continue;
+      if (aw[E_val_[p]] == 0.0) continue;
       Ec_col_[c] = E_col_[p];
-      Ec_val_[c++] = av[E_val_[p]];
+      Ec_val_[c++] = aw[E_val_[p]];
     }
   }
-  Ec_ptr_[m_] = c;
+  Ec_ptr_[m] = c;
+  for (int i = 0; i < m; ++i) {
+    ls_[i] = !IsInfiniteBound(qp.l[i]) ? E_[i] * qp.l[i] : 0.0;
+    us_[i] = !IsInfiniteBound(qp.u[i]) ? E_[i] * qp.u[i] : 0.0;
+  }
 }
 
 bool SparseIpmSolver::CheckConvexity(QpResult* result) {
@@ -424,9 +434,10 @@ void SparseIpmSolver::SolveReduced(const double* rhs, double* sol) {
   for (int r = 0; r < mk; ++r) sol[n + kept_rows_[r]] = red_[n + r];
 }
 
-void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
+void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
   const int N = n_ + m_;
   SolveReduced(rhs, sol);
+  if (!refine) return;
   // Residual norm with row n + i divided by max(1, |K_ii|): rows of inactive
   // constraints (huge s/z) must not hide the error in the other rows.
   auto weight = [&](int k) { return k < n_ ? 1.0 : 1.0 / std::max(1.0, -kdiag_true_[k - n_]); };
@@ -437,7 +448,13 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
     // kv = K_true sol.
     // (free rows have no entries in Ac_)
     SymmetricUpperProduct(Pw_, Pw_.valuePtr(), sol, kv_.data());
-    CscProducts(Ac_, sol, sol + n_, tmp_m_.data(), res_.data());
+    if (masked_) {  // Polish: rows with row_on_ = 0 are left out
+      for (int i = 0; i < m_; ++i) pol_y_[i] = row_on_[i] * sol[n_ + i];
+      CscProducts(Ac_, sol, pol_y_.data(), tmp_m_.data(), res_.data());
+      for (int i = 0; i < m_; ++i) tmp_m_[i] *= row_on_[i];
+    } else {
+      CscProducts(Ac_, sol, sol + n_, tmp_m_.data(), res_.data());
+    }
     for (int j = 0; j < n_; ++j) kv_[j] += res_[j];
     for (int i = 0; i < m_; ++i) kv_[n_ + i] = tmp_m_[i] + kdiag_true_[i] * sol[n_ + i];
     double norm = 0;
@@ -446,7 +463,8 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol) {
       norm = std::max(norm, std::abs(res_[k]) * weight(k));
     }
     if (settings_.verbose >= 2) std::printf("   refine %d: %.3e (rhs %.3e)\n", it, norm, rhs_norm);
-    if (norm <= settings_.refinement_tolerance * rhs_norm + 1e-15 || norm >= 0.9 * last) break;
+    const double tol = masked_ ? 1e-15 : settings_.refinement_tolerance;  // Polish: all it can
+    if (norm <= tol * rhs_norm + 1e-15 || norm >= 0.9 * last) break;
     last = norm;
     SolveReduced(res_.data(), corr_.data());
     for (int k = 0; k < N; ++k) sol[k] += corr_[k];
@@ -482,7 +500,9 @@ void SparseIpmSolver::Residuals() {
                     type_[i], rl_[i], ru_[i], sl_[i], zl_[i], su_[i], zu_[i]);
 }
 
-void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
+// refine: iterative refinement of the KKT solve (not needed for the
+// predictor, which only sets the centring and the second-order term).
+void SparseIpmSolver::NewtonDirection(bool refine) {
   const int n = n_;
   for (int j = 0; j < n; ++j) rhs_[j] = -rd_[j];
   for (int i = 0; i < m_; ++i) {
@@ -498,7 +518,7 @@ void SparseIpmSolver::NewtonDirection(bool /*corrector*/, double /*sigma_mu*/) {
     }
     rhs_[n + i] = r;
   }
-  SolveKkt(rhs_.data(), sol_.data());
+  SolveKkt(rhs_.data(), sol_.data(), refine);
   for (int j = 0; j < n; ++j) dx_[j] = sol_[j];
   CscProduct(Ac_, dx_.data(), adx_.data());
   // Each side's (Δs, Δz) comes from the better-conditioned pair of its two
@@ -566,24 +586,100 @@ double SparseIpmSolver::StepToBoundary() const {
   return alpha;
 }
 
-void SparseIpmSolver::Unscale(const model::QpData& qp) {
-  xu_ = D_.cwiseProduct(x_);
-  yu_ = E_.cwiseProduct(y_) / cost_scale_;
-  (void)qp;
+// The unscaled point and its products from the scaled ones (Ā = EAD,
+// P̄ = cDPD): Ax = E⁻¹Āx̄, Px = D⁻¹P̄x̄ / c, Aᵀy = D⁻¹Āᵀȳ / c.
+void SparseIpmSolver::Unscale(const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                              const Eigen::VectorXd& ax, const Eigen::VectorXd& px,
+                              const Eigen::VectorXd& aty) {
+  xu_ = D_.cwiseProduct(x);
+  yu_ = E_.cwiseProduct(y) / cost_scale_;
+  axu_ = ax.cwiseQuotient(E_);
+  pxu_ = px.cwiseQuotient(D_) / cost_scale_;
+  atyu_ = aty.cwiseQuotient(D_) / cost_scale_;
+}
+
+bool SparseIpmSolver::Converged(const model::QpResiduals& res, const ResidualScales& sc) const {
+  const SparseIpmSettings& s = settings_;
+  return res.primal <= s.eps_abs + s.eps_rel * sc.primal &&
+         res.dual <= s.eps_abs + s.eps_rel * sc.dual && res.gap <= s.eps_abs + s.eps_rel * sc.gap;
+}
+
+// Solution polishing (as in OSQP, Stellato et al. 2020 §5.2): the active
+// set guessed from the iterate (side i active when z_i > s_i) turned into
+// equalities, the inactive rows dropped, the equality-constrained QP solved
+// with the same factorisation pattern. Accepted only if the unscaled
+// residuals of its solution meet the tolerances; the iterate is not touched.
+bool SparseIpmSolver::Polish(const model::QpData& qp, model::QpResiduals* res,
+                             ResidualScales* scales) {
+  constexpr int kRounds = 3;  // the guess, then rows fixed by violation or sign
+  for (int i = 0; i < m_; ++i) pol_side_[i] = active_[i];
+  bool ok = false;
+  for (int round = 0; round < kRounds; ++round) {
+    for (int j = 0; j < n_; ++j) rhs_[j] = -qs_[j];
+    for (int i = 0; i < m_; ++i) {
+      const bool on = type_[i] == kEqual || pol_side_[i] != 0;
+      row_on_[i] = on ? 1.0 : 0.0;
+      kdiag_true_[i] = on ? 0.0 : -1.0;
+      rhs_[n_ + i] = !on ? 0.0 : (type_[i] == kEqual || pol_side_[i] < 0 ? ls_[i] : us_[i]);
+    }
+    masked_ = true;
+    bool factored = false;
+    for (double reg = settings_.regularisation; !factored && reg < 1e-3; reg *= 100)
+      factored = FactorKkt(reg);
+    if (factored) SolveKkt(rhs_.data(), sol_.data());
+    masked_ = false;
+    if (!factored) break;
+    // The polished ȳ (zero on dropped rows), the residuals on the original
+    // data; multipliers of the wrong sign drop their row next round.
+    bool changed = false;
+    for (int i = 0; i < m_; ++i) {
+      double y = type_[i] == kFree || (type_[i] != kEqual && pol_side_[i] == 0) ? 0.0 : sol_[n_ + i];
+      if (type_[i] != kEqual && y * pol_side_[i] < 0) {
+        y = 0;
+        pol_side_[i] = 0;
+        changed = true;
+      }
+      pol_y_[i] = y;
+    }
+    xu_ = D_.cwiseProduct(sol_.head(n_));
+    yu_ = E_.cwiseProduct(pol_y_) / cost_scale_;
+    *res = ComputeResiduals(qp, xu_, yu_, &axu_, &pxu_, &atyu_, scales);
+    if (settings_.verbose)
+      std::printf("polish %d: prim %.2e  dual %.2e  gap %.2e\n", round, res->primal, res->dual,
+                  res->gap);
+    if (!changed && Converged(*res, *scales)) {
+      ok = true;
+      break;
+    }
+    // Further rounds only when the guess was nearly right.
+    const SparseIpmSettings& s = settings_;
+    if (std::max({res->primal / (s.eps_abs + s.eps_rel * scales->primal),
+                  res->dual / (s.eps_abs + s.eps_rel * scales->dual),
+                  res->gap / (s.eps_abs + s.eps_rel * scales->gap)}) > 1e4)
+      break;
+    // Dropped rows the polished x violates become active.
+    for (int i = 0; i < m_; ++i) {
+      if (type_[i] == kFree || type_[i] == kEqual || pol_side_[i] != 0) continue;
+      if (!IsInfiniteBound(qp.u[i]) && axu_[i] > qp.u[i]) pol_side_[i] = 1, changed = true;
+      if (!IsInfiniteBound(qp.l[i]) && axu_[i] < qp.l[i]) pol_side_[i] = -1, changed = true;
+    }
+    if (!changed) break;
+  }
+  for (int i = 0; i < m_; ++i) row_on_[i] = type_[i] == kFree ? 0.0 : 1.0;
+  return ok;
 }
 
 // Farkas certificate for l ≤ Ax ≤ u in the scaled data: Āᵀȳ ≈ 0 and the
 // support ūᵀȳ⁺ − l̄ᵀȳ⁻ < 0, for the iterate ȳ and for the last dual step.
 bool SparseIpmSolver::PrimalInfeasible(const model::QpData& /*qp*/) {
-  if (IsFarkasCertificate(y_, aty_)) return true;
+  if (IsFarkasCertificate(y_, aty_.data())) return true;
   // The last dual direction (interior-point steps on an infeasible problem
   // stall or blow up along the certificate).
-  CscTransposeProduct(Ac_, dy_.data(), kv_.data());
-  return IsFarkasCertificate(dy_, kv_.head(n_));
+  return IsFarkasCertificate(dy_, nullptr);
 }
 
-bool SparseIpmSolver::IsFarkasCertificate(const Eigen::VectorXd& v,
-                                          const Eigen::Ref<const Eigen::VectorXd>& atv) const {
+// atv: Āᵀv, or null to compute it (into kv_) once the support test passes.
+bool SparseIpmSolver::IsFarkasCertificate(const Eigen::VectorXd& v, const double* atv) {
   const double eps = settings_.eps_infeasible;
   const double nv = v.lpNorm<Eigen::Infinity>();
   if (!(nv > 0)) return false;
@@ -598,7 +694,14 @@ bool SparseIpmSolver::IsFarkasCertificate(const Eigen::VectorXd& v,
       else return false;
     }
   }
-  return atv.lpNorm<Eigen::Infinity>() <= eps * nv && support < -eps * nv;
+  if (!(support < -eps * nv)) return false;
+  if (atv == nullptr) {
+    CscTransposeProduct(Ac_, v.data(), kv_.data());
+    atv = kv_.data();
+  }
+  for (int j = 0; j < n_; ++j)
+    if (!(std::abs(atv[j]) <= eps * nv)) return false;
+  return true;
 }
 
 // Recession direction of the scaled problem: P̄d ≈ 0, q̄ᵀd < 0, Ād in the
@@ -637,7 +740,6 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   };
   if (!CheckValues(qp, result)) return finish(result->status, result->detail);
   Scale(qp);
-  CompactA();
   if (settings_.check_convexity && !CheckConvexity(result))
     return finish(result->status, result->detail);
 
@@ -687,6 +789,8 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     }
   }
 
+  std::fill(active_.begin(), active_.end(), 0);
+  polish_failed_ = false;
   SolveStatus status = SolveStatus::kIterationLimit;
   const char* detail = "iteration limit reached";
   int stalled = 0;
@@ -694,14 +798,12 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   ResidualScales scales;
   int iter = 0;
   double best_merit = std::numeric_limits<double>::infinity();
-  model::QpResiduals best_res;
-  ResidualScales best_scales;
   best_x_ = xu_;  // sized; overwritten at the first iterate
   best_y_ = yu_;
   for (;; ++iter) {
     Residuals();
-    Unscale(qp);
-    res = ComputeResiduals(qp, xu_, yu_, &axu_, &pxu_, &atyu_, &scales);
+    Unscale(x_, y_, ax_, px_, aty_);
+    res = ResidualsFromProducts(qp, xu_, yu_, axu_, pxu_, atyu_, &scales);
     const double merit = std::max({res.primal / (s.eps_abs + s.eps_rel * scales.primal),
                                    res.dual / (s.eps_abs + s.eps_rel * scales.dual),
                                    res.gap / (s.eps_abs + s.eps_rel * scales.gap)});
@@ -714,20 +816,45 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
       best_merit = merit;
       best_x_ = xu_;
       best_y_ = yu_;
-      best_res = res;
-      best_scales = scales;
     }
     if (s.verbose)
       std::printf("ipm %3d  mu %.2e  prim %.2e  dual %.2e  gap %.2e  reg %.0e  step %.2e sigma %.1e |rd| %.1e |rp| %.1e\n",
                   iter, mu_, res.primal, res.dual, res.gap, reg_used_, last_alpha_, last_sigma_,
                   rd_.lpNorm<Eigen::Infinity>(),
                   std::max(rl_.lpNorm<Eigen::Infinity>(), ru_.lpNorm<Eigen::Infinity>()));
-    if (res.primal <= s.eps_abs + s.eps_rel * scales.primal &&
-        res.dual <= s.eps_abs + s.eps_rel * scales.dual &&
-        res.gap <= s.eps_abs + s.eps_rel * scales.gap) {
-      status = SolveStatus::kSolved;
-      detail = "converged";
-      break;
+    // Converged on the products of the scaled data: confirmed on the original.
+    if (Converged(res, scales)) {
+      res = ComputeResiduals(qp, xu_, yu_, &axu_, &pxu_, &atyu_, &scales);
+      if (Converged(res, scales)) {
+        status = SolveStatus::kSolved;
+        detail = "converged";
+        break;
+      }
+    }
+    // Polish once the guessed active set stays the same for two iterates.
+    bool same = iter > 0;
+    for (int i = 0; i < m_; ++i) {
+      const unsigned char t = type_[i];
+      const signed char a = (t == kLower || t == kBoth) && zl_[i] > sl_[i]   ? -1
+                            : (t == kUpper || t == kBoth) && zu_[i] > su_[i] ? 1
+                                                                              : 0;
+      if (a != active_[i]) same = false;
+      active_[i] = a;
+    }
+    if (s.polish && same && !polish_failed_ && merit <= kPolishMerit) {
+      model::QpResiduals pres;
+      ResidualScales pscales;
+      if (Polish(qp, &pres, &pscales)) {
+        res = pres;
+        scales = pscales;
+        status = SolveStatus::kSolved;
+        detail = "converged (polished)";
+        break;
+      }
+      polish_failed_ = true;
+      Unscale(x_, y_, ax_, px_, aty_);
+    } else if (!same) {
+      polish_failed_ = false;
     }
     if (iter > 0 && PrimalInfeasible(qp)) {
       status = SolveStatus::kPrimalInfeasible;
@@ -763,12 +890,12 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     if (num_pairs_ == 0) {
       rcl_.setZero();
       rcu_.setZero();
-      NewtonDirection(false, 0);
+      NewtonDirection(true);
     } else {
       // Predictor (affine scaling) direction.
       rcl_ = -sl_.cwiseProduct(zl_);
       rcu_ = -su_.cwiseProduct(zu_);
-      NewtonDirection(false, 0);
+      NewtonDirection(false);
       const double a_aff = std::min(1.0, StepToBoundary());
       double comp = 0;
       for (int i = 0; i < m_; ++i)
@@ -786,7 +913,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
                       ? sigma * mu_ - su_[i] * zu_[i] - dsu_[i] * dzu_[i] : 0.0;
       }
       last_sigma_ = sigma;
-      NewtonDirection(true, sigma * mu_);
+      NewtonDirection(true);
       alpha = std::min(1.0, kStepFraction * StepToBoundary());
     }
     last_alpha_ = alpha;
@@ -815,10 +942,9 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   if (failed && best_merit < std::numeric_limits<double>::infinity()) {
     xu_ = best_x_;
     yu_ = best_y_;
-    res = best_res;
-    scales = best_scales;
-    SymmetricUpperProduct(qp.P, qp.P.valuePtr(), xu_.data(), pxu_.data());
   }
+  if (status != SolveStatus::kSolved)  // on the original data
+    res = ComputeResiduals(qp, xu_, yu_, &axu_, &pxu_, &atyu_, &scales);
   if (status == SolveStatus::kIterationLimit || status == SolveStatus::kNumericalFailure ||
       status == SolveStatus::kTimeLimit) {
     const double loose = 1e3;

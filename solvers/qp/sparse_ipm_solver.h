@@ -65,6 +65,7 @@ struct SparseIpmSettings {
   // QSC205 fail with 16) and gain little once exact zeros are skipped.
   int eliminate_max_row_entries = 1;
   bool check_convexity = true;   // LDLᵀ of P + ρ_c I before solving
+  bool polish = true;            // try the active-set solution (Polish) on the way
   int verbose = 0;               // 1: one line per iteration on stdout
 };
 
@@ -88,6 +89,8 @@ class SparseIpmSolver {
   model::SolveStatus Solve(const model::QpData& qp, QpResult* result);
 
   long kkt_factor_nonzeros() const { return kkt_.factor_nonzeros(); }
+  long kkt_factor_entries() const { return kkt_.factor_entries(); }  // of the last factor
+  int kkt_size() const { return kkt_.size(); }
 
  private:
   enum RowType : unsigned char { kFree, kLower, kUpper, kBoth, kEqual };
@@ -95,18 +98,19 @@ class SparseIpmSolver {
   bool PatternMatches(const model::QpData& qp) const;
   bool CheckValues(const model::QpData& qp, QpResult* result);
   void Scale(const model::QpData& qp);
-  void CompactA();
   bool CheckConvexity(QpResult* result);
   void Residuals();
   bool FactorKkt(double reg);
-  void SolveKkt(const double* rhs, double* sol);
+  void SolveKkt(const double* rhs, double* sol, bool refine = true);
   void SolveReduced(const double* rhs, double* sol);  // full layout in and out
-  void NewtonDirection(bool corrector, double sigma_mu);
+  void NewtonDirection(bool refine);
   double StepToBoundary() const;
-  void Unscale(const model::QpData& qp);
+  void Unscale(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& ax,
+               const Eigen::VectorXd& px, const Eigen::VectorXd& aty);
+  bool Converged(const model::QpResiduals& res, const ResidualScales& scales) const;
+  bool Polish(const model::QpData& qp, model::QpResiduals* res, ResidualScales* scales);
   bool PrimalInfeasible(const model::QpData& qp);
-  bool IsFarkasCertificate(const Eigen::VectorXd& v,
-                           const Eigen::Ref<const Eigen::VectorXd>& atv) const;
+  bool IsFarkasCertificate(const Eigen::VectorXd& v, const double* atv);
   bool DualInfeasible(const model::QpData& qp);
 
   SparseIpmSettings settings_;
@@ -126,7 +130,7 @@ class SparseIpmSolver {
   Eigen::VectorXd w_elim_;                      // W̃ of the rows in the factorisation
   // The nonzeros of the scaled A in rows that are not free, per Solve (the
   // products of the iterations): CSC, and the eliminated rows row-wise.
-  std::vector<int> Ac_ptr_, Ac_idx_, Ec_ptr_, Ec_col_;
+  std::vector<int> Ac_ptr_, Ac_idx_, Ac_src_, Ec_ptr_, Ec_col_;  // Ac_src_: index in A
   std::vector<double> Ac_val_, Ec_val_;
   CscView Ac_;
   Eigen::VectorXd red_;                         // reduced right-hand side / solution
@@ -152,6 +156,11 @@ class SparseIpmSolver {
   Eigen::VectorXd ax_, adx_, px_, aty_, rd_, rl_, ru_, w_, kdiag_true_;
   Eigen::VectorXd rcl_, rcu_, rhs_, sol_, res_, corr_, kv_, tmp_m_;
   double mu_ = 0;
+  // Polishing: guessed active side per row (−1 lower, +1 upper), the
+  // polished multipliers, whether rows are masked by row_on_ in SolveKkt.
+  std::vector<signed char> active_, pol_side_;
+  Eigen::VectorXd pol_y_;
+  bool masked_ = false, polish_failed_ = false;
   double last_alpha_ = 0, last_sigma_ = 0;  // for the verbose log
   // Unscaled point and products.
   Eigen::VectorXd xu_, yu_, axu_, pxu_, atyu_;

@@ -163,6 +163,12 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
   return replaced;
 }
 
+long SparseLdl::factor_entries() const {
+  long sum = 0;
+  for (int j = 0; j < N_; ++j) sum += Lnz_[j];
+  return sum;
+}
+
 // L y = b, D z = y, Lᵀ x = z over the entries each column holds (Lnz_).
 void SparseLdl::Solve(double* b) {
   const int N = N_;

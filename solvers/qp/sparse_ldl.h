@@ -43,7 +43,8 @@ class SparseLdl {
   void Solve(double* b);
 
   int size() const { return N_; }
-  long factor_nonzeros() const { return N_ > 0 ? Lp_[N_] : 0; }
+  long factor_nonzeros() const { return N_ > 0 ? Lp_[N_] : 0; }  // symbolic (all patterns)
+  long factor_entries() const;  // entries of the last factor (exact zeros skipped)
 
  private:
   int N_ = 0;
