@@ -40,10 +40,10 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   for (Eigen::MatrixXd* M : {&L_, &R_, &BW_}) M->setZero(n, n);
   Ad_.setZero(n, m);
   B_.setZero(n, m);
-  for (Eigen::VectorXd* v : {&a_, &at_, &x_, &x_center_, &w_, &z_, &l_diag_, &rpx_, &raty_})
+  for (Eigen::VectorXd* v : {&a_, &at_, &x_, &x0_, &x_center_, &w_, &z_, &l_diag_, &rpx_, &raty_})
     v->setZero(n);
-  for (Eigen::VectorXd* v : {&v_, &rt_, &r_, &u_}) v->setZero(n + 1);
-  for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_}) v->setZero(m);
+  for (Eigen::VectorXd* v : {&v_, &rt_, &r_, &u_, &u0_}) v->setZero(n + 1);
+  for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_, &s0_lo_, &s0_up_}) v->setZero(m);
   active_.assign(n + 1, Side{0, 1.0});
   warm_.assign(n + 1, Side{0, 1.0});
   reinstall_.assign(n + 1, Side{0, 1.0});
@@ -400,12 +400,139 @@ void DenseActiveSetSolver::DropConstraint(int k) {
   --q_;
 }
 
+void DenseActiveSetSolver::DropNegativeMultipliers(const model::QpData& qp) {
+  for (;;) {
+    ComputeMultipliers(qp);
+    int worst = -1;
+    double u_min = 0;
+    for (int j = 0; j < q_; ++j) {
+      const int i = active_[j].row;
+      if (qp.l[i] != qp.u[i] && u_[j] < u_min) {
+        u_min = u_[j];
+        worst = j;
+      }
+    }
+    if (worst < 0) return;
+    DropConstraint(worst);
+  }
+}
+
+bool DenseActiveSetSolver::Homotopy(const model::QpData& qp, int* iterations) {
+  const int m = m_;
+  if (!x_.allFinite()) return false;
+  // Start: the previous solution x0 with multipliers u0 ≥ 0 on the kept set
+  // W is optimal for data (a0, β0, l0, u0) chosen to make it so; the data
+  // then move linearly to the QP's, and W changes where a multiplier reaches
+  // zero (drop) or an inactive side its bound (add).
+  x0_ = x_;
+  for (int j = 0; j < q_; ++j) {
+    const int i = active_[j].row;
+    u0_[j] = qp.l[i] == qp.u[i] ? u_[j] : std::max(u_[j], 0.0);
+  }
+  ProductA(x0_.data(), ax_.data());
+  for (int i = 0; i < m; ++i) {
+    s0_lo_[i] = IsInfiniteBound(qp.l[i]) ? kInf : std::max(0.0, ax_[i] - qp.l[i]);
+    s0_up_[i] = IsInfiniteBound(qp.u[i]) ? kInf : std::max(0.0, qp.u[i] - ax_[i]);
+  }
+  const int max_changes = std::max(10, 2 * (n_ + m));
+  for (int change = 0;; ++change) {
+    ComputeMultipliers(qp);  // u_, x_, ax_: the end point for W
+    ComputePrimal();
+    ProductA(x_.data(), ax_.data());
+    if (change >= max_changes || *iterations >= settings_.max_iter) return false;
+    double tau = 1.0;
+    int drop = -1;
+    Side add{-1, 1.0};
+    for (int j = 0; j < q_; ++j) {
+      const int i = active_[j].row;
+      if (qp.l[i] == qp.u[i] || !(u_[j] < 0)) continue;
+      const double t = u0_[j] / (u0_[j] - u_[j]);
+      if (t < tau) {
+        tau = t;
+        drop = j;
+      }
+    }
+    for (int i = 0; i < m; ++i) {
+      if (qp.l[i] == qp.u[i]) continue;  // equalities: the method's loop
+      if (!is_active_lo_[i] && s0_lo_[i] < kInf) {
+        const double s1 = ax_[i] - qp.l[i];
+        if (s1 < -1e-3 * settings_.eps_abs) {
+          const double t = s0_lo_[i] / (s0_lo_[i] - s1);
+          if (t < tau) {
+            tau = t;
+            drop = -1;
+            add = Side{i, 1.0};
+          }
+        }
+      }
+      if (!is_active_up_[i] && s0_up_[i] < kInf) {
+        const double s1 = qp.u[i] - ax_[i];
+        if (s1 < -1e-3 * settings_.eps_abs) {
+          const double t = s0_up_[i] / (s0_up_[i] - s1);
+          if (t < tau) {
+            tau = t;
+            drop = -1;
+            add = Side{i, -1.0};
+          }
+        }
+      }
+    }
+    if (drop < 0 && add.row < 0) return true;  // the end point is optimal
+    // Move to the blocking point.
+    x0_ += tau * (x_ - x0_);
+    for (int j = 0; j < q_; ++j) u0_[j] += tau * (u_[j] - u0_[j]);
+    for (int i = 0; i < m; ++i) {
+      if (s0_lo_[i] < kInf)
+        s0_lo_[i] = std::max(0.0, s0_lo_[i] + tau * (ax_[i] - qp.l[i] - s0_lo_[i]));
+      if (s0_up_[i] < kInf)
+        s0_up_[i] = std::max(0.0, s0_up_[i] + tau * (qp.u[i] - ax_[i] - s0_up_[i]));
+    }
+    ++*iterations;
+    if (drop >= 0) {
+      const Side gone = active_[drop];
+      for (int j = drop; j < q_ - 1; ++j) u0_[j] = u0_[j + 1];
+      DropConstraint(drop);
+      (gone.sign > 0 ? s0_lo_ : s0_up_)[gone.row] = 0.0;
+      continue;
+    }
+    // Add: if its normal depends on W, first move multiplier weight onto it
+    // (N u unchanged) until an inequality of W reaches zero, and drop that.
+    const double* b = Normal(add.row);
+    const double b_norm = Eigen::Map<const Eigen::VectorXd>(b, n_).norm();
+    double rho = Project(b, add.sign);
+    double u_add = 0;
+    if (!(rho > 1e-12 * std::max(1.0, b_norm)) || q_ >= n_) {
+      double t1 = kInf;
+      int k = -1;
+      for (int j = 0; j < q_; ++j) {
+        const int i = active_[j].row;
+        if (qp.l[i] != qp.u[i] && r_[j] > 0 && u0_[j] / r_[j] < t1) {
+          t1 = u0_[j] / r_[j];
+          k = j;
+        }
+      }
+      if (k < 0) return false;  // the method's loop decides (infeasible)
+      for (int j = 0; j < q_; ++j) u0_[j] -= t1 * r_[j];
+      u_add = t1;
+      const Side gone = active_[k];
+      for (int j = k; j < q_ - 1; ++j) u0_[j] = u0_[j + 1];
+      DropConstraint(k);
+      (gone.sign > 0 ? s0_lo_ : s0_up_)[gone.row] = 0.0;
+      rho = Project(b, add.sign);
+      if (!(rho > 1e-12 * std::max(1.0, b_norm))) return false;
+    }
+    u0_[q_] = u_add;
+    Append(add, rho, 0.0);
+  }
+}
+
 bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, bool* limit) {
   const int m = m_;
   *limit = false;
   at_ = a_;
   SolveL(at_.data());
-  if (!RefreshActiveSet(qp)) {
+  const bool kept = RefreshActiveSet(qp);
+  if (!kept) {
     // Install the equalities and the warm-start sides at once (no primal
     // steps), skipping dependent normals.
     q_ = 0;
@@ -423,24 +550,13 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
     }
   }
   keep_active_ = settings_.warm_start;
-  // Dual feasibility: drop the inequality with the most negative multiplier
-  // until none is left.
-  for (;;) {
-    ComputeMultipliers(qp);
-    int worst = -1;
-    double u_min = 0;
-    for (int j = 0; j < q_; ++j) {
-      const int i = active_[j].row;
-      if (qp.l[i] != qp.u[i] && u_[j] < u_min) {
-        u_min = u_[j];
-        worst = j;
-      }
-    }
-    if (worst < 0) break;
-    DropConstraint(worst);
+  if (!(kept && Homotopy(qp, iterations))) {
+    // Dual feasibility: drop the inequality with the most negative
+    // multiplier until none is left.
+    DropNegativeMultipliers(qp);
+    ComputePrimal();
+    ProductA(x_.data(), ax_.data());
   }
-  ComputePrimal();
-  ProductA(x_.data(), ax_.data());
   int eq_next = 0;
   for (;;) {
     if (*iterations >= settings_.max_iter ||

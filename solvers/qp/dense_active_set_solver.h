@@ -111,7 +111,15 @@ class DenseActiveSetSolver {
   bool TryAppend(const Side& s);  // structural add (no primal step); false if dependent
   void Append(const Side& s, double rho, double u_plus);  // R column [rt_; rho]
   void ComputeMultipliers(const model::QpData& qp);  // u of the equality-constrained minimiser of W
-  void ComputePrimal();       // x (and ax_) from u
+  void ComputePrimal();       // x from u
+  void DropNegativeMultipliers(const model::QpData& qp);  // until u ≥ 0 on W's inequalities
+  // Parametric warm start from the kept active set and the previous x (the
+  // online active set strategy of qpOASES: Ferreau, Bock, Diehl, Int. J.
+  // Robust Nonlinear Control 18, 2008): the QP data move linearly from ones
+  // for which the previous point is optimal to the new ones, with an
+  // active-set change wherever a multiplier reaches zero or a side its bound.
+  // Returns false (W still a valid start) if it cannot finish.
+  bool Homotopy(const model::QpData& qp, int* iterations);
   double Slack(const Side& s, const model::QpData& qp) const;
   void DropConstraint(int k);
   bool Violated(const Side& s, const model::QpData& qp, double* slack) const;
@@ -141,6 +149,7 @@ class DenseActiveSetSolver {
   std::vector<double> p_values_, a_values_;
   std::vector<unsigned char> b_valid_;
   Eigen::VectorXd a_, at_, x_, x_center_, w_, z_, v_, rt_, r_, u_, ax_, az_;
+  Eigen::VectorXd x0_, u0_, s0_lo_, s0_up_;  // homotopy start point and slacks
   std::vector<Side> active_, warm_, reinstall_;
   std::vector<unsigned char> is_active_lo_, is_active_up_;
   int q_ = 0, num_warm_ = 0;
