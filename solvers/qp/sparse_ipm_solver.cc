@@ -376,31 +376,39 @@ bool SparseIpmSolver::CheckConvexity(QpResult* result) {
   return false;
 }
 
-bool SparseIpmSolver::FactorKkt(double reg) {
+// K's values for this iterate; with `magnitudes`, a matrix that is nonzero
+// wherever any iterate's K of this Solve may be (|values|, W = 1), for
+// SparseLdl::AnalyzeNonzeros.
+void SparseIpmSolver::FillKkt(double reg, bool magnitudes) {
   const double* pv = Pw_.valuePtr();
   const double* av = Aw_.valuePtr();
+  auto v = [magnitudes](double a) { return magnitudes ? std::abs(a) : a; };
   std::fill(K_val_.begin(), K_val_.end(), 0.0);
-  for (std::size_t k = 0; k < P_inner_.size(); ++k) K_val_[K_of_P_[k]] += pv[k];
+  for (std::size_t k = 0; k < P_inner_.size(); ++k) K_val_[K_of_P_[k]] += v(pv[k]);
   for (std::size_t k = 0; k < A_inner_.size(); ++k)
-    if (K_of_A_[k] >= 0) K_val_[K_of_A_[k]] += av[k] * row_on_[A_inner_[k]];
+    if (K_of_A_[k] >= 0) K_val_[K_of_A_[k]] += v(av[k]) * row_on_[A_inner_[k]];
   for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
   for (int i = 0; i < m_; ++i) {
     if (!eliminated_[i]) {
-      K_val_[K_diag_[n_ + i]] += kdiag_true_[i] - reg;
+      K_val_[K_diag_[n_ + i]] += magnitudes ? 1.0 : kdiag_true_[i] - reg;
       continue;
     }
     // W̃ = 1 / (W⁻¹ + δ); the pairs a_p a_q of the row into the (1,1) block.
-    const double w = row_on_[i] / (reg - kdiag_true_[i]);
+    const double w = magnitudes ? row_on_[i] : row_on_[i] / (reg - kdiag_true_[i]);
     w_elim_[i] = w;
     if (w == 0) continue;
     const int end = E_ptr_[i + 1];
     int t = E_pair_ptr_[i];
     for (int p = E_ptr_[i]; p < end; t += end - p, ++p) {
-      const double wa = w * av[E_val_[p]];
+      const double wa = w * v(av[E_val_[p]]);
       if (wa == 0) continue;  // explicit zeros (patterns shared across ticks)
-      for (int q = p; q < end; ++q) K_val_[E_pair_pos_[t + q - p]] += wa * av[E_val_[q]];
+      for (int q = p; q < end; ++q) K_val_[E_pair_pos_[t + q - p]] += wa * v(av[E_val_[q]]);
     }
   }
+}
+
+bool SparseIpmSolver::FactorKkt(double reg) {
+  FillKkt(reg, false);
   const int replaced = kkt_.FactorSigned(K_val_.data(), kkt_sign_.data(), 1e-13, 1e-7);
   if (replaced < 0) return false;
   reg_used_ = reg;
@@ -740,6 +748,8 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   };
   if (!CheckValues(qp, result)) return finish(result->status, result->detail);
   Scale(qp);
+  FillKkt(1.0, true);  // this Solve's nonzeros of K
+  kkt_.AnalyzeNonzeros(K_val_.data());
   if (settings_.check_convexity && !CheckConvexity(result))
     return finish(result->status, result->detail);
 

@@ -100,6 +100,7 @@ class SparseIpmSolver {
   void Scale(const model::QpData& qp);
   bool CheckConvexity(QpResult* result);
   void Residuals();
+  void FillKkt(double reg, bool magnitudes);
   bool FactorKkt(double reg);
   void SolveKkt(const double* rhs, double* sol, bool refine = true);
   void SolveReduced(const double* rhs, double* sol);  // full layout in and out

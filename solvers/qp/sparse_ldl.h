@@ -35,6 +35,12 @@ class SparseLdl {
   // pivots replaced, or −1 on a non-finite pivot.
   int FactorSigned(const double* values, const signed char* sign, double eps, double delta);
 
+  // Row patterns of L for the matrices whose nonzeros lie where `values`
+  // (as for Factor) is nonzero: FactorSigned then skips the elimination-tree
+  // walks. Valid until the next Analyze; a matrix with a nonzero outside
+  // them must not be factorised by FactorSigned (it would be wrong).
+  void AnalyzeNonzeros(const double* values);
+
   // Sign of the pivot that belongs to row/column j of the original ordering
   // (+1, -1; valid after a successful Factor) and the pivot itself.
   double Pivot(int j) const { return D_[pinv_[j]]; }
@@ -54,6 +60,8 @@ class SparseLdl {
   std::vector<int> Lp_, Parent_, Lnz_, Li_, Pattern_, Flag_;
   std::vector<double> Lx_, D_, Y_, work_;
   std::vector<signed char> sign_perm_;
+  std::vector<int> Rp_, Ri_;  // row patterns (AnalyzeNonzeros), topological order
+  bool have_rows_ = false;
 };
 
 }  // namespace steplab::qp
