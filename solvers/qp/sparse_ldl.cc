@@ -99,6 +99,24 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   have_rows_ = false;
 }
 
+// Row k's pattern (the reach of the nonzeros of C(0:k−1, k) in the tree)
+// into Pattern_[top, N) in topological order; returns top.
+int SparseLdl::RowPattern(int k) {
+  int top = N_;
+  Flag_[k] = k;
+  for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+    if (Cx_[p] == 0.0) continue;
+    int i = Ci_[p];
+    int len = 0;
+    for (; Flag_[i] != k; i = Parent_[i]) {
+      Pattern_[len++] = i;
+      Flag_[i] = k;
+    }
+    while (len > 0) Pattern_[--top] = Pattern_[--len];
+  }
+  return top;
+}
+
 void SparseLdl::AnalyzeNonzeros(const double* values) {
   const int N = N_;
   const int nnz = static_cast<int>(map_.size());
@@ -106,19 +124,7 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
   int count = 0;
   for (int k = 0; k < N; ++k) {
     Rp_[k] = count;
-    int top = N;
-    Flag_[k] = k;
-    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
-      if (Cx_[p] == 0.0) continue;
-      int i = Ci_[p];
-      int len = 0;
-      for (; Flag_[i] != k; i = Parent_[i]) {
-        Pattern_[len++] = i;
-        Flag_[i] = k;
-      }
-      while (len > 0) Pattern_[--top] = Pattern_[--len];
-    }
-    for (; top < N; ++top) Ri_[count++] = Pattern_[top];
+    for (int top = RowPattern(k); top < N; ++top) Ri_[count++] = Pattern_[top];
   }
   Rp_[N] = count;
   have_rows_ = true;
@@ -151,53 +157,22 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
   for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
   for (int j = 0; j < N; ++j) sign_perm_[pinv_[j]] = sign[j];
   int replaced = 0;
-  if (have_rows_) {  // the same, over the stored row patterns
-    for (int k = 0; k < N; ++k) {
-      Lnz_[k] = 0;
-      for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) Y_[Ci_[p]] += Cx_[p];
-      double dk = Y_[k];
-      Y_[k] = 0.0;
-      for (int r = Rp_[k]; r < Rp_[k + 1]; ++r) {
-        const int i = Ri_[r];
-        const double yi = Y_[i];
-        Y_[i] = 0.0;
-        const int p2 = Lp_[i] + Lnz_[i];
-        for (int p = Lp_[i]; p < p2; ++p) Y_[Li_[p]] -= Lx_[p] * yi;
-        const double lki = yi / D_[i];
-        dk -= lki * yi;
-        Li_[p2] = k;
-        Lx_[p2] = lki;
-        ++Lnz_[i];
-      }
-      if (!std::isfinite(dk)) return -1;
-      if (sign_perm_[k] * dk < eps) {
-        dk = sign_perm_[k] * delta;
-        ++replaced;
-      }
-      D_[k] = dk;
-    }
-    return replaced;
-  }
   for (int k = 0; k < N; ++k) {
-    Y_[k] = 0.0;
-    int top = N;
-    Flag_[k] = k;
-    Lnz_[k] = 0;
-    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
-      if (Cx_[p] == 0.0) continue;
-      int i = Ci_[p];
-      Y_[i] += Cx_[p];
-      int len = 0;
-      for (; Flag_[i] != k; i = Parent_[i]) {
-        Pattern_[len++] = i;
-        Flag_[i] = k;
-      }
-      while (len > 0) Pattern_[--top] = Pattern_[--len];
+    // Row k's pattern: stored (AnalyzeNonzeros) or from the tree.
+    const int* first = Pattern_.data() + N;
+    const int* last = first;
+    if (have_rows_) {
+      first = Ri_.data() + Rp_[k];
+      last = Ri_.data() + Rp_[k + 1];
+    } else {
+      first = Pattern_.data() + RowPattern(k);
     }
+    Lnz_[k] = 0;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) Y_[Ci_[p]] += Cx_[p];
     double dk = Y_[k];
     Y_[k] = 0.0;
-    for (; top < N; ++top) {
-      const int i = Pattern_[top];
+    for (const int* it = first; it != last; ++it) {
+      const int i = *it;
       const double yi = Y_[i];
       Y_[i] = 0.0;
       const int p2 = Lp_[i] + Lnz_[i];

@@ -53,6 +53,8 @@ class SparseLdl {
   long factor_entries() const;  // entries of the last factor (exact zeros skipped)
 
  private:
+  int RowPattern(int k);
+
   int N_ = 0;
   std::vector<int> perm_, pinv_;          // AMD ordering and its inverse
   std::vector<int> Cp_, Ci_, map_;        // permuted upper pattern; value k -> C index
