@@ -209,28 +209,31 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
 
 bool DenseActiveSetSolver::Factorise(const model::SparseMatrix& P, double eps) {
   const int n = n_;
-  // Lower triangle of G = P + eps I (P is stored as its upper triangle),
-  // then a left-looking Cholesky in place.
+  // Lower triangle of G = P + eps I (P is stored as its upper triangle).
   L_.setZero();
   for (int j = 0; j < n; ++j) L_(j, j) = eps;
   for (int j = 0; j < n; ++j)
     for (model::SparseMatrix::InnerIterator it(P, j); it; ++it) L_(j, it.row()) += it.value();
   const double tol = eps > 0 ? 0.0 : settings_.pd_tolerance;
-  for (int j = 0; j < n; ++j) {
-    const double gjj = L_(j, j);
-    if (j > 0) {
-      L_.col(j).tail(n - j).noalias() -=
-          L_.block(j, 0, n - j, j) * L_.row(j).head(j).transpose();
+  w_ = L_.diagonal();  // G_jj, for the pivot test
+  if (!diagonal_) {
+    // Blocked Cholesky in place (Eigen's LLT on a Ref); the pivots are
+    // checked below.
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(L_);
+    if (llt.info() != Eigen::Success) return false;
+    for (int j = 0; j < n; ++j) {
+      const double ljj = L_(j, j);
+      if (!(ljj * ljj > tol * std::abs(w_[j])) || !(ljj > 0)) return false;
     }
-    const double s = L_(j, j);
-    if (!(s > tol * std::abs(gjj)) || !(s > 0)) return false;
-    const double ljj = std::sqrt(s);
-    L_(j, j) = ljj;
-    L_.col(j).tail(n - j - 1) /= ljj;
-    l_diag_[j] = ljj;
+    // Keep the upper triangle zero so that L_ reads as L.
+    for (int j = 1; j < n; ++j) L_.col(j).head(j).setZero();
+  } else {
+    for (int j = 0; j < n; ++j) {
+      if (!(L_(j, j) > 0)) return false;
+      L_(j, j) = std::sqrt(L_(j, j));
+    }
   }
-  // Keep the upper triangle zero so that L_ reads as L.
-  for (int j = 1; j < n; ++j) L_.col(j).head(j).setZero();
+  l_diag_ = L_.diagonal();
   return true;
 }
 
@@ -440,6 +443,7 @@ bool DenseActiveSetSolver::Homotopy(const model::QpData& qp, int* iterations) {
     ComputePrimal();
     ProductA(x_.data(), ax_.data());
     if (change >= max_changes || *iterations >= settings_.max_iter) return false;
+    if (settings_.time_limit_s > 0 && Now() > deadline_s_) return false;
     double tau = 1.0;
     int drop = -1;
     Side add{-1, 1.0};
