@@ -542,10 +542,14 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
     q_ = 0;
     std::fill(is_active_lo_.begin(), is_active_lo_.end(), 0);
     std::fill(is_active_up_.begin(), is_active_up_.end(), 0);
-    for (int i = 0; i < m; ++i)
+    // (The method's loop reports a time limit reached here.)
+    const bool timed = settings_.time_limit_s > 0;
+    for (int i = 0; i < m; ++i) {
       if (qp.l[i] == qp.u[i]) TryAppend(Side{i, 1.0});
+      if (timed && (i & 63) == 0 && Now() > deadline_s_) break;
+    }
     const int num_warm = settings_.warm_start ? num_warm_ : 0;
-    for (int k = 0; k < num_warm; ++k) {
+    for (int k = 0; k < num_warm && !(timed && Now() > deadline_s_); ++k) {
       const Side w = warm_[k];
       if (w.row >= m || qp.l[w.row] == qp.u[w.row]) continue;
       if (w.sign > 0 ? IsInfiniteBound(qp.l[w.row]) : IsInfiniteBound(qp.u[w.row])) continue;
