@@ -25,6 +25,10 @@ constexpr double kStepFraction = 0.99;
 constexpr double kResidualFloor = 1e-8;
 // Polish is tried once the residuals are within this factor of the tolerances.
 constexpr double kPolishMerit = 1e8;
+// Initial slacks at least kS0, multipliers kZ0 (scaled data; a smaller μ0
+// than s = z = 1: ~10 % fewer iterations on IS-MPC, 3 more Maros–Meszaros
+// problems solved within 10 s).
+constexpr double kS0 = 1.0, kZ0 = 0.1;
 
 double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -764,7 +768,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
 
   // Initial point: minimise ½xᵀPx + qᵀx + ½‖A_I x − t‖² s.t. A_E x = b,
   // t the finite bound or the middle of a two-sided row; then push the
-  // slacks and multipliers to at least 1.
+  // slacks to at least kS0 with multipliers kZ0.
   for (int i = 0; i < m_; ++i) kdiag_true_[i] = type_[i] == kEqual ? 0.0 : -1.0;
   if (!factor()) {
     result->x.setZero();
@@ -790,12 +794,12 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     sl_[i] = zl_[i] = su_[i] = zu_[i] = 0;
     y_[i] = t == kEqual ? sol_[n_ + i] : 0.0;
     if (t == kLower || t == kBoth) {
-      sl_[i] = std::max(ax_[i] - ls_[i], 1.0);
-      zl_[i] = 1.0;
+      sl_[i] = std::max(ax_[i] - ls_[i], kS0);
+      zl_[i] = kZ0;
     }
     if (t == kUpper || t == kBoth) {
-      su_[i] = std::max(us_[i] - ax_[i], 1.0);
-      zu_[i] = 1.0;
+      su_[i] = std::max(us_[i] - ax_[i], kS0);
+      zu_[i] = kZ0;
     }
   }
 

@@ -65,7 +65,11 @@ struct SparseIpmSettings {
   // QSC205 fail with 16) and gain little once exact zeros are skipped.
   int eliminate_max_row_entries = 1;
   bool check_convexity = true;   // LDLᵀ of P + ρ_c I before solving
-  bool polish = true;            // try the active-set solution (Polish) on the way
+  // Try the active-set solution on the way (Polish): ~25 % fewer iterations
+  // on IS-MPC, but its exact (on-the-boundary) solutions change closed-loop
+  // runs within the tolerances, and the truncated-tail nominal walk on the
+  // physical plant then meets an infeasible QP (tests/ismpc/closed_loop_test).
+  bool polish = false;
   int verbose = 0;               // 1: one line per iteration on stdout
 };
 

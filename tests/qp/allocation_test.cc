@@ -64,7 +64,7 @@ long CountAllocations(F&& f) {
 }
 
 TEST(Allocation, CounterSeesAllocations) {
-  static volatile double sink = 0;
+  [[maybe_unused]] static volatile double sink = 0;
   EXPECT_GT(CountAllocations([] {
               Eigen::VectorXd v = Eigen::VectorXd::Random(100);
               sink = v.sum();

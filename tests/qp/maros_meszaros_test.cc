@@ -53,9 +53,10 @@ TEST(MarosMeszaros, SmallProblemsSolvedToMidAccuracy) {
       dense.Solve(qp, &rd);
       d_ok = MidAccuracy(qp, rd);
       dense_ok += d_ok;
-      if (s_ok && d_ok)
+      if (s_ok && d_ok) {
         EXPECT_NEAR(rs.objective, rd.objective, 1e-5 * std::max(1.0, std::abs(rs.objective)))
             << QpNameFromPath(file);
+      }
     }
     std::printf("%-10s sparse %-18s dense %s\n", QpNameFromPath(file).c_str(),
                 s_ok ? "ok" : model::ToString(rs.status), d_ok ? "ok" : "-");
