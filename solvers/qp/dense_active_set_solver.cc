@@ -21,9 +21,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 enum RunStatus { kRunOk, kRunInfeasible, kRunLimit };
 
-double Now() {
-  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-}
+double Now() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 }  // namespace
 
@@ -31,10 +29,9 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   model::ValidateQpData(qp, "DenseActiveSetSolver::Setup");
   const int n = qp.n(), m = qp.m();
   if (n > settings_.max_variables)
-    throw std::invalid_argument("DenseActiveSetSolver::Setup: n = " + std::to_string(n) +
-                                " exceeds max_variables = " +
-                                std::to_string(settings_.max_variables) +
-                                " (use the sparse solver for large QPs)");
+    throw std::invalid_argument(
+        "DenseActiveSetSolver::Setup: n = " + std::to_string(n) + " exceeds max_variables = " +
+        std::to_string(settings_.max_variables) + " (use the sparse solver for large QPs)");
   n_ = n;
   m_ = m;
   for (Eigen::MatrixXd* M : {&L_, &R_, &BW_}) M->setZero(n, n);
@@ -88,7 +85,8 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
 
 void DenseActiveSetSolver::SetWarmStartFromDuals(const Eigen::VectorXd& y) {
   if (!is_setup() || y.size() != m_)
-    throw std::invalid_argument("DenseActiveSetSolver::SetWarmStartFromDuals: y must have m entries");
+    throw std::invalid_argument(
+        "DenseActiveSetSolver::SetWarmStartFromDuals: y must have m entries");
   num_warm_ = 0;
   keep_active_ = false;
   for (int i = 0; i < m_ && num_warm_ < n_; ++i)
@@ -159,8 +157,10 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
         Ad_(j, i) = av[k];
         b_valid_[i] = 0;
         if (split_valid_) {
-          if (single_col_[i] >= 0) single_value_[i] = av[k];
-          else Ad_multi_(j, multi_pos_[i]) = av[k];
+          if (single_col_[i] >= 0)
+            single_value_[i] = av[k];
+          else
+            Ad_multi_(j, multi_pos_[i]) = av[k];
         }
       }
   } else {
@@ -186,8 +186,10 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
   diagonal_ = true;
   for (int j = 0; j < n; ++j)
     for (model::SparseMatrix::InnerIterator it(qp.P, j); it; ++it) {
-      if (it.row() == j) diag_max_ = std::max(diag_max_, std::abs(it.value()));
-      else if (it.value() != 0) diagonal_ = false;
+      if (it.row() == j)
+        diag_max_ = std::max(diag_max_, std::abs(it.value()));
+      else if (it.value() != 0)
+        diagonal_ = false;
     }
   // P itself when it is numerically positive definite, else P + εI.
   if (Factorise(qp.P, 0.0)) {
@@ -567,8 +569,7 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
   }
   int eq_next = 0;
   for (;;) {
-    if (*iterations >= settings_.max_iter ||
-        (settings_.time_limit_s > 0 && Now() > deadline_s_)) {
+    if (*iterations >= settings_.max_iter || (settings_.time_limit_s > 0 && Now() > deadline_s_)) {
       *limit = true;
       return true;
     }
@@ -652,8 +653,8 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
 SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* result) {
   const double start = Now();
   if (!is_setup()) throw std::invalid_argument("DenseActiveSetSolver::Solve: call Setup first");
-  if (qp.n() != n_ || qp.m() != m_ || qp.P.rows() != n_ || qp.P.cols() != n_ ||
-      qp.A.rows() != m_ || qp.A.cols() != n_ || qp.u.size() != m_)
+  if (qp.n() != n_ || qp.m() != m_ || qp.P.rows() != n_ || qp.P.cols() != n_ || qp.A.rows() != m_ ||
+      qp.A.cols() != n_ || qp.u.size() != m_)
     throw std::invalid_argument("DenseActiveSetSolver::Solve: dimensions differ from Setup's");
   deadline_s_ = start + settings_.time_limit_s;
   result->message.clear();

@@ -53,14 +53,14 @@
 namespace steplab::qp {
 
 struct DenseActiveSetSettings {
-  double eps_abs = 1e-6;          // primal feasibility and proximal (dual) tolerance
-  int max_iter = 10000;           // active-set changes, over all proximal iterations
-  int max_proximal_iter = 200;    // proximal-point iterations
-  double regularisation = 1e-7;   // ε relative to max(1, max |P_jj|)
-  double pd_tolerance = 1e-9;     // P itself is used when every Cholesky pivot > this · P_jj
-  bool warm_start = true;         // start from the previous active set
-  int max_variables = 3000;       // larger problems are rejected (dense n×n, n×m storage)
-  double time_limit_s = 0.0;      // 0: no limit
+  double eps_abs = 1e-6;         // primal feasibility and proximal (dual) tolerance
+  int max_iter = 10000;          // active-set changes, over all proximal iterations
+  int max_proximal_iter = 200;   // proximal-point iterations
+  double regularisation = 1e-7;  // ε relative to max(1, max |P_jj|)
+  double pd_tolerance = 1e-9;    // P itself is used when every Cholesky pivot > this · P_jj
+  bool warm_start = true;        // start from the previous active set
+  int max_variables = 3000;      // larger problems are rejected (dense n×n, n×m storage)
+  double time_limit_s = 0.0;     // 0: no limit
   int verbose = 0;
 };
 
@@ -111,7 +111,7 @@ class DenseActiveSetSolver {
   bool TryAppend(const Side& s);  // structural add (no primal step); false if dependent
   void Append(const Side& s, double rho, double u_plus);  // R column [rt_; rho]
   void ComputeMultipliers(const model::QpData& qp);  // u of the equality-constrained minimiser of W
-  void ComputePrimal();       // x from u
+  void ComputePrimal();                              // x from u
   void DropNegativeMultipliers(const model::QpData& qp);  // until u ≥ 0 on W's inequalities
   // Parametric warm start from the kept active set and the previous x (the
   // online active set strategy of qpOASES: Ferreau, Bock, Diehl, Int. J.
@@ -143,8 +143,8 @@ class DenseActiveSetSolver {
   Eigen::VectorXd multi_out_, single_value_;
   std::vector<int> multi_rows_, multi_pos_, single_col_;  // single_col_ −1: several entries
   bool split_valid_ = false;
-  void ProductA(const double* x, double* out);  // out = A x
-  Eigen::VectorXd l_diag_;          // L's diagonal
+  void ProductA(const double* x, double* out);              // out = A x
+  Eigen::VectorXd l_diag_;                                  // L's diagonal
   std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;  // cached patterns
   std::vector<double> p_values_, a_values_;
   std::vector<unsigned char> b_valid_;
