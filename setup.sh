@@ -6,8 +6,9 @@
 #   ./setup.sh build    ... and build (Release, in build/)
 #   ./setup.sh main     ... and run the main job (the push-recovery comparison)
 #   ./setup.sh test     ... and run the whole test suite: in Release (build/),
-#                       under ASan+UBSan+LeakSanitizer (build-asan/; tests
-#                       labelled "slow" are skipped there), then both fuzzers
+#                       under ASan+UBSan+LeakSanitizer (build-asan/: a Debug
+#                       build with Eigen's assertions, at -O1 so that the slow
+#                       closed-loop tests run there too), then both fuzzers
 #                       (scenario loader, MAT reader) for FUZZ_SECONDS each
 #                       (default 60)
 #
@@ -68,8 +69,9 @@ case "${1:-}" in
   test)
     build build
     (cd build && ctest --output-on-failure -j "$jobs")
-    build build-asan -DCMAKE_BUILD_TYPE=Debug -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
-    (cd build-asan && ctest --output-on-failure -j "$jobs" -LE slow)
+    build build-asan -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" \
+      -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
+    (cd build-asan && ctest --output-on-failure -j "$jobs")
     # libFuzzer (clang, ASan+UBSan): the scenario loader and the MAT reader,
     # FUZZ_SECONDS (default 60) each; fails on any crash, leak, timeout, OOM
     # or broken property (docs/robustness.md).
