@@ -85,6 +85,21 @@ TEST(Allocation, SparseSolveAllocatesNothingAfterSetup) {
   EXPECT_EQ(r.status, model::SolveStatus::kSolved);
 }
 
+TEST(Allocation, SparseSolveWithPolishAllocatesNothingAfterSetup) {
+  model::QpData qp = testing::RandomQp(40, 30, 40, 6);
+  SparseIpmSettings s;
+  s.polish = true;
+  SparseIpmSolver solver(s);
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  ASSERT_EQ(r.status, model::SolveStatus::kSolved);
+  qp.q *= 0.5;
+  EXPECT_EQ(CountAllocations([&] { solver.Solve(qp, &r); }), 0);
+  EXPECT_EQ(r.status, model::SolveStatus::kSolved);
+  EXPECT_STREQ(r.detail, "converged (polished)");
+}
+
 TEST(Allocation, DenseSolveAllocatesNothingAfterSetup) {
   model::QpData qp = testing::RandomQp(12, 8, 12, 12);
   DenseActiveSetSolver solver;

@@ -163,6 +163,55 @@ TEST(SparseIpm, ResolvesWithNewValuesOnTheSamePattern) {
   EXPECT_NEAR(r.y[0], 0.0, 1e-6);
 }
 
+// The reduced KKT system (rows eliminated into the (1,1) block) and
+// polishing change how the solution is computed, not what it is.
+TEST(SparseIpm, EliminationAndPolishGiveTheSameSolution) {
+  const model::QpData qp = testing::RandomQp(30, 25, 20, 11);
+  SparseIpmSettings reference;
+  reference.eliminate_max_row_entries = 0;
+  SparseIpmSolver ref(reference);
+  ref.Setup(qp);
+  QpResult r0;
+  ASSERT_EQ(ref.Solve(qp, &r0), SolveStatus::kSolved);
+  for (int entries : {1, 4, 30}) {
+    for (bool polish : {false, true}) {
+      SparseIpmSettings s;
+      s.eliminate_max_row_entries = entries;
+      s.polish = polish;
+      SparseIpmSolver solver(s);
+      solver.Setup(qp);
+      QpResult r;
+      ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved) << entries << " " << polish;
+      EXPECT_NEAR(r.objective, r0.objective, 1e-6 * std::max(1.0, std::abs(r0.objective)));
+      EXPECT_NEAR((r.x - r0.x).lpNorm<Eigen::Infinity>(), 0.0, 1e-3) << entries << " " << polish;
+      if (polish) {
+        EXPECT_LE(r.iterations, r0.iterations);
+      }
+    }
+  }
+}
+
+// Exact zeros of A are skipped per Solve (SparseLdl::AnalyzeNonzeros): a
+// pattern solved first with zeros, then with those entries nonzero, gives
+// what a fresh solver gives.
+TEST(SparseIpm, ExactZerosThatBecomeNonzero) {
+  const model::QpData full = testing::RandomQp(20, 15, 12, 5);
+  model::QpData zeros = full;
+  double* av = zeros.A.valuePtr();
+  for (long k = 0; k < zeros.A.nonZeros(); k += 3) av[k] = 0.0;
+  SparseIpmSolver solver;
+  solver.Setup(zeros);
+  QpResult r;
+  solver.Solve(zeros, &r);
+  ASSERT_EQ(solver.Solve(full, &r), SolveStatus::kSolved);
+  SparseIpmSolver fresh;
+  fresh.Setup(full);
+  QpResult rf;
+  ASSERT_EQ(fresh.Solve(full, &rf), SolveStatus::kSolved);
+  EXPECT_NEAR((r.x - rf.x).lpNorm<Eigen::Infinity>(), 0.0, 1e-9);
+  EXPECT_EQ(r.iterations, rf.iterations);
+}
+
 TEST(DenseActiveSet, WarmStartGivesTheSameSolutionWithFewerIterations) {
   const model::QpData qp = testing::RandomQp(12, 10, 12, 7);
   DenseActiveSetSolver solver;
