@@ -40,7 +40,7 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   for (Eigen::VectorXd* v : {&a_, &at_, &x_, &x0_, &x_center_, &w_, &z_, &l_diag_, &rpx_, &raty_})
     v->setZero(n);
   for (Eigen::VectorXd* v : {&v_, &rt_, &r_, &u_, &u0_}) v->setZero(n + 1);
-  for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_, &s0_lo_, &s0_up_}) v->setZero(m);
+  for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_, &s0_lo_, &s0_up_, &farkas_y_}) v->setZero(m);
   active_.assign(n + 1, Side{0, 1.0});
   warm_.assign(n + 1, Side{0, 1.0});
   reinstall_.assign(n + 1, Side{0, 1.0});
@@ -620,7 +620,10 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
       const bool dependent = !(rho > 1e-12 * std::max(1.0, b_norm)) || q >= n_;
       if (dependent) {
         if (is_eq && std::abs(s_p) <= 1e-3 * settings_.eps_abs) break;  // consistent, redundant
-        if (drop < 0) return false;  // no step possible: infeasible
+        if (drop < 0) {  // no step possible: infeasible, if the ray proves it
+          certified_ = IsFarkasCertificate(qp, p);
+          return false;
+        }
         for (int j = 0; j < q; ++j) u_[j] -= t1 * r_[j];
         u_plus += t1;
         DropConstraint(drop);
@@ -648,6 +651,36 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
       }
     }
   }
+}
+
+bool DenseActiveSetSolver::IsFarkasCertificate(const model::QpData& qp, const Side& p) {
+  // Sides as sign·A_i x ≥ β_i with multipliers λ ≥ 0 (free on equalities):
+  // λ_p = 1, λ_W = −r, and row duals y_i = −sign·λ (the layer's convention).
+  farkas_y_.setZero();
+  farkas_y_[p.row] -= p.sign;
+  for (int j = 0; j < q_; ++j) farkas_y_[active_[j].row] += active_[j].sign * r_[j];
+  const double eps = settings_.eps_infeasible;
+  const double ny = farkas_y_.lpNorm<Eigen::Infinity>();
+  farkas_norm_ = ny;
+  farkas_support_ = kInf;
+  farkas_aty_ = kInf;
+  if (!(ny > 0) || !std::isfinite(ny)) return false;
+  // Support uᵀy⁺ − lᵀy⁻ (as Σ_{y>0} u y + Σ_{y<0} l y).
+  double support = 0;
+  for (int i = 0; i < m_; ++i) {
+    const double yi = farkas_y_[i];
+    if (yi > 0) {
+      if (IsInfiniteBound(qp.u[i])) return false;
+      support += qp.u[i] * yi;
+    } else if (yi < 0) {
+      if (IsInfiniteBound(qp.l[i])) return false;
+      support += qp.l[i] * yi;
+    }
+  }
+  farkas_support_ = support;
+  SparseTransposeProduct(qp.A, qp.A.valuePtr(), farkas_y_.data(), rpx_.data());
+  farkas_aty_ = rpx_.lpNorm<Eigen::Infinity>();
+  return support < -eps * ny && farkas_aty_ <= eps * ny;
 }
 
 SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* result) {
@@ -681,7 +714,9 @@ SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* resul
   SolveStatus status = SolveStatus::kIterationLimit;
   const char* detail = "proximal iteration limit reached";
   // Positive definite P: one run. Otherwise proximal-point iterations.
-  const int max_runs = eps_reg_ > 0 ? settings_.max_proximal_iter : 1;
+  int max_runs = eps_reg_ > 0 ? settings_.max_proximal_iter : 1;
+  int retries = 0;
+  bool certified = false;
   for (int k = 0; k < max_runs; ++k) {
     if (eps_reg_ > 0) {
       a_ = qp.q - eps_reg_ * x_center_;
@@ -690,10 +725,46 @@ SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* resul
     }
     bool limit = false;
     const bool feasible = RunDual(qp, &iterations, &limit);
-    if (!feasible) {
+    if (!feasible && certified_) {
       status = SolveStatus::kPrimalInfeasible;
-      detail = "no step can reduce a violated constraint";
+      detail = "Farkas certificate found (no step can reduce a violated constraint)";
+      certified = true;
       break;
+    }
+    const bool timed_out = settings_.time_limit_s > 0 && Now() > deadline_s_;
+    if (!feasible && (retries >= kMaxInfeasibleRetries || timed_out)) {
+      status = SolveStatus::kNumericalFailure;
+      detail = "infeasibility claimed without a valid Farkas certificate";
+      std::ostringstream s;
+      s << "the active-set method found no step for a violated constraint, but its ray y fails "
+           "the Farkas test (|A'y|_inf = "
+        << farkas_aty_ << ", u'y+ - l'y- = " << farkas_support_ << ", |y|_inf = " << farkas_norm_
+        << ", eps_infeasible = " << settings_.eps_infeasible << ") after " << retries
+        << " cold restart(s); the problem may be feasible (degenerate or ill-conditioned)";
+      result->message = s.str();
+      break;
+    }
+    if (!feasible) {
+      // Unproven claim: start this proximal round again from scratch with a
+      // larger ε (the proximal path also serves a positive definite P whose
+      // single run failed), with the data's factorisation redone next solve.
+      ++retries;
+      eps_reg_ = eps_reg_ > 0 ? 100 * eps_reg_ : settings_.regularisation * diag_max_;
+      if (!Factorise(qp.P, eps_reg_)) {
+        status = SolveStatus::kNumericalFailure;
+        detail = "refactorisation for a cold restart failed";
+        break;
+      }
+      factor_valid_ = false;
+      keep_active_ = false;
+      num_warm_ = 0;
+      std::fill(b_valid_.begin(), b_valid_.end(), 0);
+      if (settings_.verbose)
+        std::printf("gi prox %3d  uncertified infeasibility: cold restart, eps %.2e\n", k,
+                    eps_reg_);
+      max_runs = settings_.max_proximal_iter;
+      k = -1;
+      continue;
     }
     if (limit) {
       const bool timed = settings_.time_limit_s > 0 && Now() > deadline_s_;
@@ -747,6 +818,7 @@ SolveStatus DenseActiveSetSolver::Solve(const model::QpData& qp, QpResult* resul
   if (status == SolveStatus::kDualInfeasible) {
     result->x = z_ / z_.lpNorm<Eigen::Infinity>();
   }
+  if (certified) result->y = farkas_y_ / farkas_norm_;  // the certificate, ‖y‖∞ = 1
   if (status == SolveStatus::kSolved) {
     const double tol = settings_.eps_abs;
     const auto& r = result->residuals;

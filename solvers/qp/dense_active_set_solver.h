@@ -29,6 +29,16 @@
 // each warm-started from the previous active set, until ε‖x_{k+1} − x_k‖∞
 // (exactly the dual residual it leaves) is below eps_abs / 10.
 //
+// Infeasibility is reported only with a verified Farkas certificate: when no
+// step can reduce a violated side p (its normal depends on the active ones,
+// n_p = N r, with r ≤ 0 on the inequalities), the ray λ = (1 on p, −r on W)
+// is turned into row duals y and checked on the original data,
+// ‖Aᵀy‖∞ ≤ eps_infeasible·‖y‖∞ and uᵀy⁺ − lᵀy⁻ < −eps_infeasible·‖y‖∞ (a
+// component of y against an infinite bound disqualifies it). A failed check
+// (a degenerate, ill-conditioned G misjudging a dependency) restarts the run
+// cold, in the proximal path with ε ×100 per retry (at most
+// kMaxInfeasibleRetries), and otherwise gives kNumericalFailure.
+//
 // Caching across solves: L is kept while P's pattern and values are
 // unchanged (compared entry by entry, O(nnz)), and b_i while row i of A is
 // (O(nnz(A)) per solve); a controller whose P is constant between ticks pays
@@ -58,6 +68,7 @@ struct DenseActiveSetSettings {
   int max_proximal_iter = 200;   // proximal-point iterations
   double regularisation = 1e-7;  // ε relative to max(1, max |P_jj|)
   double pd_tolerance = 1e-9;    // P itself is used when every Cholesky pivot > this · P_jj
+  double eps_infeasible = 1e-9;  // tolerance of the Farkas certificate (original data)
   bool warm_start = true;        // start from the previous active set
   int max_variables = 3000;      // larger problems are rejected (dense n×n, n×m storage)
   double time_limit_s = 0.0;     // 0: no limit
@@ -87,6 +98,8 @@ class DenseActiveSetSolver {
     keep_active_ = false;
   }
   int active_set_size() const { return q_; }
+  // Cold restarts after an infeasibility claim without a certificate.
+  static constexpr int kMaxInfeasibleRetries = 3;
 
  private:
   struct Side {
@@ -103,8 +116,14 @@ class DenseActiveSetSolver {
   void SolveL(double* v) const;   // v ← L⁻¹ v
   void SolveLt(double* v) const;  // v ← L⁻ᵀ v
   const double* Normal(int row);  // b_row = L⁻¹ A_rowᵀ (computed once per values)
-  // One Goldfarb–Idnani run for gradient a_. Returns false if infeasible.
+  // One Goldfarb–Idnani run for gradient a_. Returns false if no step can
+  // reduce a violated side; certified_ then says whether the ray passed
+  // IsFarkasCertificate (y_ holds it).
   bool RunDual(const model::QpData& qp, int* iterations, bool* limit);
+  // Fills y_ (row duals, the layer's sign convention) from the ray of a
+  // violated side p whose normal is B_W r_ and checks the Farkas conditions
+  // on qp's original data (rpx_ ← Aᵀy).
+  bool IsFarkasCertificate(const model::QpData& qp, const Side& p);
   // v ← B_Wᵀ b, rt ← R⁻ᵀ v, r ← R⁻¹ rt, w ← b − B_W r (one correction if
   // cancellation). Returns ‖w‖.
   double Project(const double* b, double sign);
@@ -156,6 +175,9 @@ class DenseActiveSetSolver {
   // Residual work vectors.
   Eigen::VectorXd y_, rax_, rpx_, raty_;
   double deadline_s_ = 0;
+  bool certified_ = false;
+  Eigen::VectorXd farkas_y_;  // the last certificate checked (row duals)
+  double farkas_aty_ = 0, farkas_support_ = 0, farkas_norm_ = 0;  // its test values
 };
 
 }  // namespace steplab::qp

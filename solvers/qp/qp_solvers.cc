@@ -42,6 +42,8 @@ DenseActiveSetSettings DenseSettingsFrom(const model::SolverOptions& given) {
   s.max_iter = model::GetInt(o, "max_iter");
   s.max_proximal_iter = model::GetInt(o, "max_proximal_iter");
   s.regularisation = model::GetDouble(o, "regularisation");
+  s.pd_tolerance = model::GetDouble(o, "pd_tolerance");
+  s.eps_infeasible = model::GetDouble(o, "eps_infeasible");
   s.warm_start = model::GetInt(o, "warm_start") != 0;
   s.max_variables = model::GetInt(o, "max_variables");
   s.time_limit_s = model::GetDouble(o, "time_limit_s");
@@ -170,6 +172,12 @@ const model::OptionTable& DenseSolverOptions() {
            "proximal-point iterations per solve"});
     t.Add({"regularisation", OptionType::kDouble, d.regularisation, 1e-14, 1.0, {},
            "proximal weight eps relative to max(1, max |P_jj|); G = P + eps*I"});
+    t.Add({"pd_tolerance", OptionType::kDouble, d.pd_tolerance, 0.0, 1.0, {},
+           "P itself is factorised (one run, no proximal loop) when every Cholesky pivot "
+           "L_jj^2 exceeds pd_tolerance * P_jj"});
+    t.Add({"eps_infeasible", OptionType::kDouble, d.eps_infeasible, 1e-16, 1.0, {},
+           "Farkas-certificate tolerance on the original data, checked before primal "
+           "infeasibility is reported (|A'y|_inf and u'y+ - l'y- against eps * |y|_inf)"});
     t.Add({"warm_start", OptionType::kInt, 1, 0, 1, {},
            "1 = start from the previous (or the given duals') active set"});
     t.Add({"max_variables", OptionType::kInt, d.max_variables, 1, 1e5, {},
