@@ -231,7 +231,7 @@ bool DenseActiveSetSolver::Factorise(const model::SparseMatrix& P, double eps) {
     for (int j = 1; j < n; ++j) L_.col(j).head(j).setZero();
   } else {
     for (int j = 0; j < n; ++j) {
-      if (!(L_(j, j) > 0)) return false;
+      if (!(L_(j, j) > 0) || !(L_(j, j) > tol * std::abs(w_[j]))) return false;
       L_(j, j) = std::sqrt(L_(j, j));
     }
   }

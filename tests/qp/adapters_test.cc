@@ -92,6 +92,24 @@ TEST_P(Adapter, RejectsNonConvexWithAMessage) {
 
 INSTANTIATE_TEST_SUITE_P(Qp, Adapter, ::testing::Values("sparse", "dense"));
 
+TEST(DenseAdapter, ChecksPdToleranceAndInfeasibilityTolerance) {
+  EXPECT_NO_THROW(MakeDenseSolver({{"pd_tolerance", 1e-6}, {"eps_infeasible", 1e-8}}));
+  EXPECT_THROW(MakeDenseSolver({{"pd_tolerance", -1e-9}}), std::invalid_argument);
+  EXPECT_THROW(MakeDenseSolver({{"pd_tolerance", 2.0}}), std::invalid_argument);
+  EXPECT_THROW(MakeDenseSolver({{"eps_infeasible", 0.0}}), std::invalid_argument);
+  const std::string doc = DenseSolverOptions().Describe();
+  EXPECT_NE(doc.find("pd_tolerance"), std::string::npos);
+  EXPECT_NE(doc.find("eps_infeasible"), std::string::npos);
+  // pd_tolerance = 1 makes every P fail the pivot test (L_jj² > P_jj): the
+  // proximal loop then solves the problem, to the same point.
+  model::Problem p;
+  BuildSmall(&p);
+  model::Solution a, b;
+  ASSERT_EQ(MakeDenseSolver()->Solve(p, &a), SolveStatus::kSolved);
+  ASSERT_EQ(MakeDenseSolver({{"pd_tolerance", 1.0}})->Solve(p, &b), SolveStatus::kSolved);
+  EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-6);
+}
+
 TEST(QpProblem, RoundTripsThroughTheLayer) {
   const model::QpData qp = testing::RandomQp(6, 4, 6, 3);
   ASSERT_TRUE(HasTrailingIdentity(qp));

@@ -7,11 +7,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "model/problem.h"
 #include "model/qp_data.h"
 #include "qp/dense_active_set_solver.h"
+#include "qp/mat_io.h"
 #include "qp/qp_problem.h"
 #include "qp/qp_solvers.h"
 #include "test_problems.h"
@@ -217,6 +221,73 @@ TEST(DenseWarmStart, AdapterKeepsItsActiveSetAlongASequence) {
   ASSERT_EQ(solver->Solve(p, &sol), SolveStatus::kSolved);
   EXPECT_GT(sol.iterations, 0);
   EXPECT_LE((sol.x - x).lpNorm<Eigen::Infinity>(), 1e-7);
+}
+
+// Degenerate, positive semidefinite (LP-like) Maros–Meszaros problems that
+// an earlier version wrongly reported primal infeasible: they are feasible,
+// and the solver may claim infeasibility only with a Farkas certificate.
+TEST(DenseWarmStart, FeasibleDegenerateLpsAreNotReportedInfeasible) {
+  const std::string dir = std::string(STEPLAB_SOURCE_DIR) + "/tests/data/maros_meszaros/";
+  for (const char* name :
+       {"QADLITTL.mat", "degenerate_lp/QBRANDY.mat", "degenerate_lp/QE226.mat"}) {
+    const model::QpData qp = ReadQpMat(dir + name);
+    DenseActiveSetSettings s;
+    s.time_limit_s = 60;
+    DenseActiveSetSolver solver(s);
+    solver.Setup(qp);
+    QpResult r;
+    const SolveStatus status = solver.Solve(qp, &r);
+    EXPECT_NE(status, SolveStatus::kPrimalInfeasible) << name << ": " << r.detail;
+    EXPECT_TRUE(status == SolveStatus::kSolved || status == SolveStatus::kSolvedInaccurate)
+        << name << ": " << model::ToString(status) << ", " << r.detail << " " << r.message;
+    EXPECT_LE(r.residuals.primal, 1e-6) << name;
+  }
+}
+
+// A degenerate infeasible LP (P = 0, so the proximal path; repeated and
+// dependent rows): x1 + x2 ≥ 1 twice, 2x1 + 2x2 ≥ 2, x1 + x2 ≤ 0.5, x ≥ 0.
+// Still reported infeasible, with y a Farkas certificate.
+TEST(DenseWarmStart, DegenerateInfeasibleLpHasAVerifiedCertificate) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  model::QpData qp;
+  qp.P = model::SparseMatrix(2, 2);
+  qp.q = Eigen::Vector2d(1, 2);
+  std::vector<Eigen::Triplet<double>> t;
+  const double rows[4][2] = {{1, 1}, {1, 1}, {2, 2}, {1, 1}};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 2; ++j) t.emplace_back(i, j, rows[i][j]);
+  t.emplace_back(4, 0, 1.0);
+  t.emplace_back(5, 1, 1.0);
+  qp.A.resize(6, 2);
+  qp.A.setFromTriplets(t.begin(), t.end());
+  qp.A.makeCompressed();
+  qp.l.resize(6);
+  qp.u.resize(6);
+  qp.l << 1, 1, 2, -kInf, 0, 0;
+  qp.u << kInf, kInf, kInf, 0.5, kInf, kInf;
+  for (bool warm : {false, true}) {
+    DenseActiveSetSettings s;
+    s.warm_start = warm;
+    DenseActiveSetSolver solver(s);
+    solver.Setup(qp);
+    QpResult r;
+    ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kPrimalInfeasible) << r.detail << r.message;
+    const Eigen::VectorXd& y = r.y;
+    EXPECT_NEAR(y.lpNorm<Eigen::Infinity>(), 1.0, 1e-12);
+    const Eigen::VectorXd aty = qp.A.transpose() * y;
+    EXPECT_LE(aty.lpNorm<Eigen::Infinity>(), 1e-9);
+    double support = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (y[i] > 0) {
+        ASSERT_TRUE(std::isfinite(qp.u[i])) << i;
+        support += qp.u[i] * y[i];
+      } else if (y[i] < 0) {
+        ASSERT_TRUE(std::isfinite(qp.l[i])) << i;
+        support += qp.l[i] * y[i];
+      }
+    }
+    EXPECT_LT(support, -1e-6);
+  }
 }
 
 }  // namespace
