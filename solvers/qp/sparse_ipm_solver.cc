@@ -567,16 +567,23 @@ void SparseIpmSolver::NewtonDirection(bool refine) {
     }
     // An active side: Δz from Δy; Δs from complementarity once its primal
     // residual is small against s (before that the primal row drives the
-    // residual to zero).
+    // residual to zero), or when the primal row would take s below zero at
+    // a full step: with s/z below the regularisation δ the row's Δs is off by
+    // the KKT solve's error and blocks the step ever more (the step fell by
+    // 100× per iteration on Maros–Meszaros QSCFXM1–3 and QSEBA).
     if (has_l && !from_row_l) {
       dzl_[i] = dzu_[i] - dy;
-      dsl_[i] = std::abs(rl_[i]) <= std::max(0.1 * sl_[i], kResidualFloor) ? (rcl_[i] - sl_[i] * dzl_[i]) / zl_[i]
-                                                 : adx_[i] + rl_[i];
+      const double row = adx_[i] + rl_[i];
+      dsl_[i] = std::abs(rl_[i]) <= std::max(0.1 * sl_[i], kResidualFloor) || row < -sl_[i]
+                    ? (rcl_[i] - sl_[i] * dzl_[i]) / zl_[i]
+                    : row;
     }
     if (has_u && !from_row_u) {
       dzu_[i] = dy + dzl_[i];
-      dsu_[i] = std::abs(ru_[i]) <= std::max(0.1 * su_[i], kResidualFloor) ? (rcu_[i] - su_[i] * dzu_[i]) / zu_[i]
-                                                 : ru_[i] - adx_[i];
+      const double row = ru_[i] - adx_[i];
+      dsu_[i] = std::abs(ru_[i]) <= std::max(0.1 * su_[i], kResidualFloor) || row < -su_[i]
+                    ? (rcu_[i] - su_[i] * dzu_[i]) / zu_[i]
+                    : row;
     }
     dy_[i] = t == kFree ? 0.0 : (t == kEqual ? dy : dzu_[i] - dzl_[i]);
   }
