@@ -18,7 +18,8 @@ struct QpResult {
   model::SolveStatus status = model::SolveStatus::kNotSolved;
   // Why the solve ended, one line (static storage; never allocates).
   const char* detail = "";
-  // Set only when the problem is rejected (kInvalidProblem): what is wrong.
+  // What is wrong when the problem is rejected (kInvalidProblem), or why an
+  // uncertified infeasibility became kNumericalFailure (dense solver); else empty.
   std::string message;
   Eigen::VectorXd x, y;
   double objective = 0;

@@ -30,7 +30,10 @@ SparseIpmSettings SparseSettingsFrom(const model::SolverOptions& given) {
   s.regularisation = model::GetDouble(o, "regularisation");
   s.scaling_iterations = model::GetInt(o, "scaling_iterations");
   s.refinement_iterations = model::GetInt(o, "refinement_iterations");
+  s.refinement_tolerance = model::GetDouble(o, "refinement_tolerance");
+  s.eliminate_max_row_entries = model::GetInt(o, "eliminate_max_row_entries");
   s.check_convexity = model::GetInt(o, "check_convexity") != 0;
+  s.polish = model::GetInt(o, "polish") != 0;
   s.verbose = model::GetInt(o, "verbose");
   return s;
 }
@@ -152,8 +155,17 @@ const model::OptionTable& SparseSolverOptions() {
            "Ruiz equilibration iterations; 0 = no scaling"});
     t.Add({"refinement_iterations", OptionType::kInt, d.refinement_iterations, 0, 100, {},
            "iterative-refinement steps per KKT solve (at most)"});
+    t.Add({"refinement_tolerance", OptionType::kDouble, d.refinement_tolerance, 0.0, 1.0, {},
+           "iterative refinement stops at |residual|_inf <= tol * |rhs|_inf"});
+    t.Add({"eliminate_max_row_entries", OptionType::kInt, d.eliminate_max_row_entries, 0, 1e6,
+           {},
+           "inequality rows with at most this many entries are eliminated into the (1,1) "
+           "block of the KKT matrix; 0 = none"});
     t.Add({"check_convexity", OptionType::kInt, 1, 0, 1, {},
            "1 = factorise P + rho*I before solving and reject a non-convex P"});
+    t.Add({"polish", OptionType::kInt, d.polish ? 1 : 0, 0, 1, {},
+           "1 = polish on the guessed active set (exact boundary solutions; off by default, "
+           "docs/qp-solvers.md)"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {}, "1 = one line per iteration"});
     return t;
   }();
