@@ -30,6 +30,10 @@ constexpr double kPolishMerit = 1e8;
 // problems solved within 10 s).
 constexpr double kS0 = 1.0, kZ0 = 0.1;
 
+// Share of an inequality row's W⁻¹ = s/z that its dual regularisation may
+// reach (see SparseIpmSolver::RowRegularisation).
+constexpr double kRowRegularisationShare = 1e-2;
+
 double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -394,11 +398,12 @@ void SparseIpmSolver::FillKkt(double reg, bool magnitudes) {
   for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
   for (int i = 0; i < m_; ++i) {
     if (!eliminated_[i]) {
-      K_val_[K_diag_[n_ + i]] += magnitudes ? 1.0 : kdiag_true_[i] - reg;
+      K_val_[K_diag_[n_ + i]] += magnitudes ? 1.0 : kdiag_true_[i] - RowRegularisation(reg, i);
       continue;
     }
     // W̃ = 1 / (W⁻¹ + δ); the pairs a_p a_q of the row into the (1,1) block.
-    const double w = magnitudes ? row_on_[i] : row_on_[i] / (reg - kdiag_true_[i]);
+    const double w =
+        magnitudes ? row_on_[i] : row_on_[i] / (RowRegularisation(reg, i) - kdiag_true_[i]);
     w_elim_[i] = w;
     if (w == 0) continue;
     const int end = E_ptr_[i + 1];
@@ -409,6 +414,16 @@ void SparseIpmSolver::FillKkt(double reg, bool magnitudes) {
       for (int q = p; q < end; ++q) K_val_[E_pair_pos_[t + q - p]] += wa * v(av[E_val_[q]]);
     }
   }
+}
+
+// δ of row i: `reg` for equalities (W⁻¹ = 0), at most a small share of W⁻¹
+// for inequalities, which are quasi-definite without it. A δ far above s/z
+// (a strongly active row near the end) would change the row's equation
+// a Δx − (s/z + δ) Δy = r by δ Δy, more than iterative refinement recovers:
+// the primal residual then stalls while s → 0 (Maros–Meszaros LISWET, YAO).
+double SparseIpmSolver::RowRegularisation(double reg, int i) const {
+  const double w_inv = -kdiag_true_[i];
+  return w_inv > 0 ? std::min(reg, kRowRegularisationShare * w_inv) : reg;
 }
 
 bool SparseIpmSolver::FactorKkt(double reg) {

@@ -55,7 +55,9 @@ struct SparseIpmSettings {
   double eps_infeasible = 1e-9;  // tolerance of the infeasibility certificates
   int max_iter = 200;
   double time_limit_s = 0.0;     // 0: no limit
-  double regularisation = 1e-9;  // static ρ and δ of the KKT system (scaled data)
+  // Static ρ and δ of the KKT system (scaled data); an inequality row's δ is
+  // at most 1e-2 of its s/z.
+  double regularisation = 1e-9;
   int scaling_iterations = 10;   // Ruiz iterations, 0: no scaling
   int refinement_iterations = 10;     // at most; see refinement_tolerance
   double refinement_tolerance = 1e-10;  // stop at ‖residual‖∞ ≤ tol·‖rhs‖∞ (weighted)
@@ -104,6 +106,7 @@ class SparseIpmSolver {
   void Scale(const model::QpData& qp);
   bool CheckConvexity(QpResult* result);
   void Residuals();
+  double RowRegularisation(double reg, int i) const;
   void FillKkt(double reg, bool magnitudes);
   bool FactorKkt(double reg);
   void SolveKkt(const double* rhs, double* sol, bool refine = true);
