@@ -24,6 +24,7 @@
 
 #include "closed_loop/bench_common.h"
 #include "closed_loop/bench_controllers.h"
+#include "dcm/dcm_from_scenario.h"
 #include "footsteps/scenario_planning.h"
 #include "scenario/scenario.h"
 #include "sim/run.h"
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
   auto owned = std::make_unique<RecordingSolver>(solvers::MakeSolver("dense"));
   RecordingSolver* recorder = owned.get();
   recorder->recording = true;
-  auto controller = MakeDcmController(s, nominal, std::move(owned));
+  auto controller = dcm::MakeDcmController(s, nominal, DcmSettingsOf(s), std::move(owned));
   TickCountingController counted(controller.get(), [&](int k) { recorder->tick = k; });
   sim::SimulateOverrides flags;
   flags.controller = "dcm";

@@ -1,6 +1,7 @@
 #include "dcm/dcm_from_scenario.h"
 
 #include <stdexcept>
+#include <utility>
 
 #include "footsteps/planner.h"
 #include "footsteps/scenario_planning.h"
@@ -36,6 +37,14 @@ std::unique_ptr<DcmController> MakeDcmController(const scenario::Scenario& s,
       throw scenario::InputError(solver_source + ": " + e.what());
     }
   }
+  return MakeDcmController(s, nominal, settings, std::move(solver));
+}
+
+std::unique_ptr<DcmController> MakeDcmController(const scenario::Scenario& s,
+                                                 const walk::FootstepPlan& nominal,
+                                                 const DcmSettings& settings,
+                                                 std::unique_ptr<model::Solver> solver) {
+  ValidateDcmSettings(settings, s.file + ": controller.dcm");
   LaterStepsPlanner planner;
   if (settings.adapt_steps && settings.later_steps == LaterSteps::kPlanner) {
     auto footstep_planner =

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "dcm/dcm_controller.h"
+#include "model/solver.h"
 #include "scenario/scenario.h"
 #include "walk/footstep_plan.h"
 
@@ -30,6 +31,13 @@ std::unique_ptr<DcmController> MakeDcmController(const scenario::Scenario& scena
                                                  const walk::FootstepPlan& nominal,
                                                  const DcmSettings& settings,
                                                  const std::string& solver_source);
+
+// The same with the step adapter's solver given (e.g. a recording wrapper in
+// bench/step_adapter); null only when settings.adapt_steps is false.
+std::unique_ptr<DcmController> MakeDcmController(const scenario::Scenario& scenario,
+                                                 const walk::FootstepPlan& nominal,
+                                                 const DcmSettings& settings,
+                                                 std::unique_ptr<model::Solver> solver);
 
 }  // namespace steplab::dcm
 
