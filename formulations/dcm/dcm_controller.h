@@ -91,6 +91,7 @@ class DcmController : public sim::Controller {
   const DcmSettings& settings() const { return settings_; }
   // The adapter (null when disabled).
   const StepAdapter* step_adapter() const { return adapter_.get(); }
+  StepAdapter* step_adapter() { return adapter_.get(); }  // e.g. to observe its QP
 
  private:
   // The nominal values of the single support of `stance`, taken when it began.

@@ -31,13 +31,10 @@ sim::BuiltController MakeDcm(const scenario::Scenario& s, const walk::FootstepPl
   RejectFlag(flags.timing_adaptation.has_value(), "--timing-adaptation");
   std::unique_ptr<dcm::DcmController> controller = dcm::MakeDcmController(s, nominal, flags.solver);
   sim::BuiltController built;
-  if (const dcm::StepAdapter* adapter = controller->step_adapter()) {
-    // DcmController shows its adapter only as const; the adapter is not
-    // (it is owned, non-const, by the controller built here).
-    auto* owned = const_cast<dcm::StepAdapter*>(adapter);
-    built.qp.problem = &owned->problem();
-    built.qp.solution = &owned->solution();
-    built.qp.solver = &owned->solver();
+  if (dcm::StepAdapter* adapter = controller->step_adapter()) {
+    built.qp.problem = &adapter->problem();
+    built.qp.solution = &adapter->solution();
+    built.qp.solver = &adapter->solver();
   }
   built.controller = std::move(controller);
   return built;
