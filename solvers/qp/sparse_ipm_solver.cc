@@ -30,6 +30,9 @@ constexpr double kPolishMerit = 1e8;
 // problems solved within 10 s).
 constexpr double kS0 = 1.0, kZ0 = 0.1;
 
+// The corrector's complementarity target is at least this times the largest
+// residual (scaled data).
+constexpr double kCentringPerResidual = 1e-3;
 // Share of an inequality row's W⁻¹ = s/z that its dual regularisation may
 // reach (see SparseIpmSolver::RowRegularisation).
 constexpr double kRowRegularisationShare = 1e-2;
@@ -940,13 +943,20 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
       const double mu_aff = comp / num_pairs_;
       const double ratio = mu_ > 0 ? std::max(0.0, mu_aff / mu_) : 0.0;
       const double sigma = std::min(1.0, ratio * ratio * ratio);
+      // Target complementarity σμ, but not far below the residuals: μ
+      // collapsing while r_d stays (Maros–Meszaros QBEACONF: μ 1e-30 at
+      // ‖r_d‖ 1e-6) leaves nothing to drive r_d down.
+      const double sigma_mu =
+          std::max(sigma * mu_, kCentringPerResidual * std::max({rd_.lpNorm<Eigen::Infinity>(),
+                                                                 rl_.lpNorm<Eigen::Infinity>(),
+                                                                 ru_.lpNorm<Eigen::Infinity>()}));
       // Corrector: centring plus the second-order term.
       for (int i = 0; i < m_; ++i) {
         const unsigned char t = type_[i];
         rcl_[i] = (t == kLower || t == kBoth)
-                      ? sigma * mu_ - sl_[i] * zl_[i] - dsl_[i] * dzl_[i] : 0.0;
+                      ? sigma_mu - sl_[i] * zl_[i] - dsl_[i] * dzl_[i] : 0.0;
         rcu_[i] = (t == kUpper || t == kBoth)
-                      ? sigma * mu_ - su_[i] * zu_[i] - dsu_[i] * dzu_[i] : 0.0;
+                      ? sigma_mu - su_[i] * zu_[i] - dsu_[i] * dzu_[i] : 0.0;
       }
       last_sigma_ = sigma;
       NewtonDirection(true);
