@@ -8,7 +8,9 @@
 #   ./setup.sh test     ... and run the whole test suite: in Release (build/),
 #                       under ASan+UBSan+LeakSanitizer (build-asan/: a Debug
 #                       build with Eigen's assertions, at -O1 so that the slow
-#                       closed-loop tests run there too), then both fuzzers
+#                       closed-loop tests run there too; only the auto-vs-Ipopt
+#                       agreement runs (ClosedLoopAgreement) are left to the
+#                       Release stage), then both fuzzers
 #                       (scenario loader, MAT reader) for FUZZ_SECONDS each
 #                       (default 60)
 #
@@ -71,7 +73,7 @@ case "${1:-}" in
     (cd build && ctest --output-on-failure -j "$jobs")
     build build-asan -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" \
       -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
-    (cd build-asan && ctest --output-on-failure -j "$jobs")
+    (cd build-asan && ctest --output-on-failure -j "$jobs" -E ClosedLoopAgreement)
     # libFuzzer (clang, ASan+UBSan): the scenario loader and the MAT reader,
     # FUZZ_SECONDS (default 60) each; fails on any crash, leak, timeout, OOM
     # or broken property (docs/robustness.md).

@@ -3,7 +3,10 @@
 # --solver ipopt in process, through the `steplab simulate` controller
 # factories. One ctest entry per scenario x controller, so `ctest -j2` runs
 # them side by side. IS-MPC on Ipopt costs ~25-90 ms per QP (a minute or two
-# per run): label slow. The hook tests (QP observer, factory outputs) are fast.
+# per run): label slow. The sanitizer stage of `./setup.sh test` skips them
+# (-E ClosedLoopAgreement: 20x slower there, and they compare solvers; the
+# same closed loops on both solvers run under the sanitizers in tests/ismpc
+# and tests/dcm). The hook tests (QP observer, factory outputs) are fast.
 if(TARGET steplab::controller_factories AND TARGET steplab::qp AND TARGET steplab::footsteps)
   set(agreement_deps steplab::controller_factories steplab::sim steplab::scenario
       steplab::footsteps steplab::solvers steplab::model)
