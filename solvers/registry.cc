@@ -28,7 +28,10 @@ class AutoSolver : public model::Solver {
   const char* name() const override { return "auto"; }
   bool Supports(model::ProblemType) const override { return true; }
   model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
-    return Pick(problem).Solve(problem, solution);
+    model::Solver& backend = Pick(problem);
+    const model::SolveStatus status = backend.Solve(problem, solution);
+    solution->backend = backend.name();
+    return status;
   }
 
  private:

@@ -37,6 +37,9 @@ struct Solution {
   SolveStatus status = SolveStatus::kNotSolved;
   // The back-end's own status name (e.g. "Solve_Succeeded"); static storage.
   const char* solver_status = "";
+  // The concrete back-end that produced it ("ipopt", "sparse", "dense"; the
+  // one "auto" picked); static storage, "" until a solve.
+  const char* backend = "";
   Eigen::VectorXd x;         // primal values, problem layout (use BlockValue)
   // Duals. Sign convention: y > 0 when the upper side is active, y < 0 when
   // the lower side is; stationarity reads ∇f + Jᵀ y_rows + y_bounds = 0.

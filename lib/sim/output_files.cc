@@ -87,6 +87,7 @@ nlohmann::ordered_json SummaryJson(const RunReport& report) {
   j["controller"] = report.controller;
   j["tail"] = OrNull(report.tail);
   j["solver"] = OrNull(report.solver);
+  j["solver_backends"] = report.solver_backends;
   j["plant"] = scenario::ToString(report.plant);
   nlohmann::ordered_json push;
   push["force_n"] = report.push.force_n;

@@ -1,12 +1,15 @@
 #include "sim/run.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
 #include "scenario/input_error.h"
 #include "sim/controller_registry.h"
 #include "sim/plan_provider.h"
+#include "sim/qp_observer.h"
 
 namespace steplab::sim {
 namespace {
@@ -240,8 +243,28 @@ RunReport RunSimulation(const scenario::Scenario& s, const SimulateOverrides& fl
   const walk::FootstepPlan nominal = NominalPlan(s);
   ResolvePushes(s, nominal);  // input errors before the controller is built
   BuiltController built = BuildController(f.controller, s, nominal, f);
-  RunReport report = RunWithController(s, nominal, *built.controller, f, progress);
+  if (!built.qp.available()) {
+    RunReport report = RunWithController(s, nominal, *built.controller, f, progress);
+    if (built.tail) report.tail = built.tail;  // the tail used, given or default
+    return report;
+  }
+  // Which back-ends solve the QPs: a handful of names, kept without per-tick
+  // allocation once seen (the names are static strings).
+  std::vector<const char*> backends;
+  backends.reserve(4);
+  QpObserver observer(built, [&backends](int, const PlantState&, model::Problem&,
+                                         const model::Solution& solution) {
+    const char* b = solution.backend;
+    if (b == nullptr || *b == '\0') return;
+    for (const char* seen : backends) {
+      if (std::strcmp(seen, b) == 0) return;
+    }
+    backends.push_back(b);
+  });
+  RunReport report = RunWithController(s, nominal, observer, f, progress);
   if (built.tail) report.tail = built.tail;  // the tail used, given or default
+  for (const char* b : backends) report.solver_backends.emplace_back(b);
+  std::sort(report.solver_backends.begin(), report.solver_backends.end());
   return report;
 }
 

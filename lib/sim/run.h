@@ -34,6 +34,9 @@ struct RunReport {
   scenario::PlantMode plant = scenario::PlantMode::kIdeal;
   PushSummary push;
   SimulationResult result;
+  // The back-ends that solved the run's QPs (model::Solution::backend; with
+  // "auto", the ones it picked), sorted; empty when the controller shows no QP.
+  std::vector<std::string> solver_backends;
 };
 
 // Applies the plant and push flags to the scenario. With any --push-* flag

@@ -276,6 +276,7 @@ model::SolveStatus IpoptSolver::Solve(model::Problem& problem, model::Solution* 
   if (solution == nullptr) throw std::invalid_argument("IpoptSolver::Solve: null solution");
   const auto t0 = Clock::now();
   model::Solution& s = *solution;
+  s.backend = name();
   const int n = problem.num_variables(), m = problem.nlp_num_rows();
   const model::ProblemType type = problem.type();
   const bool has_exact = problem.NlpHasExactHessian();

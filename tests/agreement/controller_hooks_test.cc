@@ -91,5 +91,23 @@ TEST(ControllerHooks, SummaryNamesTheTailUsed) {
   EXPECT_TRUE(sim::SummaryJson(dcm)["tail"].is_null());
 }
 
+TEST(ControllerHooks, SummaryNamesTheBackendsThatSolved) {
+  sim::RegisterPlanProvider("agreement_test", [](const scenario::Scenario& sc) {
+    return footsteps::PlanScenario(sc).plan;
+  });
+  scenario::Scenario s = SeedScenario("seed_nominal");
+  s.timing.duration_s = 0.05;
+  sim::SimulateOverrides f = Flags("ismpc", "auto");
+  f.formulation = "sparse";  // 414+ variables: auto picks the sparse solver
+  const sim::RunReport ismpc = sim::RunSimulation(s, f);
+  EXPECT_EQ(ismpc.solver_backends, (std::vector<std::string>{"sparse"}));
+  EXPECT_EQ(sim::SummaryJson(ismpc)["solver_backends"], (std::vector<std::string>{"sparse"}));
+  s.timing.duration_s = 1.5;  // the DCM step adapter solves from the first single support on
+  const sim::RunReport dcm = sim::RunSimulation(s, Flags("dcm", "auto"));  // 5 variables
+  EXPECT_EQ(dcm.solver_backends, (std::vector<std::string>{"dense"}));
+  const sim::RunReport ipopt = sim::RunSimulation(s, Flags("dcm", "ipopt"));
+  EXPECT_EQ(ipopt.solver_backends, (std::vector<std::string>{"ipopt"}));
+}
+
 }  // namespace
 }  // namespace steplab::agreement

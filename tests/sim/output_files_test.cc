@@ -72,6 +72,7 @@ RunReport Report() {
   report.result.qp_failures = 2;
   report.result.solve_time = ComputeSolveTimeStats({1, 2, 3, 4});
   report.result.plan_change.steps_adapted = 3;
+  report.solver_backends = {"dense", "sparse"};
   return report;
 }
 
@@ -80,7 +81,7 @@ TEST(SummaryJson, HasExactlyTheDocumentedFields) {
   std::vector<std::string> keys;
   for (const auto& kv : j.items()) keys.push_back(kv.key());
   const std::vector<std::string> expected = {
-      "controller",    "tail",          "solver",          "plant",
+      "controller",    "tail",          "solver",          "solver_backends", "plant",
       "push",          "recovered",     "fell",            "max_zmp_violation_m",
       "steps_adapted", "max_step_change_m", "max_timing_change_s", "solve_time_us",
       "ticks",         "wall_time_s",   "qp_failures",     "fallback_ticks"};
@@ -98,6 +99,7 @@ TEST(SummaryJson, HasExactlyTheDocumentedFields) {
   EXPECT_EQ(j["solve_time_us"]["median"], 2.0);
   EXPECT_EQ(j["solve_time_us"]["max"], 4.0);
   EXPECT_EQ(j["qp_failures"], 2);
+  EXPECT_EQ(j["solver_backends"], (std::vector<std::string>{"dense", "sparse"}));
   // No solves: null statistics, not zeros.
   RunReport none = Report();
   none.result.solve_time = ComputeSolveTimeStats({});
