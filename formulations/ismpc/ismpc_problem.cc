@@ -1,7 +1,9 @@
 #include "ismpc/ismpc_problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace steplab::ismpc {
@@ -18,15 +20,24 @@ SparseMatrix FromPattern(int rows, int cols, const Triplets& t) {
   return A;
 }
 
-// Writes value(row, col) into every structural entry of the term, in CSC order.
+// Writes value(row, col) into every structural entry of `pattern`, in CSC
+// order, to `values` (the term's own value array).
+template <typename F>
+void WriteCsc(const SparseMatrix& pattern, double* values, F value) {
+  int p = 0;
+  for (int col = 0; col < pattern.outerSize(); ++col) {
+    for (SparseMatrix::InnerIterator it(pattern, col); it; ++it) values[p++] = value(it.row(), col);
+  }
+}
 template <typename F>
 void WriteValues(model::LinearConstraint& term, F value) {
-  const SparseMatrix& A = term.A();
-  double* v = term.mutable_values();
-  int p = 0;
-  for (int col = 0; col < A.outerSize(); ++col) {
-    for (SparseMatrix::InnerIterator it(A, col); it; ++it) v[p++] = value(it.row(), col);
-  }
+  WriteCsc(term.A(), term.mutable_values(), value);
+}
+
+// (R(θ)ᵀ)_{ab}, axes a, b ∈ {0 (x), 1 (y)}.
+double RotT(double c, double s, int a, int b) {
+  if (a == b) return c;
+  return a == 0 ? s : -s;
 }
 
 }  // namespace
@@ -56,7 +67,48 @@ IsmpcProblem::IsmpcProblem(const IsmpcProblemConfig& config) : config_(config) {
   q_f_.resize(2 * F);
   dyn_rhs_ = Eigen::VectorXd::Zero(2 * C);
   z_guess_.resize(C);
+  if (config_.formulation == Formulation::kOffset) {
+    w_.resize(F, C);
+    b_.resize(F, C);
+    h_.resize(2, C);
+    bb_.resize(F, F);
+    q_effort_.resize(2 * C + 2 * F);
+    cb_.resize(F);
+    v_guess_x_.resize(C);
+    v_guess_y_.resize(C);
+    BuildOffsetStructure();
+    return;
+  }
   BuildStructure();
+}
+
+void IsmpcProblem::AddFootstepCost() {
+  const int F = config_.max_footsteps;
+  SparseMatrix Pf(2 * F, 2 * F);
+  Pf.setIdentity();
+  Pf *= 2.0 * config_.beta;
+  problem_.AddQuadraticCost("footstep_tracking", {blocks_.footstep_x, blocks_.footstep_y}, Pf,
+                            Eigen::VectorXd::Zero(2 * F));
+}
+
+void IsmpcProblem::AddKinematicRows() {
+  const int F = config_.max_footsteps;
+  model::Problem& p = problem_;
+  // Rows 2s, 2s+1 for slot s; local columns [f_x | f_y].
+  Triplets t;
+  for (int s = 0; s < F; ++s) {
+    for (int r = 2 * s; r <= 2 * s + 1; ++r) {
+      t.emplace_back(r, s, 1.0);
+      t.emplace_back(r, F + s, 1.0);
+      if (s >= 1) {
+        t.emplace_back(r, s - 1, 1.0);
+        t.emplace_back(r, F + s - 1, 1.0);
+      }
+    }
+  }
+  p.AddLinearConstraint("kinematic", {blocks_.footstep_x, blocks_.footstep_y},
+                        FromPattern(2 * F, 2 * F, t), Eigen::VectorXd::Constant(2 * F, -kInfinity),
+                        Eigen::VectorXd::Constant(2 * F, kInfinity));
 }
 
 void IsmpcProblem::BuildStructure() {
@@ -77,14 +129,10 @@ void IsmpcProblem::BuildStructure() {
     SparseMatrix P(2 * C, 2 * C);
     P.setIdentity();
     P *= 2.0;
-    p.AddQuadraticCost("zmp_velocity_effort", {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y},
-                       P, Eigen::VectorXd::Zero(2 * C));
-    SparseMatrix Pf(2 * F, 2 * F);
-    Pf.setIdentity();
-    Pf *= 2.0 * config_.beta;
-    p.AddQuadraticCost("footstep_tracking", {blocks_.footstep_x, blocks_.footstep_y}, Pf,
-                       Eigen::VectorXd::Zero(2 * F));
+    p.AddQuadraticCost("zmp_velocity_effort", {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y}, P,
+                       Eigen::VectorXd::Zero(2 * C));
   }
+  AddFootstepCost();
 
   // ZMP box: rows 2(i−1), 2(i−1)+1 for sample i = 1..C. Local columns:
   // [u_x | u_y | f_x | f_y] (condensed) or [z_x | z_y | f_x | f_y] (sparse).
@@ -112,24 +160,7 @@ void IsmpcProblem::BuildStructure() {
                           Eigen::VectorXd::Constant(2 * C, kInfinity));
   }
 
-  // Kinematic: rows 2s, 2s+1 for slot s; local columns [f_x | f_y].
-  {
-    Triplets t;
-    for (int s = 0; s < F; ++s) {
-      for (int r = 2 * s; r <= 2 * s + 1; ++r) {
-        t.emplace_back(r, s, 1.0);
-        t.emplace_back(r, F + s, 1.0);
-        if (s >= 1) {
-          t.emplace_back(r, s - 1, 1.0);
-          t.emplace_back(r, F + s - 1, 1.0);
-        }
-      }
-    }
-    p.AddLinearConstraint("kinematic", {blocks_.footstep_x, blocks_.footstep_y},
-                          FromPattern(2 * F, 2 * F, t),
-                          Eigen::VectorXd::Constant(2 * F, -kInfinity),
-                          Eigen::VectorXd::Constant(2 * F, kInfinity));
-  }
+  AddKinematicRows();
 
   // Stability: row 0 on u_x, row 1 on u_y.
   {
@@ -155,10 +186,72 @@ void IsmpcProblem::BuildStructure() {
         if (i >= 1) t.emplace_back(r, 2 * C + axis * C + i - 1, -1.0);
       }
     }
-    p.AddLinearConstraint("zmp_dynamics",
-                          {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y, blocks_.zmp_x,
-                           blocks_.zmp_y},
-                          FromPattern(2 * C, 4 * C, t), dyn_rhs_, dyn_rhs_);
+    p.AddLinearConstraint(
+        "zmp_dynamics",
+        {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y, blocks_.zmp_x, blocks_.zmp_y},
+        FromPattern(2 * C, 4 * C, t), dyn_rhs_, dyn_rhs_);
+  }
+}
+
+// Offset formulation: local columns [v_x | v_y | f_x | f_y] (C, C, F, F).
+void IsmpcProblem::BuildOffsetStructure() {
+  const int C = config_.control_samples, F = config_.max_footsteps;
+  const int n = 2 * C + 2 * F, fx = 2 * C, fy = 2 * C + F;
+  model::Problem& p = problem_;
+  blocks_.zmp_offset_x = p.AddVariables("zmp_offset_x", C);
+  blocks_.zmp_offset_y = p.AddVariables("zmp_offset_y", C);
+  blocks_.footstep_x = p.AddVariables("footstep_x", F);
+  blocks_.footstep_y = p.AddVariables("footstep_y", F);
+  const std::vector<model::BlockId> vf = {blocks_.zmp_offset_x, blocks_.zmp_offset_y,
+                                          blocks_.footstep_x, blocks_.footstep_y};
+
+  // Effort over (v, f), upper triangle. u_k = (z_{k+1} − z_k)/δ couples the
+  // offsets of consecutive samples through R(θ_k)ᵀR(θ_{k+1}) (x with y when
+  // the yaw changes); R(θ_k)ᵀR(θ_k) = I keeps v_x,k and v_y,k apart. Every
+  // footstep slot may enter every box centre (which one does changes with
+  // the tick), so f couples to every offset, and f_x to f_x, f_y to f_y.
+  {
+    Triplets t;
+    for (int k = 0; k < C; ++k) {
+      t.emplace_back(k, k, 1.0);
+      t.emplace_back(C + k, C + k, 1.0);
+      if (k + 1 < C) {
+        t.emplace_back(k, k + 1, 1.0);
+        t.emplace_back(k, C + k + 1, 1.0);
+        t.emplace_back(k + 1, C + k, 1.0);
+        t.emplace_back(C + k, C + k + 1, 1.0);
+      }
+      for (int s = 0; s < F; ++s) {
+        for (int r : {k, C + k}) {
+          t.emplace_back(r, fx + s, 1.0);
+          t.emplace_back(r, fy + s, 1.0);
+        }
+      }
+    }
+    for (int s = 0; s < F; ++s) {
+      for (int j = s; j < F; ++j) {
+        t.emplace_back(fx + s, fx + j, 1.0);
+        t.emplace_back(fy + s, fy + j, 1.0);
+      }
+    }
+    p.AddQuadraticCost("zmp_velocity_effort", vf, FromPattern(n, n, t), Eigen::VectorXd::Zero(n));
+  }
+  AddFootstepCost();
+  AddKinematicRows();
+
+  // Stability: row 0 over [v_x | v_y | f_x], row 1 over [v_x | v_y | f_y].
+  {
+    Triplets t;
+    for (int i = 0; i < 2 * C; ++i) {
+      t.emplace_back(0, i, 1.0);
+      t.emplace_back(1, i, 1.0);
+    }
+    for (int s = 0; s < F; ++s) {
+      t.emplace_back(0, fx + s, 1.0);
+      t.emplace_back(1, fy + s, 1.0);
+    }
+    p.AddLinearConstraint("stability", vf, FromPattern(2, n, t), Eigen::Vector2d::Zero(),
+                          Eigen::Vector2d::Zero());
   }
 }
 
@@ -170,9 +263,14 @@ void IsmpcProblem::Update(const IsmpcTick& tick) {
       tick.layout->max_adaptable() > config_.max_footsteps) {
     throw std::invalid_argument("IsmpcProblem::Update: layout does not match the problem");
   }
-  UpdateZmpBox(tick);
+  UpdateSamples(tick);
   UpdateKinematic(tick);
   UpdateFootstepCost(tick);
+  if (config_.formulation == Formulation::kOffset) {
+    UpdateOffsetTerms(tick);
+    return;
+  }
+  UpdateZmpBox(tick);
 
   const int C = config_.control_samples;
   model::LinearConstraint& st = problem_.linear_constraint("stability");
@@ -188,27 +286,38 @@ void IsmpcProblem::Update(const IsmpcTick& tick) {
   }
 }
 
-void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
-  const int C = config_.control_samples, F = config_.max_footsteps;
+void IsmpcProblem::UpdateSamples(const IsmpcTick& tick) {
   const HorizonLayout& layout = *tick.layout;
   const walk::FootstepPlan& plan = *tick.plan;
-  const bool sparse = config_.formulation == Formulation::kSparse;
-  const double d = config_.delta_s;
-  for (int i = 1; i <= C; ++i) {
-    const SampleSupport& s = layout.sample(i);
-    const int k = i - 1;
+  for (int k = 0; k < config_.control_samples; ++k) {
+    const SampleSupport& s = layout.sample(k + 1);
+    const bool single = s.foot_b == s.foot_a;
     cos_[k] = std::cos(s.yaw_rad);
     sin_[k] = std::sin(s.yaw_rad);
     slot_a_[k] = layout.slot(s.foot_a);
-    slot_b_[k] = s.foot_b == s.foot_a ? -1 : layout.slot(s.foot_b);
-    wa_[k] = s.weight_a;
-    wb_[k] = s.foot_b == s.foot_a ? 0.0 : s.weight_b;
-    if (s.foot_b == s.foot_a) wa_[k] = s.weight_a + s.weight_b;
+    slot_b_[k] = single ? -1 : layout.slot(s.foot_b);
+    wa_[k] = single ? s.weight_a + s.weight_b : s.weight_a;
+    wb_[k] = single ? 0.0 : s.weight_b;
     Eigen::Vector2d cd = Eigen::Vector2d::Zero();
     if (slot_a_[k] < 0) cd += wa_[k] * plan.steps[s.foot_a].position;
     if (slot_b_[k] < 0 && wb_[k] != 0.0) cd += wb_[k] * plan.steps[s.foot_b].position;
     data_centre_.col(k) = cd;
   }
+  updated_ = true;
+}
+
+Eigen::Vector2d IsmpcProblem::BoxCentre(int k, const double* fx, const double* fy) const {
+  Eigen::Vector2d c = data_centre_.col(k);
+  if (slot_a_[k] >= 0) c += wa_[k] * Eigen::Vector2d(fx[slot_a_[k]], fy[slot_a_[k]]);
+  if (slot_b_[k] >= 0) c += wb_[k] * Eigen::Vector2d(fx[slot_b_[k]], fy[slot_b_[k]]);
+  return c;
+}
+
+void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
+  const int C = config_.control_samples, F = config_.max_footsteps;
+  const HorizonLayout& layout = *tick.layout;
+  const bool sparse = config_.formulation == Formulation::kSparse;
+  const double d = config_.delta_s;
   model::LinearConstraint& box = problem_.linear_constraint("zmp_box");
   WriteValues(box, [&](int row, int col) {
     const int k = row / 2;
@@ -245,6 +354,103 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
   }
   box.mutable_lower() = zmp_lo_;
   box.mutable_upper() = zmp_hi_;
+}
+
+// With z_k the ZMP at sample k + 1 (z_{−1} = x_z^k), w_k[s] the weight of
+// slot s in its box centre and d_k the data feet's part of it,
+//   δ u_k = z_k − z_{k−1} = R_k v_k − R_{k−1} v_{k−1} + Σ_s b_k[s] f_s + h_k,
+//   b_k = w_k − w_{k−1},  h_k = d_k − d_{k−1}   (R_{−1} v_{−1} = 0, w_{−1} = 0).
+// Σ_k ‖u_k‖² = (1/δ²) Σ_k ‖J_k x + h_k‖² gives P = κ Σ J_kᵀJ_k, q = κ Σ J_kᵀh_k,
+// constant κ/2 Σ ‖h_k‖², κ = 2/δ².
+void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
+  const int C = config_.control_samples, F = config_.max_footsteps, nv = 2 * C;
+  const double d = config_.delta_s, kappa = 2.0 / (d * d);
+  for (int k = 0; k < C; ++k) {
+    for (int s = 0; s < F; ++s) {
+      w_(s, k) = (slot_a_[k] == s ? wa_[k] : 0.0) + (slot_b_[k] == s ? wb_[k] : 0.0);
+      b_(s, k) = w_(s, k) - (k > 0 ? w_(s, k - 1) : 0.0);
+    }
+    h_.col(k) = data_centre_.col(k) - (k > 0 ? Eigen::Vector2d(data_centre_.col(k - 1)) : tick.zmp);
+  }
+  bb_.setZero();
+  for (int k = 0; k < C; ++k) {
+    for (int s = 0; s < F; ++s) {
+      if (b_(s, k) == 0.0) continue;
+      for (int j = 0; j < F; ++j) bb_(s, j) += b_(s, k) * b_(j, k);
+    }
+  }
+
+  model::QuadraticCost& effort = problem_.quadratic_cost("zmp_velocity_effort");
+  WriteCsc(effort.P(), effort.mutable_hessian_values(), [&](int row, int col) {
+    if (col < nv) {  // v–v: the diagonal or consecutive samples
+      const int ar = row / C, kr = row % C, ac = col / C, kc = col % C;
+      if (kr == kc) return ar == ac ? kappa * (kr + 1 < C ? 2.0 : 1.0) : 0.0;
+      const int k = std::min(kr, kc);
+      const int a = kr == k ? ar : ac;  // axis of v_k
+      const int b = kr == k ? ac : ar;  // axis of v_{k+1}
+      // −(R_kᵀ R_{k+1})_{ab}
+      return -kappa * (RotT(cos_[k], sin_[k], a, 0) * RotT(cos_[k + 1], sin_[k + 1], b, 0) +
+                       RotT(cos_[k], sin_[k], a, 1) * RotT(cos_[k + 1], sin_[k + 1], b, 1));
+    }
+    if (row < nv) {  // v_k–f_s: R_kᵀ (b_k[s] − b_{k+1}[s])
+      const int a = row / C, k = row % C;
+      const int b = (col - nv) / F, s = (col - nv) % F;
+      const double db = b_(s, k) - (k + 1 < C ? b_(s, k + 1) : 0.0);
+      return kappa * RotT(cos_[k], sin_[k], a, b) * db;
+    }
+    return kappa * bb_((row - nv) % F, (col - nv) % F);  // f–f, same axis
+  });
+  double constant = 0.0;
+  for (int k = 0; k < C; ++k) {
+    const Eigen::Vector2d dh =
+        h_.col(k) - (k + 1 < C ? Eigen::Vector2d(h_.col(k + 1)) : Eigen::Vector2d::Zero());
+    for (int a = 0; a < 2; ++a) {
+      q_effort_[a * C + k] =
+          kappa * (RotT(cos_[k], sin_[k], a, 0) * dh.x() + RotT(cos_[k], sin_[k], a, 1) * dh.y());
+    }
+    constant += 0.5 * kappa * h_.col(k).squaredNorm();
+  }
+  for (int s = 0; s < F; ++s) {
+    double qx = 0.0, qy = 0.0;
+    for (int k = 0; k < C; ++k) {
+      qx += b_(s, k) * h_(0, k);
+      qy += b_(s, k) * h_(1, k);
+    }
+    q_effort_[nv + s] = kappa * qx;
+    q_effort_[nv + F + s] = kappa * qy;
+  }
+  effort.SetLinear(q_effort_, constant);
+
+  // The ZMP box: bounds of the offsets.
+  for (int k = 0; k < C; ++k) {
+    const Eigen::Vector2d& he = tick.layout->sample(k + 1).half_extent;
+    zmp_lo_[k] = -he.x();
+    zmp_hi_[k] = he.x();
+    zmp_lo_[C + k] = -he.y();
+    zmp_hi_[C + k] = he.y();
+  }
+  problem_.SetVariableBounds(blocks_.zmp_offset_x, zmp_lo_.head(C), zmp_hi_.head(C));
+  problem_.SetVariableBounds(blocks_.zmp_offset_y, zmp_lo_.tail(C), zmp_hi_.tail(C));
+
+  // Stability, times δ: Σ_k c_k δu_k = δ rhs.
+  const Eigen::VectorXd& c = tick.stability->coefficients();
+  for (int s = 0; s < F; ++s) {
+    double acc = 0.0;
+    for (int k = 0; k < C; ++k) acc += c[k] * b_(s, k);
+    cb_[s] = acc;
+  }
+  model::LinearConstraint& st = problem_.linear_constraint("stability");
+  WriteValues(st, [&](int row, int col) {
+    if (col >= nv) return cb_[(col - nv) % F];
+    const int a = col / C, j = col % C;
+    // v_j enters δu_j with R_j and δu_{j+1} with −R_j.
+    return (c[j] - (j + 1 < C ? c[j + 1] : 0.0)) * RotT(cos_[j], sin_[j], a, row);
+  });
+  for (int r = 0; r < 2; ++r) {
+    double known = 0.0;
+    for (int k = 0; k < C; ++k) known += c[k] * h_(r, k);
+    st.mutable_lower()[r] = st.mutable_upper()[r] = d * tick.stability->rhs()[r] - known;
+  }
 }
 
 void IsmpcProblem::UpdateKinematic(const IsmpcTick& tick) {
@@ -323,8 +529,10 @@ void IsmpcProblem::UpdateFootstepCost(const IsmpcTick& tick) {
 void IsmpcProblem::SetInitialGuess(const IsmpcTick& tick, const Eigen::VectorXd& ux,
                                    const Eigen::VectorXd& uy) {
   const int C = config_.control_samples, F = config_.max_footsteps;
-  problem_.SetInitialValues(blocks_.zmp_velocity_x, ux);
-  problem_.SetInitialValues(blocks_.zmp_velocity_y, uy);
+  if (ux.size() != C || uy.size() != C) {
+    throw std::invalid_argument("IsmpcProblem::SetInitialGuess: need C = " + std::to_string(C) +
+                                " ZMP velocities per axis");
+  }
   const HorizonLayout& layout = *tick.layout;
   for (int s = 0; s < F; ++s) {
     const int j = std::min(layout.first_adaptable() + s, tick.plan->size() - 1);
@@ -333,6 +541,23 @@ void IsmpcProblem::SetInitialGuess(const IsmpcTick& tick, const Eigen::VectorXd&
   }
   problem_.SetInitialValues(blocks_.footstep_x, fx_ref_);
   problem_.SetInitialValues(blocks_.footstep_y, fy_ref_);
+  if (config_.formulation == Formulation::kOffset) {
+    if (!updated_) {
+      throw std::logic_error("IsmpcProblem::SetInitialGuess: offset formulation before Update");
+    }
+    Eigen::Vector2d z = tick.zmp;
+    for (int k = 0; k < C; ++k) {
+      z += config_.delta_s * Eigen::Vector2d(ux[k], uy[k]);
+      const Eigen::Vector2d e = z - BoxCentre(k, fx_ref_.data(), fy_ref_.data());
+      v_guess_x_[k] = cos_[k] * e.x() + sin_[k] * e.y();
+      v_guess_y_[k] = -sin_[k] * e.x() + cos_[k] * e.y();
+    }
+    problem_.SetInitialValues(blocks_.zmp_offset_x, v_guess_x_);
+    problem_.SetInitialValues(blocks_.zmp_offset_y, v_guess_y_);
+    return;
+  }
+  problem_.SetInitialValues(blocks_.zmp_velocity_x, ux);
+  problem_.SetInitialValues(blocks_.zmp_velocity_y, uy);
   if (config_.formulation == Formulation::kSparse) {
     Eigen::VectorXd& z = z_guess_;
     double acc = tick.zmp.x();
@@ -341,6 +566,40 @@ void IsmpcProblem::SetInitialGuess(const IsmpcTick& tick, const Eigen::VectorXd&
     acc = tick.zmp.y();
     for (int i = 0; i < C; ++i) z[i] = (acc += config_.delta_s * uy[i]);
     problem_.SetInitialValues(blocks_.zmp_y, z);
+  }
+}
+
+void IsmpcProblem::ZmpVelocities(const model::Solution& solution, const IsmpcTick& tick,
+                                 Eigen::VectorXd* ux, Eigen::VectorXd* uy) const {
+  const int C = config_.control_samples;
+  if (solution.x.size() != problem_.num_variables()) {
+    throw std::invalid_argument("IsmpcProblem::ZmpVelocities: the solution has " +
+                                std::to_string(solution.x.size()) + " variables, the problem " +
+                                std::to_string(problem_.num_variables()));
+  }
+  if (ux->size() != C) ux->resize(C);
+  if (uy->size() != C) uy->resize(C);
+  const Eigen::VectorXd& x = solution.x;
+  if (config_.formulation != Formulation::kOffset) {
+    *ux = x.segment(problem_.block(blocks_.zmp_velocity_x).offset, C);
+    *uy = x.segment(problem_.block(blocks_.zmp_velocity_y).offset, C);
+    return;
+  }
+  if (!updated_) {
+    throw std::logic_error("IsmpcProblem::ZmpVelocities: offset formulation before Update");
+  }
+  const double* vx = x.data() + problem_.block(blocks_.zmp_offset_x).offset;
+  const double* vy = x.data() + problem_.block(blocks_.zmp_offset_y).offset;
+  const double* fx = x.data() + problem_.block(blocks_.footstep_x).offset;
+  const double* fy = x.data() + problem_.block(blocks_.footstep_y).offset;
+  Eigen::Vector2d previous = tick.zmp;
+  for (int k = 0; k < C; ++k) {
+    const Eigen::Vector2d z =
+        BoxCentre(k, fx, fy) +
+        Eigen::Vector2d(cos_[k] * vx[k] - sin_[k] * vy[k], sin_[k] * vx[k] + cos_[k] * vy[k]);
+    (*ux)[k] = (z.x() - previous.x()) / config_.delta_s;
+    (*uy)[k] = (z.y() - previous.y()) / config_.delta_s;
+    previous = z;
   }
 }
 

@@ -1,26 +1,46 @@
 // The IS-MPC quadratic program [IS-MPC §IV] (formulations.md §2) over the
 // modelling layer (model/problem.h). Built once for a horizon size; every
 // tick Update() writes the values of the tick into the same structure.
+// Three formulations (ismpc_settings.h) with the same minimiser in the ZMP
+// velocities u, the ZMP samples and the footsteps f (tests/ismpc):
+//
+//                     condensed            sparse               offset
+//   variables         u, f                 u, f, z              v, f
+//   ZMP velocity      u (variables)        u (variables)        (z_{i+1} − z_i)/δ
+//   ZMP samples z_i   z_0 + δΣ_{l<i} u_l   z (variables)        c_i(f) + R(θ_i) v_i
+//   ZMP box           2C rows over u, f    2C rows over z, f    bounds of v
+//   integration       —                    2C equality rows     —
+//   effort P          2I                   2I                   block-tridiagonal + f arrow
+// ZmpVelocities() returns u for any of them.
 //
 // Variables (blocks):
 //   zmp_velocity_x, zmp_velocity_y   ẋ_z^{k+i}, ẏ_z^{k+i}, i = 0..C−1   [m/s]
+//                                    (condensed, sparse)
 //   footstep_x, footstep_y           the adaptable footsteps, slot s = plan
 //                                    index layout.first_adaptable() + s   [m]
 //   zmp_x, zmp_y (sparse only)       x_z^{k+i}, y_z^{k+i}, i = 1..C      [m]
+//   zmp_offset_x, zmp_offset_y       v_i = R(θ_i)ᵀ(p_z^{k+i} − c_i), i = 1..C, the
+//     (offset only)                  ZMP in the frame of its moving box [m];
+//                                    their bounds ±d_z/2 (the sample's half
+//                                    extents) ARE the ZMP box constraints
 // The footstep blocks have max_footsteps slots; slots not used this tick are
 // pinned by their bounds (lower = upper = the candidate position, where the
 // footstep cost is zero) and enter no constraint with a nonzero coefficient.
 //
 // Terms:
-//   cost  "zmp_velocity_effort"  Σ_i (ẋ_z^{k+i})² + (ẏ_z^{k+i})²
+//   cost  "zmp_velocity_effort"  Σ_i (ẋ_z^{k+i})² + (ẏ_z^{k+i})²; offset: the
+//                        same sum with u_i = (z_{i+1} − z_i)/δ, z_0 = x_z^k and
+//                        z_i = c_i(f) + R(θ_i) v_i, a quadratic in (v, f) whose
+//                        constant makes the objective equal the others'
 //   cost  "footstep_tracking"    β Σ_j ‖p_f^j − p̂_f^j‖²  (p̂: the nominal plan)
-//   rows  "zmp_box"      2C: −d_z/2 ≤ R(θ_i)ᵀ(p_z^{k+i} − c_i) ≤ d_z/2, i = 1..C
+//   rows  "zmp_box"      2C, condensed and sparse:
+//                        −d_z/2 ≤ R(θ_i)ᵀ(p_z^{k+i} − c_i) ≤ d_z/2, i = 1..C
 //                        (c_i the moving box centre, horizon.h; the rotation
 //                        couples x and y; condensed: p_z^{k+i} = p_z^k + δΣ_{l<i} u_l)
 //   rows  "kinematic"    2F: −d_a/2 ≤ R(θ_{j−1})ᵀ(p_f^j − p_f^{j−1}) − (0, ±ℓ) ≤ d_a/2
-//   rows  "stability"    2: stability_constraint.h, x then y (equalities)
+//   rows  "stability"    2: stability_constraint.h, x then y (equalities);
+//                        offset: Σ_i c_i (z_{i+1} − z_i) = δ · rhs, over (v, f)
 //   rows  "zmp_dynamics" 2C, sparse only: x_z^{k+i+1} − x_z^{k+i} − δ ẋ_z^{k+i} = 0
-// Both formulations have the same minimiser (tests/ismpc).
 //
 // Extension: problem() is the model::Problem; a user may add blocks and terms
 // after construction (they keep their own values; IsmpcController calls a
@@ -46,13 +66,14 @@ struct IsmpcProblemConfig {
   double delta_s = 0.01;
   double beta = 1e7;
   Formulation formulation = Formulation::kCondensed;
-  walk::RobotParams robot;    // d_z, d_a, ℓ
+  walk::RobotParams robot;  // d_z, d_a, ℓ
 };
 
 struct IsmpcBlocks {
   model::BlockId zmp_velocity_x = -1, zmp_velocity_y = -1;
   model::BlockId footstep_x = -1, footstep_y = -1;
-  model::BlockId zmp_x = -1, zmp_y = -1;  // sparse only
+  model::BlockId zmp_x = -1, zmp_y = -1;                // sparse only
+  model::BlockId zmp_offset_x = -1, zmp_offset_y = -1;  // offset only
 };
 
 // The data of one tick.
@@ -79,13 +100,33 @@ class IsmpcProblem {
 
   // An initial point consistent with the formulation: ZMP velocities u (C
   // per axis), the footstep slots from the tick's plan, ZMP samples
-  // integrated from x_z^k (sparse). Used for warm starts / fallbacks.
-  void SetInitialGuess(const IsmpcTick& tick, const Eigen::VectorXd& ux,
-                       const Eigen::VectorXd& uy);
+  // integrated from x_z^k (sparse), their offsets from the box centres of
+  // those footsteps (offset). Used for warm starts / fallbacks. No allocation.
+  // Offset: call after Update(tick) (throws std::logic_error otherwise).
+  void SetInitialGuess(const IsmpcTick& tick, const Eigen::VectorXd& ux, const Eigen::VectorXd& uy);
+
+  // The ZMP velocities u_0..u_{C−1} per axis [m/s] of a point of this problem
+  // (solution.x in the problem's layout), for any formulation: read from the
+  // zmp_velocity blocks, or (offset) differenced from the ZMP samples the
+  // offsets and footsteps give with the box data of the last Update (call
+  // it with that Update's tick; x_z^k is tick.zmp). Resizes ux, uy to C if
+  // needed, no allocation otherwise. Throws std::invalid_argument if
+  // solution.x does not have the problem's size, std::logic_error (offset)
+  // before the first Update.
+  void ZmpVelocities(const model::Solution& solution, const IsmpcTick& tick, Eigen::VectorXd* ux,
+                     Eigen::VectorXd* uy) const;
 
  private:
   void BuildStructure();
+  void BuildOffsetStructure();
+  void AddFootstepCost();
+  void AddKinematicRows();
+  // Centre c_i of the box of sample i = k + 1 (last Update) with footstep
+  // slot s at (fx[s], fy[s]).
+  Eigen::Vector2d BoxCentre(int k, const double* fx, const double* fy) const;
+  void UpdateSamples(const IsmpcTick& tick);
   void UpdateZmpBox(const IsmpcTick& tick);
+  void UpdateOffsetTerms(const IsmpcTick& tick);
   void UpdateKinematic(const IsmpcTick& tick);
   void UpdateFootstepCost(const IsmpcTick& tick);
 
@@ -99,6 +140,14 @@ class IsmpcProblem {
   // Bound buffers (no allocation per tick).
   Eigen::VectorXd zmp_lo_, zmp_hi_, kin_lo_, kin_hi_, f_lo_, f_hi_, fx_ref_, fy_ref_, q_f_;
   Eigen::VectorXd dyn_rhs_, z_guess_;
+  // Offset formulation, per tick: slot weights of the box centres w (F × C),
+  // their differences b_k = w_k − w_{k−1} (F × C), the data part of the ZMP
+  // differences h_k = d_k − d_{k−1} with d_{−1} = x_z^k (2 × C), Σ_k b_k b_kᵀ
+  // (F × F), the effort's linear term (2C + 2F) and the initial offsets.
+  // Σ_k c_k b_k (stability coefficients c, F).
+  Eigen::MatrixXd w_, b_, h_, bb_;
+  Eigen::VectorXd q_effort_, cb_, v_guess_x_, v_guess_y_;
+  bool updated_ = false;  // Update() has run
 };
 
 }  // namespace steplab::ismpc

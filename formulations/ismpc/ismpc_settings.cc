@@ -8,7 +8,6 @@
 namespace steplab::ismpc {
 namespace {
 
-
 bool IsMultiple(double t, double delta) {
   const double n = std::round(t / delta);
   return n >= 1 && std::abs(n * delta - t) <= 1e-9 * std::max(1.0, t);
@@ -29,7 +28,23 @@ const char* ToString(TailKind tail) {
 }
 
 const char* ToString(Formulation formulation) {
-  return formulation == Formulation::kCondensed ? "condensed" : "sparse";
+  switch (formulation) {
+    case Formulation::kCondensed:
+      return "condensed";
+    case Formulation::kSparse:
+      return "sparse";
+    case Formulation::kOffset:
+      return "offset";
+  }
+  return "?";
+}
+
+const char* FormulationChoices() { return "condensed|sparse|offset"; }
+
+const char* FormulationHelp() {
+  return "IS-MPC QP formulation (same minimiser): condensed (ZMP velocities, the paper's), "
+         "sparse (plus ZMP samples and their integration), offset (ZMP offsets in the foot "
+         "frame: the ZMP box is variable bounds)";
 }
 
 const char* ToString(Residual residual) {
@@ -40,14 +55,15 @@ TailKind ParseTailKind(const std::string& text) {
   if (text == "truncated") return TailKind::kTruncated;
   if (text == "periodic") return TailKind::kPeriodic;
   if (text == "anticipative") return TailKind::kAnticipative;
-  throw std::invalid_argument("tail: expected truncated|periodic|anticipative, got '" + text +
-                              "'");
+  throw std::invalid_argument("tail: expected truncated|periodic|anticipative, got '" + text + "'");
 }
 
 Formulation ParseFormulation(const std::string& text) {
   if (text == "condensed") return Formulation::kCondensed;
   if (text == "sparse") return Formulation::kSparse;
-  throw std::invalid_argument("formulation: expected condensed|sparse, got '" + text + "'");
+  if (text == "offset") return Formulation::kOffset;
+  throw std::invalid_argument(std::string("formulation: expected ") + FormulationChoices() +
+                              ", got '" + text + "'");
 }
 
 Residual ParseResidual(const std::string& text) {
@@ -89,16 +105,15 @@ void ValidateIsmpcSettings(const IsmpcSettings& s, const std::string& where) {
 
 IsmpcSettings ParseIsmpcSettings(scenario::YamlReader& r, const YAML::Node& section) {
   IsmpcSettings s;
-  s.tail = ParseTailKind(
-      r.String("tail", ToString(s.tail), {"truncated", "periodic", "anticipative"}));
+  s.tail =
+      ParseTailKind(r.String("tail", ToString(s.tail), {"truncated", "periodic", "anticipative"}));
   s.sampling_s = r.Double("sampling_time", s.sampling_s, 0.0, 0.1, /*open_min=*/true);
   s.horizon_s = r.Double("horizon", s.horizon_s, 0.0, 10.0, /*open_min=*/true);
   s.preview_s = r.Double("preview", std::max(s.preview_s, s.horizon_s), 0.0, 20.0, true);
   s.beta = r.Double("beta", s.beta, 0.0, 1e12, /*open_min=*/true);
   s.formulation = ParseFormulation(
-      r.String("formulation", ToString(s.formulation), {"condensed", "sparse"}));
-  s.residual =
-      ParseResidual(r.String("residual", ToString(s.residual), {"truncated", "periodic"}));
+      r.String("formulation", ToString(s.formulation), {"condensed", "sparse", "offset"}));
+  s.residual = ParseResidual(r.String("residual", ToString(s.residual), {"truncated", "periodic"}));
   s.timing_adaptation = r.Bool("timing_adaptation", s.timing_adaptation);
   s.timing_margin_m = r.Double("timing_margin", s.timing_margin_m, 0.0, 0.5);
   s.solver = r.String("solver", s.solver);

@@ -17,10 +17,14 @@ namespace steplab::ismpc {
 
 // The conjectured ZMP velocities beyond the control horizon (tail.h).
 enum class TailKind { kTruncated, kPeriodic, kAnticipative };
-// How the QP is written (ismpc_problem.h): condensed = ZMP velocities and
-// footsteps only, as in the paper; sparse = the ZMP samples are variables
-// too and the ZMP integration is an equality constraint.
-enum class Formulation { kCondensed, kSparse };
+// How the QP is written (ismpc_problem.h); all three have the same minimiser:
+//  condensed = ZMP velocities and footsteps only, as in the paper;
+//  sparse    = the ZMP samples are variables too and the ZMP integration is
+//              an equality constraint;
+//  offset    = the ZMP offsets from the moving box centre, in the box frame,
+//              and the footsteps: the ZMP box constraints are variable bounds
+//              and the velocities are differences of the ZMP samples.
+enum class Formulation { kCondensed, kSparse, kOffset };
 // What the anticipative tail assumes after the preview horizon T_p.
 enum class Residual { kTruncated, kPeriodic };
 
@@ -30,6 +34,10 @@ const char* ToString(Residual residual);
 // Throw std::invalid_argument naming the accepted values.
 TailKind ParseTailKind(const std::string& text);
 Formulation ParseFormulation(const std::string& text);
+// The accepted formulation names, "condensed|sparse|offset" (for help texts
+// and error messages), and a one-line description of each for --help.
+const char* FormulationChoices();
+const char* FormulationHelp();
 Residual ParseResidual(const std::string& text);
 
 struct IsmpcSettings {
@@ -46,8 +54,8 @@ struct IsmpcSettings {
   // region or comes within timing_margin_m of its bounds.
   bool timing_adaptation = true;
   double timing_margin_m = 0.0;
-  std::string solver = "ipopt";            // solvers/registry.h name
-  model::SolverOptions solver_options;     // passed to the solver as given
+  std::string solver = "ipopt";         // solvers/registry.h name
+  model::SolverOptions solver_options;  // passed to the solver as given
 
   int control_samples() const;  // C = round(T_c / δ)
   int preview_samples() const;  // P = round(T_p / δ)
@@ -59,7 +67,7 @@ void ValidateIsmpcSettings(const IsmpcSettings& settings, const std::string& whe
 
 // Reads `controller.ismpc:` (all keys optional):
 //   tail: truncated|periodic|anticipative   horizon: T_c [s]   preview: T_p [s]
-//   sampling_time: δ [s]   beta: β   formulation: condensed|sparse
+//   sampling_time: δ [s]   beta: β   formulation: condensed|sparse|offset
 //   residual: truncated|periodic   timing_adaptation: bool   timing_margin: [m]
 //   solver: name   solver_options: {name: value, ...}
 // `section` is the raw mapping the reader reads (for solver_options, whose

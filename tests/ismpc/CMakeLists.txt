@@ -7,3 +7,4 @@ steplab_add_test(NAME test_ismpc_feasibility SOURCES feasibility_test.cc
 steplab_add_test(NAME test_ismpc_closed_loop SOURCES closed_loop_test.cc
   DEPS ${ISMPC_TEST_DEPS} LABELS slow)
 steplab_add_test(NAME test_ismpc_settings SOURCES settings_test.cc DEPS steplab::ismpc)
+steplab_add_test(NAME test_ismpc_offset SOURCES offset_formulation_test.cc DEPS ${ISMPC_TEST_DEPS})

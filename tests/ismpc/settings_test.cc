@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "ismpc/ismpc_settings.h"
@@ -50,6 +51,27 @@ TEST(IsmpcSettings, ParsesEveryKey) {
   EXPECT_EQ(s.solver, "sparse");
   EXPECT_EQ(std::get<int>(s.solver_options.at("max_iter")), 50);
   EXPECT_DOUBLE_EQ(std::get<double>(s.solver_options.at("eps_abs")), 1e-7);
+}
+
+TEST(IsmpcSettings, ParsesEveryFormulation) {
+  for (const Formulation f :
+       {Formulation::kCondensed, Formulation::kSparse, Formulation::kOffset}) {
+    const std::string name = ToString(f);
+    EXPECT_EQ(Parse("{formulation: " + name + "}").formulation, f) << name;
+    EXPECT_EQ(ParseFormulation(name), f);
+    EXPECT_NE(std::string(FormulationChoices()).find(name), std::string::npos);
+    EXPECT_NE(std::string(FormulationHelp()).find(name), std::string::npos);
+  }
+  EXPECT_EQ(std::string(ToString(Formulation::kOffset)), "offset");
+  EXPECT_NE(ErrorOf("{formulation: dense}").find("controller.ismpc.formulation"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{formulation: dense}").find("offset"), std::string::npos);
+  try {
+    ParseFormulation("dense");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("condensed|sparse|offset"), std::string::npos);
+  }
 }
 
 TEST(IsmpcSettings, BadValuesNameTheKey) {
