@@ -203,12 +203,17 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   for (Eigen::VectorXd* v : {&D_, &col_norm_, &qs_, &x_, &dx_, &px_, &aty_, &rd_, &xu_, &pxu_,
                              &atyu_, &best_x_})
     v->setZero(n);
-  for (Eigen::VectorXd* v : {&E_, &row_norm_, &ls_, &us_, &row_on_, &y_, &sl_, &zl_, &su_, &zu_,
+  for (Eigen::VectorXd* v : {&wref_, &E_, &row_norm_, &ls_, &us_, &row_on_, &y_, &sl_, &zl_, &su_, &zu_,
                              &dy_, &dsl_, &dzl_, &dsu_, &dzu_, &ax_, &adx_, &rl_, &ru_, &w_,
                              &kdiag_true_, &rcl_, &rcu_, &yu_, &axu_, &best_y_, &tmp_m_})
     v->setZero(m);
   for (Eigen::VectorXd* v : {&rhs_, &sol_, &res_, &corr_, &kv_}) v->setZero(N);
   type_.assign(m, kFree);
+  con_rows_.assign(m, 0);
+  elim_rows_.assign(m, 0);
+  elim_free_rows_.assign(m, 0);
+  Kac_pos_.assign(nnzA, 0);
+  Kac_src_.assign(nnzA, 0);
   active_.assign(m, 0);
   pol_side_.assign(m, 0);
   pol_y_.setZero(m);
@@ -277,6 +282,22 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
     }
     row_on_[i] = type_[i] == kFree ? 0.0 : 1.0;
   }
+  // The rows the iterations visit (free rows keep zero slacks, multipliers
+  // and directions) and the eliminated ones by kind.
+  num_con_ = num_elim_ = num_elim_free_ = 0;
+  for (int i = 0; i < m; ++i) {
+    if (type_[i] != kFree) {
+      con_rows_[num_con_++] = i;
+      if (eliminated_[i]) elim_rows_[num_elim_++] = i;
+      continue;
+    }
+    if (eliminated_[i]) elim_free_rows_[num_elim_free_++] = i;
+    w_elim_[i] = 0;
+    for (Eigen::VectorXd* v : {&y_, &sl_, &zl_, &su_, &zu_, &dy_, &dsl_, &dzl_, &dsu_, &dzu_,
+                               &rl_, &ru_, &w_, &rcl_, &rcu_})
+      (*v)[i] = 0.0;
+    kdiag_true_[i] = -1.0;
+  }
   double* pv = Pw_.valuePtr();
   std::copy(qp.P.valuePtr(), qp.P.valuePtr() + P_inner_.size(), pv);
   const double* a_in = qp.A.valuePtr();
@@ -292,6 +313,13 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
     }
   }
   Ac_ptr_[n] = c;
+  num_kac_ = 0;
+  for (int k = 0; k < c; ++k) {
+    const int pos = K_of_A_[Ac_src_[k]];
+    if (pos < 0) continue;
+    Kac_pos_[num_kac_] = pos;
+    Kac_src_[num_kac_++] = k;
+  }
   double* av = Ac_val_.data();
   D_.setOnes();
   E_.setOnes();
@@ -396,10 +424,13 @@ void SparseIpmSolver::FillKkt(double reg, bool magnitudes) {
   auto v = [magnitudes](double a) { return magnitudes ? std::abs(a) : a; };
   std::fill(K_val_.begin(), K_val_.end(), 0.0);
   for (std::size_t k = 0; k < P_inner_.size(); ++k) K_val_[K_of_P_[k]] += v(pv[k]);
-  for (std::size_t k = 0; k < A_inner_.size(); ++k)
-    if (K_of_A_[k] >= 0) K_val_[K_of_A_[k]] += v(av[k]) * row_on_[A_inner_[k]];
+  for (int t = 0; t < num_kac_; ++t) {  // kept rows' nonzeros
+    const int c = Kac_src_[t];
+    K_val_[Kac_pos_[t]] += v(Ac_val_[c]) * row_on_[Ac_idx_[c]];
+  }
   for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
   for (int i = 0; i < m_; ++i) {
+    if (type_[i] == kFree && eliminated_[i]) continue;  // W̃ = 0 (Scale)
     if (!eliminated_[i]) {
       K_val_[K_diag_[n_ + i]] += magnitudes ? 1.0 : kdiag_true_[i] - RowRegularisation(reg, i);
       continue;
@@ -441,8 +472,8 @@ bool SparseIpmSolver::FactorKkt(double reg) {
 void SparseIpmSolver::SolveReduced(const double* rhs, double* sol) {
   const int n = n_;
   for (int j = 0; j < n; ++j) red_[j] = rhs[j];
-  for (int i = 0; i < m_; ++i) {
-    if (!eliminated_[i]) continue;
+  for (int e = 0; e < num_elim_; ++e) {
+    const int i = elim_rows_[e];
     const double t = w_elim_[i] * rhs[n + i];
     if (t == 0) continue;
     for (int p = Ec_ptr_[i]; p < Ec_ptr_[i + 1]; ++p) red_[Ec_col_[p]] += Ec_val_[p] * t;
@@ -451,9 +482,13 @@ void SparseIpmSolver::SolveReduced(const double* rhs, double* sol) {
   for (int r = 0; r < mk; ++r) red_[n + r] = rhs[n + kept_rows_[r]];
   kkt_.Solve(red_.data());
   for (int j = 0; j < n; ++j) sol[j] = red_[j];
-  for (int i = 0; i < m_; ++i) {
-    if (!eliminated_[i]) continue;
-    if (w_elim_[i] == 0) {  // free: −Δy = rhs
+  for (int e = 0; e < num_elim_free_; ++e) {  // free: −Δy = rhs
+    const int i = elim_free_rows_[e];
+    sol[n + i] = -rhs[n + i];
+  }
+  for (int e = 0; e < num_elim_; ++e) {
+    const int i = elim_rows_[e];
+    if (w_elim_[i] == 0) {  // masked (Polish): −Δy = rhs
       sol[n + i] = -rhs[n + i];
       continue;
     }
@@ -470,9 +505,11 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
   if (!refine) return;
   // Residual norm with row n + i divided by max(1, |K_ii|): rows of inactive
   // constraints (huge s/z) must not hide the error in the other rows.
-  auto weight = [&](int k) { return k < n_ ? 1.0 : 1.0 / std::max(1.0, -kdiag_true_[k - n_]); };
+  double* weight = wref_.data();
+  for (int i = 0; i < m_; ++i) weight[i] = 1.0 / std::max(1.0, -kdiag_true_[i]);
   double rhs_norm = 0;
-  for (int k = 0; k < N; ++k) rhs_norm = std::max(rhs_norm, std::abs(rhs[k]) * weight(k));
+  for (int j = 0; j < n_; ++j) rhs_norm = std::max(rhs_norm, std::abs(rhs[j]));
+  for (int i = 0; i < m_; ++i) rhs_norm = std::max(rhs_norm, std::abs(rhs[n_ + i]) * weight[i]);
   double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < settings_.refinement_iterations; ++it) {
     // kv = K_true sol.
@@ -485,12 +522,15 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
     } else {
       CscProducts(Ac_, sol, sol + n_, tmp_m_.data(), res_.data());
     }
-    for (int j = 0; j < n_; ++j) kv_[j] += res_[j];
-    for (int i = 0; i < m_; ++i) kv_[n_ + i] = tmp_m_[i] + kdiag_true_[i] * sol[n_ + i];
     double norm = 0;
-    for (int k = 0; k < N; ++k) {
-      res_[k] = rhs[k] - kv_[k];
-      norm = std::max(norm, std::abs(res_[k]) * weight(k));
+    for (int j = 0; j < n_; ++j) {
+      res_[j] = rhs[j] - (kv_[j] + res_[j]);
+      norm = std::max(norm, std::abs(res_[j]));
+    }
+    for (int i = 0; i < m_; ++i) {
+      const int k = n_ + i;
+      res_[k] = rhs[k] - (tmp_m_[i] + kdiag_true_[i] * sol[k]);
+      norm = std::max(norm, std::abs(res_[k]) * weight[i]);
     }
     if (settings_.verbose >= 2) std::printf("   refine %d: %.3e (rhs %.3e)\n", it, norm, rhs_norm);
     const double tol = masked_ ? 1e-15 : settings_.refinement_tolerance;  // Polish: all it can
@@ -502,13 +542,16 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
 }
 
 void SparseIpmSolver::Residuals() {
-  for (int i = 0; i < m_; ++i)
+  for (int c = 0; c < num_con_; ++c) {
+    const int i = con_rows_[c];
     if (type_[i] != kEqual) y_[i] = zu_[i] - zl_[i];
+  }
   CscProducts(Ac_, x_.data(), y_.data(), ax_.data(), aty_.data());
   SymmetricUpperProduct(Pw_, Pw_.valuePtr(), x_.data(), px_.data());
   rd_ = px_ + qs_ + aty_;
   double comp = 0;
-  for (int i = 0; i < m_; ++i) {
+  for (int c = 0; c < num_con_; ++c) {
+    const int i = con_rows_[c];
     rl_[i] = ru_[i] = 0;
     switch (type_[i]) {
       case kEqual: rl_[i] = ax_[i] - ls_[i]; break;
@@ -535,7 +578,8 @@ void SparseIpmSolver::Residuals() {
 void SparseIpmSolver::NewtonDirection(bool refine) {
   const int n = n_;
   for (int j = 0; j < n; ++j) rhs_[j] = -rd_[j];
-  for (int i = 0; i < m_; ++i) {
+  for (int c = 0; c < num_con_; ++c) {
+    const int i = con_rows_[c];
     const unsigned char t = type_[i];
     double r = 0;
     if (t == kEqual) {
@@ -558,7 +602,8 @@ void SparseIpmSolver::NewtonDirection(bool refine) {
   // P Δx + Aᵀ Δy = −r_d exact) and Δs = (r_c − s Δz) / z. Dividing by a
   // vanishing s, or taking Δs of a vanishing s from AΔx, would lose all
   // accuracy and block the step.
-  for (int i = 0; i < m_; ++i) {
+  for (int c = 0; c < num_con_; ++c) {
+    const int i = con_rows_[c];
     const unsigned char t = type_[i];
     const double dy = sol_[n + i];
     dsl_[i] = dzl_[i] = dsu_[i] = dzu_[i] = 0;
@@ -609,7 +654,8 @@ void SparseIpmSolver::NewtonDirection(bool refine) {
 
 double SparseIpmSolver::StepToBoundary() const {
   double alpha = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < m_; ++i) {
+  for (int c = 0; c < num_con_; ++c) {
+    const int i = con_rows_[c];
     const unsigned char t = type_[i];
     if (t == kLower || t == kBoth) {
       if (dsl_[i] < 0) alpha = std::min(alpha, -sl_[i] / dsl_[i]);
@@ -720,6 +766,9 @@ bool SparseIpmSolver::IsFarkasCertificate(const Eigen::VectorXd& v, const double
   const double eps = settings_.eps_infeasible;
   const double nv = v.lpNorm<Eigen::Infinity>();
   if (!(nv > 0)) return false;
+  if (atv != nullptr)  // the cheaper test first (it fails on most iterates)
+    for (int j = 0; j < n_; ++j)
+      if (!(std::abs(atv[j]) <= eps * nv)) return false;
   double support = 0;
   for (int i = 0; i < m_; ++i) {
     const unsigned char t = type_[i];
@@ -732,12 +781,10 @@ bool SparseIpmSolver::IsFarkasCertificate(const Eigen::VectorXd& v, const double
     }
   }
   if (!(support < -eps * nv)) return false;
-  if (atv == nullptr) {
-    CscTransposeProduct(Ac_, v.data(), kv_.data());
-    atv = kv_.data();
-  }
+  if (atv != nullptr) return true;
+  CscTransposeProduct(Ac_, v.data(), kv_.data());
   for (int j = 0; j < n_; ++j)
-    if (!(std::abs(atv[j]) <= eps * nv)) return false;
+    if (!(std::abs(kv_[j]) <= eps * nv)) return false;
   return true;
 }
 
@@ -872,7 +919,8 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     }
     // Polish once the guessed active set stays the same for two iterates.
     bool same = iter > 0;
-    for (int i = 0; i < m_; ++i) {
+    for (int c = 0; c < num_con_; ++c) {
+      const int i = con_rows_[c];
       const unsigned char t = type_[i];
       const signed char a = (t == kLower || t == kBoth) && zl_[i] > sl_[i]   ? -1
                             : (t == kUpper || t == kBoth) && zu_[i] > su_[i] ? 1
@@ -912,13 +960,14 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
       break;
     }
     // Newton matrix for this iterate.
-    for (int i = 0; i < m_; ++i) {
+    for (int c = 0; c < num_con_; ++c) {
+      const int i = con_rows_[c];
       const unsigned char t = type_[i];
       double w = 0;
       if (t == kLower || t == kBoth) w += zl_[i] / sl_[i];
       if (t == kUpper || t == kBoth) w += zu_[i] / su_[i];
       w_[i] = w;
-      kdiag_true_[i] = t == kEqual ? 0.0 : (t == kFree ? -1.0 : -1.0 / w);
+      kdiag_true_[i] = t == kEqual ? 0.0 : -1.0 / w;
     }
     if (!factor()) {
       status = SolveStatus::kNumericalFailure;
@@ -937,9 +986,11 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
       NewtonDirection(false);
       const double a_aff = std::min(1.0, StepToBoundary());
       double comp = 0;
-      for (int i = 0; i < m_; ++i)
+      for (int c = 0; c < num_con_; ++c) {
+        const int i = con_rows_[c];
         comp += (sl_[i] + a_aff * dsl_[i]) * (zl_[i] + a_aff * dzl_[i]) +
                 (su_[i] + a_aff * dsu_[i]) * (zu_[i] + a_aff * dzu_[i]);
+      }
       const double mu_aff = comp / num_pairs_;
       const double ratio = mu_ > 0 ? std::max(0.0, mu_aff / mu_) : 0.0;
       const double sigma = std::min(1.0, ratio * ratio * ratio);
@@ -951,7 +1002,8 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
                                                                  rl_.lpNorm<Eigen::Infinity>(),
                                                                  ru_.lpNorm<Eigen::Infinity>()}));
       // Corrector: centring plus the second-order term.
-      for (int i = 0; i < m_; ++i) {
+      for (int c = 0; c < num_con_; ++c) {
+        const int i = con_rows_[c];
         const unsigned char t = type_[i];
         rcl_[i] = (t == kLower || t == kBoth)
                       ? sigma_mu - sl_[i] * zl_[i] - dsl_[i] * dzl_[i] : 0.0;

@@ -157,12 +157,18 @@ class SparseIpmSolver {
   std::vector<unsigned char> type_;
   Eigen::VectorXd row_on_;  // 0 for free rows (their A entries are masked)
   int num_pairs_ = 0;       // complementarity pairs
+  // Per Solve: the rows that are not free (the only ones the iterations
+  // visit), the eliminated rows that are not free / free, and the K
+  // positions of the kept rows' nonzeros of Ac_ (Kac_src_: index in Ac_).
+  std::vector<int> con_rows_, elim_rows_, elim_free_rows_, Kac_pos_, Kac_src_;
+  int num_con_ = 0, num_elim_ = 0, num_elim_free_ = 0, num_kac_ = 0;
 
   // Iterate (scaled) and its direction.
   Eigen::VectorXd x_, y_, sl_, zl_, su_, zu_;
   Eigen::VectorXd dx_, dy_, dsl_, dzl_, dsu_, dzu_;
   Eigen::VectorXd ax_, adx_, px_, aty_, rd_, rl_, ru_, w_, kdiag_true_;
   Eigen::VectorXd rcl_, rcu_, rhs_, sol_, res_, corr_, kv_, tmp_m_;
+  Eigen::VectorXd wref_;  // row weights of the refinement's residual norm
   double mu_ = 0;
   // Polishing: guessed active side per row (−1 lower, +1 upper), the
   // polished multipliers, whether rows are masked by row_on_ in SolveKkt.

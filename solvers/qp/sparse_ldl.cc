@@ -54,7 +54,8 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   std::vector<int> next(Cp_.begin(), Cp_.end() - 1);
   Ci_.assign(nnz, 0);
   map_.assign(nnz, 0);
-  std::vector<int> origin(nnz);
+  std::vector<int>& origin = origin_;
+  origin.assign(nnz, 0);
   for (int j = 0; j < N; ++j)
     for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
       const int a = pinv_[row_idx[k]], b = pinv_[j];
@@ -75,6 +76,7 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
     }
     for (int t = 0; t < end - begin; ++t) {
       Ci_[begin + t] = rows[t];
+      origin[begin + t] = orig[t];
       map_[orig[t]] = begin + t;
     }
   }
@@ -96,6 +98,9 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   sign_perm_.assign(N, 1);
   Rp_.assign(N + 1, 0);
   Ri_.assign(std::max(1, Lp_[N]), 0);
+  Np_.assign(N + 1, 0);
+  Ni_.assign(nnz, 0);
+  Ns_.assign(nnz, 0);
   have_rows_ = false;
 }
 
@@ -127,6 +132,16 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
     for (int top = RowPattern(k); top < N; ++top) Ri_[count++] = Pattern_[top];
   }
   Rp_[N] = count;
+  count = 0;
+  for (int k = 0; k < N; ++k) {
+    Np_[k] = count;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      if (Cx_[p] == 0.0) continue;
+      Ni_[count] = Ci_[p];
+      Ns_[count++] = origin_[p];
+    }
+  }
+  Np_[N] = count;
   have_rows_ = true;
 }
 
@@ -153,42 +168,51 @@ bool SparseLdl::Factor(const double* values) {
 int SparseLdl::FactorSigned(const double* values, const signed char* sign, double eps,
                             double delta) {
   const int N = N_;
-  const int nnz = static_cast<int>(map_.size());
-  for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
+  if (!have_rows_) {
+    const int nnz = static_cast<int>(map_.size());
+    for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
+  }
   for (int j = 0; j < N; ++j) sign_perm_[pinv_[j]] = sign[j];
   int replaced = 0;
+  double* __restrict Y = Y_.data();
+  double* __restrict Lx = Lx_.data();
+  double* __restrict D = D_.data();
+  int* __restrict Li = Li_.data();
+  int* __restrict Lnz = Lnz_.data();
+  const int* Lp = Lp_.data();
   for (int k = 0; k < N; ++k) {
-    // Row k's pattern: stored (AnalyzeNonzeros) or from the tree.
+    // Row k's pattern and column k: stored (AnalyzeNonzeros) or from the tree.
     const int* first = Pattern_.data() + N;
     const int* last = first;
     if (have_rows_) {
       first = Ri_.data() + Rp_[k];
       last = Ri_.data() + Rp_[k + 1];
+      for (int p = Np_[k]; p < Np_[k + 1]; ++p) Y[Ni_[p]] += values[Ns_[p]];
     } else {
       first = Pattern_.data() + RowPattern(k);
+      for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) Y[Ci_[p]] += Cx_[p];
     }
-    Lnz_[k] = 0;
-    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) Y_[Ci_[p]] += Cx_[p];
-    double dk = Y_[k];
-    Y_[k] = 0.0;
+    Lnz[k] = 0;
+    double dk = Y[k];
+    Y[k] = 0.0;
     for (const int* it = first; it != last; ++it) {
       const int i = *it;
-      const double yi = Y_[i];
-      Y_[i] = 0.0;
-      const int p2 = Lp_[i] + Lnz_[i];
-      for (int p = Lp_[i]; p < p2; ++p) Y_[Li_[p]] -= Lx_[p] * yi;
-      const double lki = yi / D_[i];
+      const double yi = Y[i];
+      Y[i] = 0.0;
+      const int p1 = Lp[i], p2 = p1 + Lnz[i];
+      for (int p = p1; p < p2; ++p) Y[Li[p]] -= Lx[p] * yi;
+      const double lki = yi / D[i];
       dk -= lki * yi;
-      Li_[p2] = k;
-      Lx_[p2] = lki;
-      ++Lnz_[i];
+      Li[p2] = k;
+      Lx[p2] = lki;
+      ++Lnz[i];
     }
     if (!std::isfinite(dk)) return -1;
     if (sign_perm_[k] * dk < eps) {
       dk = sign_perm_[k] * delta;
       ++replaced;
     }
-    D_[k] = dk;
+    D[k] = dk;
   }
   return replaced;
 }
@@ -202,24 +226,25 @@ long SparseLdl::factor_entries() const {
 // L y = b, D z = y, Lᵀ x = z over the entries each column holds (Lnz_).
 void SparseLdl::Solve(double* b) {
   const int N = N_;
-  double* x = work_.data();
-  const int* Lp = Lp_.data();
-  const int* Lnz = Lnz_.data();
-  const int* Li = Li_.data();
-  const double* Lx = Lx_.data();
-  for (int j = 0; j < N; ++j) x[pinv_[j]] = b[j];
+  double* __restrict x = work_.data();
+  const int* __restrict Lp = Lp_.data();
+  const int* __restrict Lnz = Lnz_.data();
+  const int* __restrict Li = Li_.data();
+  const double* __restrict Lx = Lx_.data();
+  const double* __restrict D = D_.data();
+  const int* __restrict pinv = pinv_.data();
+  for (int j = 0; j < N; ++j) x[pinv[j]] = b[j];
   for (int j = 0; j < N; ++j) {
     const double xj = x[j];
     if (xj == 0.0) continue;
     for (int p = Lp[j], end = Lp[j] + Lnz[j]; p < end; ++p) x[Li[p]] -= Lx[p] * xj;
   }
-  for (int j = 0; j < N; ++j) x[j] /= D_[j];
   for (int j = N - 1; j >= 0; --j) {
-    double xj = x[j];
+    double xj = x[j] / D[j];
     for (int p = Lp[j], end = Lp[j] + Lnz[j]; p < end; ++p) xj -= Lx[p] * x[Li[p]];
     x[j] = xj;
   }
-  for (int j = 0; j < N; ++j) b[j] = x[pinv_[j]];
+  for (int j = 0; j < N; ++j) b[j] = x[pinv[j]];
 }
 
 }  // namespace steplab::qp

@@ -36,9 +36,11 @@ class SparseLdl {
   int FactorSigned(const double* values, const signed char* sign, double eps, double delta);
 
   // Row patterns of L for the matrices whose nonzeros lie where `values`
-  // (as for Factor) is nonzero: FactorSigned then skips the elimination-tree
-  // walks. Valid until the next Analyze; a matrix with a nonzero outside
-  // them must not be factorised by FactorSigned (it would be wrong).
+  // (as for Factor) is nonzero, and the permuted matrix reduced to those
+  // entries: FactorSigned then skips the elimination-tree walks and reads
+  // only those entries of its `values`. Valid until the next Analyze; a
+  // matrix with a nonzero outside them must not be factorised by
+  // FactorSigned (its other entries are ignored).
   void AnalyzeNonzeros(const double* values);
 
   // Sign of the pivot that belongs to row/column j of the original ordering
@@ -63,6 +65,9 @@ class SparseLdl {
   std::vector<double> Lx_, D_, Y_, work_;
   std::vector<signed char> sign_perm_;
   std::vector<int> Rp_, Ri_;  // row patterns (AnalyzeNonzeros), topological order
+  std::vector<int> origin_;   // C index -> value index
+  // AnalyzeNonzeros: the nonzero entries of C per column (row, value index).
+  std::vector<int> Np_, Ni_, Ns_;
   bool have_rows_ = false;
 };
 
