@@ -13,10 +13,11 @@
 //    snapshot exactly as the controller does (horizon layout, tail and
 //    stability constraint, IsmpcProblem::Update, initial guess) -- the
 //    "problem update", timed apart -- and the solver under test solves it:
-//      warm: the Solution of the previous tick of the window is passed in
-//            (active set for dense, x/duals for ipopt with warm_start = yes)
-//            and the initial guess is the previous solution shifted by one
-//            sample, as in IsmpcController;
+//      warm: the Solution of the previous tick of the window, shifted by
+//            one sample (ismpc::ShiftSolutionBySample), is passed in (its
+//            duals name the starting active set for dense, x/duals for ipopt
+//            with warm_start = yes) and the initial guess is the previous
+//            solution shifted by one sample, as in IsmpcController;
 //      cold: a fresh Solution, warm starts off, ZMP velocities guessed zero.
 //    The sparse interior-point solver has no warm start: it is run once
 //    ("cold").
@@ -55,6 +56,7 @@
 #include "ismpc/stability_constraint.h"
 #include "ismpc/tail.h"
 #include "model/solver.h"
+#include "qp/qp_solvers.h"
 #include "scenario/scenario.h"
 #include "scenario/yaml_reader.h"
 #include "sim/run.h"
@@ -69,9 +71,9 @@ using ismpc::TailKind;
 
 struct Plan {
   std::vector<TailKind> tails;
-  std::vector<int> horizons;       // C
-  int window_ticks = 0;            // measured ticks per recording
-  int ipopt_ticks = 0;             // Ipopt solves the first ipopt_ticks of them
+  std::vector<int> horizons;  // C
+  int window_ticks = 0;       // measured ticks per recording
+  int ipopt_ticks = 0;        // Ipopt solves the first ipopt_ticks of them
   std::vector<TailKind> ipopt_tails;
   // The dense solver on the sparse formulation (2C more variables, O(n³)
   // factorisation: ~0.8 s CPU per solve at C = 100 on the benchmark machine)
@@ -121,7 +123,6 @@ std::string RecordingSolverName() {
   const char* env = std::getenv("BENCH_RECORD_SOLVER");
   return env != nullptr && *env != '\0' ? env : "sparse";
 }
-
 
 Recording Record(const scenario::Scenario& s, const walk::FootstepPlan& nominal, TailKind tail,
                  int C, int first_tick, int num_ticks) {
@@ -189,8 +190,10 @@ class Replay {
   }
 
   // Writes snapshot k's values; `previous` (may be null) is the previous
-  // tick's solution, shifted into the initial guess. Returns the seconds.
-  double Update(int k, const model::Solution* previous) {
+  // tick's solution, shifted into the initial guess and shifted in place
+  // (ismpc::ShiftSolutionBySample) as IsmpcController does. Returns the
+  // seconds.
+  double Update(int k, model::Solution* previous, model::Solver* solver = nullptr) {
     const TickSnapshot& snap = rec_.ticks[k];
     const auto t0 = Clock::now();
     context_.plan = &snap.plan;
@@ -215,6 +218,16 @@ class Replay {
       guess_y_.setZero();
     }
     qp_.SetInitialGuess(tick_, guess_x_, guess_y_);
+    if (previous != nullptr && previous_first_adaptable_ >= 0 &&
+        previous->status != model::SolveStatus::kNotSolved) {
+      const int slot_shift = layout_.first_adaptable() - previous_first_adaptable_;
+      ismpc::ShiftSolutionBySample(qp_, slot_shift, previous);
+      if (solver != nullptr) {  // the controller's shift sink (qp::SetWarmStartShift)
+        ismpc::SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
+        qp::SetWarmStartShift(*solver, shift_rows_, shift_columns_);
+      }
+    }
+    previous_first_adaptable_ = layout_.first_adaptable();
     return SecondsSince(t0);
   }
 
@@ -245,6 +258,8 @@ class Replay {
   ismpc::TailContext context_;
   ismpc::IsmpcTick tick_;
   Eigen::VectorXd guess_x_, guess_y_;
+  int previous_first_adaptable_ = -1;  // the layout's at the last Update
+  std::vector<int> shift_rows_, shift_columns_;
 };
 
 model::SolverOptions Options(const std::string& solver, bool warm) {
@@ -258,9 +273,7 @@ model::SolverOptions Options(const std::string& solver, bool warm) {
 struct RecordingKey {
   TailKind tail;
   int C;
-  bool operator<(const RecordingKey& o) const {
-    return tail != o.tail ? tail < o.tail : C < o.C;
-  }
+  bool operator<(const RecordingKey& o) const { return tail != o.tail ? tail < o.tail : C < o.C; }
 };
 
 struct RecordingSource {
@@ -276,7 +289,8 @@ struct RecordingSource {
       const double cpu0 = ThreadCpuSeconds();
       r = std::make_unique<Recording>(
           Record(*scenario, *nominal, tail, C, first_tick, window_ticks));
-      std::fprintf(stderr, "recorded %s C=%d with %s: %zu ticks from tick %d in %.2f s (CPU %.2f s)\n",
+      std::fprintf(stderr,
+                   "recorded %s C=%d with %s: %zu ticks from tick %d in %.2f s (CPU %.2f s)\n",
                    ismpc::ToString(tail), C, RecordingSolverName().c_str(), r->ticks.size(),
                    first_tick, SecondsSince(start), ThreadCpuSeconds() - cpu0);
     }
@@ -299,7 +313,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
   auto solver = solvers::MakeSolver(solver_name, Options(solver_name, warm));
   model::Solution solution;
   std::vector<double> update_s, lowering_s, solver_s, solve_s, tick_s, solve_cpu_s, update_cpu_s;
-  double max_obj_diff = 0, iterations = 0;
+  double max_obj_diff = 0, iterations = 0, active = 0;
   int failures = 0, i = 0;
   for (auto _ : state) {
     const int k = 1 + (i++ % measured);
@@ -309,7 +323,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
     }
     if (!warm) solution = model::Solution();
     const double ucpu0 = ThreadCpuSeconds();
-    const double up = replay.Update(k, warm ? &solution : nullptr);
+    const double up = replay.Update(k, warm ? &solution : nullptr, warm ? solver.get() : nullptr);
     const double cpu0 = ThreadCpuSeconds();
     const auto t0 = Clock::now();
     const model::SolveStatus status = solver->Solve(replay.problem(), &solution);
@@ -323,11 +337,13 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
     solve_s.push_back(wall);
     tick_s.push_back(up + wall);
     iterations += solution.iterations;
+    active += static_cast<double>((solution.y_rows.array() != 0).count() +
+                                  (solution.y_bounds.array() != 0).count());
     if (!model::IsSuccess(status)) {
       ++failures;
     } else if (replay.snapshot(k).solved) {
-      max_obj_diff =
-          std::max(max_obj_diff, RelativeDifference(solution.objective, replay.snapshot(k).objective));
+      max_obj_diff = std::max(max_obj_diff,
+                              RelativeDifference(solution.objective, replay.snapshot(k).objective));
     }
   }
   SetTimeCounters(state, "solve", solve_s);
@@ -341,6 +357,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
   state.counters["ticks"] = measured;
   state.counters["failures"] = failures;
   state.counters["iterations_mean"] = iterations / std::max<double>(1, solve_s.size());
+  state.counters["active_mean"] = active / std::max<double>(1, solve_s.size());
   state.counters["max_rel_objective_diff"] = max_obj_diff;
   state.counters["n"] = replay.problem().num_variables();
   state.counters["m"] = replay.problem().num_linear_rows() + replay.problem().num_variables();
@@ -387,12 +404,13 @@ int main(int argc, char** argv) {
         for (const Variant& v : variants) {
           const bool is_ipopt = std::string(v.solver) == "ipopt";
           if (is_ipopt && !has(plan.ipopt_tails, tail)) continue;
-          const bool dense_on_sparse = std::string(v.solver) == "dense" && f == Formulation::kSparse;
+          const bool dense_on_sparse =
+              std::string(v.solver) == "dense" && f == Formulation::kSparse;
           if (dense_on_sparse && C > plan.dense_sparse_max_C) continue;
           const bool few = is_ipopt || dense_on_sparse;
           const int measured = few ? plan.ipopt_ticks : plan.window_ticks;
-          const std::string name = std::string("ismpc/") + ismpc::ToString(tail) + "/C:" +
-                                   std::to_string(C) + "/" + ismpc::ToString(f) + "/" +
+          const std::string name = std::string("ismpc/") + ismpc::ToString(tail) +
+                                   "/C:" + std::to_string(C) + "/" + ismpc::ToString(f) + "/" +
                                    v.solver + "/" + (v.warm ? "warm" : "cold");
           const std::string solver = v.solver;
           const bool warm = v.warm;
@@ -406,10 +424,9 @@ int main(int argc, char** argv) {
           // Native solvers also on Ipopt's ticks only, for the speed-up ratio.
           if (!is_ipopt && has(plan.ipopt_tails, tail) && plan.ipopt_ticks < measured) {
             const int sub = plan.ipopt_ticks;
-            benchmark::RegisterBenchmark((name + "/ipopt_ticks").c_str(),
-                                         [=](benchmark::State& st) {
-                                           RunCase(st, &source, tail, C, f, solver, warm, sub);
-                                         })
+            benchmark::RegisterBenchmark(
+                (name + "/ipopt_ticks").c_str(),
+                [=](benchmark::State& st) { RunCase(st, &source, tail, C, f, solver, warm, sub); })
                 ->UseManualTime()
                 ->Iterations(sub)
                 ->Unit(benchmark::kMicrosecond);

@@ -34,7 +34,91 @@ enum Column {
   kNextImpact, kNextFootX, kNextFootY, kAdaptable, kIterations, kNumColumns
 };
 
+// v[offset + stride·i + r] ← v[offset + stride·(i + shift) + r] for i = 0..count−1
+// (r < stride); past the end: the last group (pad_last) or zero.
+void ShiftGroups(Eigen::VectorXd* v, int offset, int stride, int count, int shift, bool pad_last) {
+  if (shift <= 0 || count <= 0) return;
+  double* d = v->data() + offset;
+  for (int i = 0; i < count; ++i) {
+    const int src = i + shift;
+    for (int r = 0; r < stride; ++r) {
+      if (src < count)
+        d[stride * i + r] = d[stride * src + r];
+      else
+        d[stride * i + r] = pad_last ? d[stride * (count - 1) + r] : 0.0;
+    }
+  }
+}
+
 }  // namespace
+
+void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Solution* solution) {
+  const model::Problem& p = qp.problem();
+  if (solution->y_rows.size() != p.num_linear_rows() ||
+      solution->y_bounds.size() != p.num_variables())
+    return;
+  const int C = qp.config().control_samples, F = qp.config().max_footsteps;
+  const IsmpcBlocks& b = qp.blocks();
+  Eigen::VectorXd& rows = solution->y_rows;
+  Eigen::VectorXd& bounds = solution->y_bounds;
+  ShiftGroups(&rows, p.linear_row_offset("zmp_box"), 2, C, 1, true);
+  ShiftGroups(&rows, p.linear_row_offset("kinematic"), 2, F, slot_shift, false);
+  for (model::BlockId block : {b.zmp_velocity_x, b.zmp_velocity_y, b.zmp_x, b.zmp_y})
+    if (block >= 0) ShiftGroups(&bounds, p.block(block).offset, 1, C, 1, true);
+  for (model::BlockId block : {b.footstep_x, b.footstep_y})
+    ShiftGroups(&bounds, p.block(block).offset, 1, F, slot_shift, false);
+  if (b.zmp_x >= 0) {  // sparse: zmp_dynamics rows axis·C + i
+    const int offset = p.linear_row_offset("zmp_dynamics");
+    ShiftGroups(&rows, offset, 1, C, 1, true);
+    ShiftGroups(&rows, offset + C, 1, C, 1, true);
+  }
+}
+
+void SampleShiftMaps(const IsmpcProblem& qp, int slot_shift, std::vector<int>* row_from,
+                     std::vector<int>* column_from) {
+  const model::Problem& p = qp.problem();
+  const int C = qp.config().control_samples, F = qp.config().max_footsteps;
+  const int rows = p.num_linear_rows(), n = p.num_variables();
+  const IsmpcBlocks& b = qp.blocks();
+  row_from->assign(rows + n, -1);
+  column_from->resize(n);
+  for (int j = 0; j < n; ++j) (*column_from)[j] = j;
+  // Group g of `count` groups of `stride` entries at offset continues group
+  // g + shift; the last `shift` groups are new.
+  auto shift = [](std::vector<int>* map, int offset, int stride, int count, int by,
+                  int from_offset) {
+    for (int g = 0; g < count; ++g)
+      for (int r = 0; r < stride; ++r)
+        (*map)[offset + stride * g + r] =
+            g + by >= 0 && g + by < count ? from_offset + stride * (g + by) + r : -1;
+  };
+  auto same = [&](int offset, int count) {
+    for (int i = 0; i < count; ++i) (*row_from)[offset + i] = offset + i;
+  };
+  const int box = p.linear_row_offset("zmp_box");
+  const int kin = p.linear_row_offset("kinematic");
+  shift(row_from, box, 2, C, 1, box);
+  shift(row_from, kin, 2, F, slot_shift, kin);
+  same(p.linear_row_offset("stability"), 2);
+  if (b.zmp_x >= 0) {
+    const int dyn = p.linear_row_offset("zmp_dynamics");
+    shift(row_from, dyn, 1, C, 1, dyn);
+    shift(row_from, dyn + C, 1, C, 1, dyn + C);
+  }
+  for (model::BlockId block : {b.zmp_velocity_x, b.zmp_velocity_y, b.zmp_x, b.zmp_y}) {
+    if (block < 0) continue;
+    const int o = p.block(block).offset;
+    shift(column_from, o, 1, C, 1, o);
+  }
+  for (model::BlockId block : {b.footstep_x, b.footstep_y}) {
+    const int o = p.block(block).offset;
+    shift(column_from, o, 1, F, slot_shift, o);
+  }
+  for (int j = 0; j < n; ++j) {  // bound rows follow their variables
+    const int from = (*column_from)[j];
+    (*row_from)[rows + j] = from >= 0 ? rows + from : -1;
+  }
+}
 
 IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::RobotParams& robot,
                                  const walk::FootstepPlan& nominal,
@@ -121,6 +205,15 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     }
   }
   qp_.SetInitialGuess(tick_, guess_x_, guess_y_);
+  if (previous_first_adaptable_ >= 0 && solution_.status != model::SolveStatus::kNotSolved) {
+    const int slot_shift = layout_.first_adaptable() - previous_first_adaptable_;
+    ShiftSolutionBySample(qp_, slot_shift, &solution_);
+    if (shift_sink_) {
+      SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
+      shift_sink_(*solver_, shift_rows_, shift_columns_);
+    }
+  }
+  previous_first_adaptable_ = layout_.first_adaptable();
   if (hook_) hook_(*this, qp_.problem());
   const auto t0 = std::chrono::steady_clock::now();
   const model::SolveStatus status = solver_->Solve(qp_.problem(), &solution_);

@@ -35,11 +35,37 @@
 
 namespace steplab::ismpc {
 
+// The warm start of a tick's QP from the previous tick's solution, shifted
+// by one sample as the horizon moves on (the same shift as the initial
+// guess): the duals of sample i+1's rows and variables become sample i's
+// (zmp_box rows 2i, 2i+1; zmp_dynamics rows; the bounds of the ZMP velocity
+// and ZMP blocks), the last sample keeps its own, and when the first
+// adaptable footstep moved on by slot_shift plan steps, slot s takes slot
+// s + slot_shift's kinematic rows and bound duals (zero past the end). The
+// stability rows keep theirs. A solution not sized for qp is left alone.
+// In place, no allocation.
+void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Solution* solution);
+
+// The same shift as maps, for a solver that keeps its own factorisation
+// across solves (qp::SetWarmStartShift), in the lowered QP's indexing
+// (linear rows, then one bound row per variable): row i / variable j of this
+// tick continues row_from[i] / column_from[j] of the last (−1: none). The
+// last sample's rows and variables, and slots past the end, are new; the
+// first sample's and the slots left behind end. Rows of terms a user added
+// are new; a user's variables continue themselves. The vectors are resized
+// (no allocation after the first call).
+void SampleShiftMaps(const IsmpcProblem& qp, int slot_shift, std::vector<int>* row_from,
+                     std::vector<int>* column_from);
+
 class IsmpcController : public sim::Controller {
  public:
   // Called every tick after the IS-MPC values are written and before the
   // solve, to update terms a user added to qp().problem().
   using TickHook = std::function<void(const IsmpcController&, model::Problem&)>;
+  // Hands a solver the shift of this tick's QP from the last one
+  // (SampleShiftMaps), e.g. qp::SetWarmStartShift for the dense solver.
+  using ShiftSink = std::function<bool(model::Solver&, const std::vector<int>& row_from,
+                                       const std::vector<int>& column_from)>;
 
   // Throws scenario::InputError for bad settings and std::invalid_argument
   // for a null solver, a plan with fewer than 2 steps, or a solver that
@@ -57,6 +83,8 @@ class IsmpcController : public sim::Controller {
   IsmpcProblem& qp() { return qp_; }
   const IsmpcProblem& qp() const { return qp_; }
   void SetTickHook(TickHook hook) { hook_ = std::move(hook); }
+  // Called before each solve after the first with the shift maps; none by default.
+  void SetShiftSink(ShiftSink sink) { shift_sink_ = std::move(sink); }
   const IsmpcSettings& settings() const { return settings_; }
   const walk::FootstepPlan& nominal() const { return nominal_; }
   const HorizonLayout& layout() const { return layout_; }
@@ -85,16 +113,19 @@ class IsmpcController : public sim::Controller {
   IsmpcProblem qp_;
   StepTimingSettings timing_;
   TickHook hook_;
+  ShiftSink shift_sink_;
+  std::vector<int> shift_rows_, shift_columns_;
 
   sim::PlantState state_;
   FeasibilityRegion region_;
   TailContext tail_context_;
   IsmpcTick tick_;
   model::Solution solution_;
-  Eigen::VectorXd ux_, uy_;          // last successful solution
+  Eigen::VectorXd ux_, uy_;  // last successful solution
   Eigen::VectorXd guess_x_, guess_y_;
   bool have_previous_ = false;
-  int previous_age_ = 0;             // ticks since the last successful solve
+  int previous_first_adaptable_ = -1;  // the layout's, at the last solve
+  int previous_age_ = 0;               // ticks since the last successful solve
 
   int num_solves_ = 0, num_failures_ = 0, num_fallbacks_ = 0;
   int num_timing_changes_ = 0, num_region_exits_ = 0;

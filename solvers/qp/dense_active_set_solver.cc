@@ -43,9 +43,23 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   for (Eigen::VectorXd* v : {&ax_, &az_, &y_, &rax_, &s0_lo_, &s0_up_, &farkas_y_}) v->setZero(m);
   active_.assign(n + 1, Side{0, 1.0});
   warm_.assign(n + 1, Side{0, 1.0});
+  drop_mask_.assign(n + 1, 0);
+  old_index_.assign(n + 1, 0);
+  // DropSides' rotations: at most (sides dropped) × q per pass.
+  rot_row_.assign(64 * (n + 1), 0);
+  rot_c_.assign(64 * (n + 1), 0.0);
+  rot_s_.assign(64 * (n + 1), 0.0);
+  BW_shift_.setZero(n, n);
+  shift_row_from_.assign(m, -1);
+  row_to_.assign(m, -1);
+  shift_col_from_.assign(n, -1);
+  col_used_.assign(n, 0);
+  shift_pending_ = false;
   reinstall_.assign(n + 1, Side{0, 1.0});
   is_active_lo_.assign(m, 0);
   is_active_up_.assign(m, 0);
+  is_target_lo_.assign(m, 0);
+  is_target_up_.assign(m, 0);
   b_valid_.assign(m, 0);
   // Pattern caches, sized for this structure (a later Solve with more
   // nonzeros still works, uncached).
@@ -79,6 +93,7 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   split_valid_ = pattern_cached_;
   factor_valid_ = false;
   keep_active_ = false;
+  install_target_ = false;
   q_ = 0;
   num_warm_ = 0;
 }
@@ -88,9 +103,32 @@ void DenseActiveSetSolver::SetWarmStartFromDuals(const Eigen::VectorXd& y) {
     throw std::invalid_argument(
         "DenseActiveSetSolver::SetWarmStartFromDuals: y must have m entries");
   num_warm_ = 0;
-  keep_active_ = false;
+  install_target_ = true;
   for (int i = 0; i < m_ && num_warm_ < n_; ++i)
     if (y[i] != 0) warm_[num_warm_++] = Side{i, y[i] < 0 ? 1.0 : -1.0};
+}
+
+void DenseActiveSetSolver::SetWarmStartShift(const std::vector<int>& row_from,
+                                             const std::vector<int>& column_from) {
+  if (!is_setup() || static_cast<int>(row_from.size()) != m_ ||
+      static_cast<int>(column_from.size()) != n_)
+    throw std::invalid_argument(
+        "DenseActiveSetSolver::SetWarmStartShift: row_from needs m entries, column_from n");
+  for (int r : row_from)
+    if (r < -1 || r >= m_)
+      throw std::invalid_argument(
+          "DenseActiveSetSolver::SetWarmStartShift: row_from entries must be -1 or in [0, m)");
+  std::fill(col_used_.begin(), col_used_.end(), 0);
+  for (int c : column_from) {
+    if (c < -1 || c >= n_ || (c >= 0 && col_used_[c]))
+      throw std::invalid_argument(
+          "DenseActiveSetSolver::SetWarmStartShift: column_from entries must be -1 or distinct "
+          "in [0, n)");
+    if (c >= 0) col_used_[c] = 1;
+  }
+  std::copy(row_from.begin(), row_from.end(), shift_row_from_.begin());
+  std::copy(column_from.begin(), column_from.end(), shift_col_from_.begin());
+  shift_pending_ = true;
 }
 
 namespace {
@@ -349,8 +387,21 @@ void DenseActiveSetSolver::Append(const Side& s, double rho, double u_plus) {
 bool DenseActiveSetSolver::TryAppend(const Side& s) {
   if (q_ >= n_) return false;
   const double* b = Normal(s.row);
-  const double rho = Project(b, s.sign);
   const double b_norm = Eigen::Map<const Eigen::VectorXd>(b, n_).norm();
+  const int q = q_;
+  if (q > 0) {
+    // No primal step follows: R's new column rt = R⁻ᵀ B_Wᵀ b and
+    // ρ² = ‖b‖² − ‖rt‖² suffice unless cancellation is heavy.
+    rt_.head(q).noalias() = BW_.leftCols(q).transpose() * Eigen::Map<const Eigen::VectorXd>(b, n_);
+    rt_.head(q) *= s.sign;
+    R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().transpose().solveInPlace(rt_.head(q));
+    const double rho2 = b_norm * b_norm - rt_.head(q).squaredNorm();
+    if (rho2 > 0.25 * b_norm * b_norm) {
+      Append(s, std::sqrt(rho2), 0.0);
+      return true;
+    }
+  }
+  const double rho = Project(b, s.sign);
   if (!(rho > 1e-10 * std::max(1.0, b_norm))) return false;
   Append(s, rho, 0.0);
   return true;
@@ -379,30 +430,8 @@ void DenseActiveSetSolver::ComputePrimal() {
 }
 
 void DenseActiveSetSolver::DropConstraint(int k) {
-  const int q = q_;
-  const Side gone = active_[k];
-  (gone.sign > 0 ? is_active_lo_ : is_active_up_)[gone.row] = 0;
-  for (int c = k; c < q - 1; ++c) {
-    active_[c] = active_[c + 1];
-    u_[c] = u_[c + 1];
-    R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
-    BW_.col(c) = BW_.col(c + 1);
-  }
-  // R is upper Hessenberg from column k on: restore it with rotations of
-  // its rows (the implicit Q absorbs them).
-  for (int j = k; j < q - 1; ++j) {
-    const double a = R_(j, j), b = R_(j + 1, j);
-    if (b == 0.0) continue;
-    const double h = std::hypot(a, b), c = a / h, sn = b / h;
-    for (int col = j; col < q - 1; ++col) {
-      const double p = R_(j, col), t = R_(j + 1, col);
-      R_(j, col) = c * p + sn * t;
-      R_(j + 1, col) = -sn * p + c * t;
-    }
-    R_(j + 1, j) = 0.0;
-  }
-  R_.col(q - 1).head(q).setZero();
-  --q_;
+  for (int j = 0; j < q_; ++j) drop_mask_[j] = j == k ? 1 : 0;
+  DropSides();
 }
 
 void DenseActiveSetSolver::DropNegativeMultipliers(const model::QpData& qp) {
@@ -532,13 +561,214 @@ bool DenseActiveSetSolver::Homotopy(const model::QpData& qp, int* iterations) {
   }
 }
 
+bool DenseActiveSetSolver::Downdate(const double* d) {
+  // RᵀR − ddᵀ = R̃ᵀR̃ (LINPACK dchdd's scheme): p = R⁻ᵀd, α = √(1 − ‖p‖²),
+  // rotations chosen on (α, p_i) from the last index up, applied to R.
+  const int q = q_;
+  if (q == 0) return true;
+  auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+  auto p = v_.head(q);
+  for (int j = 0; j < q; ++j) p[j] = d[j];
+  R.transpose().solveInPlace(p);
+  const double p2 = p.squaredNorm();
+  if (!(p2 < 1.0 - 1e-8)) return false;  // (nearly) singular after the downdate
+  double alpha = std::sqrt(1.0 - p2);
+  auto c = rt_.head(q);
+  for (int i = q - 1; i >= 0; --i) {
+    const double scale = alpha + std::abs(p[i]);
+    const double a = alpha / scale, b = p[i] / scale, norm = std::sqrt(a * a + b * b);
+    c[i] = a / norm;
+    p[i] = b / norm;
+    alpha = scale * norm;
+  }
+  for (int j = 0; j < q; ++j) {
+    double* col = R_.col(j).data();
+    double xx = 0;
+    for (int i = j; i >= 0; --i) {
+      const double t = c[i] * xx + p[i] * col[i];
+      col[i] = c[i] * col[i] - p[i] * xx;
+      xx = t;
+    }
+  }
+  for (int j = 0; j < q; ++j)
+    if (!(R_(j, j) != 0.0) || !std::isfinite(R_(j, j))) return false;
+  return true;
+}
+
+bool DenseActiveSetSolver::ApplyShift(const model::QpData& qp) {
+  shift_continued_ = 0;
+  if (!keep_active_ || !settings_.warm_start || !diagonal_) return false;
+  const int n = n_, m = m_;
+  // G must read the same in the continued variables.
+  std::fill(col_used_.begin(), col_used_.end(), 0);
+  for (int j = 0; j < n; ++j) {
+    const int from = shift_col_from_[j];
+    if (from < 0) continue;
+    if (l_diag_[j] != l_diag_[from]) return false;
+    col_used_[from] = 1;
+  }
+  // Where each previous row went (the first row continuing it).
+  std::fill(row_to_.begin(), row_to_.end(), -1);
+  for (int i = 0; i < m; ++i) {
+    const int from = shift_row_from_[i];
+    if (from >= 0 && row_to_[from] < 0) row_to_[from] = i;
+  }
+  // 1. Sides that do not continue leave (still in the previous coordinates).
+  int num_out = 0;
+  for (int j = 0; j < q_; ++j) {
+    drop_mask_[j] = row_to_[active_[j].row] < 0 ? 1 : 0;
+    num_out += drop_mask_[j];
+  }
+  if (num_out > 0) DropSides();
+  // 2. The variables that end: a downdate of R by their row of B_W each.
+  const int q = q_;
+  for (int j = 0; j < n; ++j) {
+    if (col_used_[j]) continue;
+    for (int k = 0; k < q; ++k) z_[k] = BW_(j, k);
+    if (!Downdate(z_.data())) return false;
+  }
+  // 3. B_W in the new coordinates (new variables: zero), the sides renamed.
+  for (int k = 0; k < q; ++k) {
+    double* dst = BW_shift_.col(k).data();
+    const double* src = BW_.col(k).data();
+    for (int j = 0; j < n; ++j) {
+      const int from = shift_col_from_[j];
+      dst[j] = from >= 0 ? src[from] : 0.0;
+    }
+  }
+  BW_.swap(BW_shift_);
+  for (int k = 0; k < q; ++k) {
+    const Side& s = active_[k];
+    (s.sign > 0 ? is_active_lo_ : is_active_up_)[s.row] = 0;
+  }
+  for (int k = 0; k < q; ++k) {
+    Side& s = active_[k];
+    s.row = row_to_[s.row];
+    (s.sign > 0 ? is_active_lo_ : is_active_up_)[s.row] = 1;
+  }
+  // 4. Checked, not trusted: a side whose new normal differs from its
+  // continued one (or whose bound is gone) leaves too, to come back (if
+  // named by the target or an equality) with its own normal.
+  num_out = 0;
+  for (int k = 0; k < q; ++k) {
+    const Side& s = active_[k];
+    const bool unbounded = s.sign > 0 ? IsInfiniteBound(qp.l[s.row]) : IsInfiniteBound(qp.u[s.row]);
+    const Eigen::Map<const Eigen::VectorXd> b(Normal(s.row), n);
+    const double scale = std::max(1.0, b.lpNorm<Eigen::Infinity>());
+    const double diff = (BW_.col(k) - s.sign * b).lpNorm<Eigen::Infinity>();
+    const bool same = diff <= 1e-12 * scale;
+    drop_mask_[k] = unbounded || !same ? 1 : 0;
+    num_out += drop_mask_[k];
+    if (same) BW_.col(k) = s.sign * b;
+  }
+  if (num_out > 0) DropSides();
+  shift_continued_ = q_;
+  // Equalities not in W (new, or changed) are appended as in a cold start.
+  for (int i = 0; i < m; ++i)
+    if (qp.l[i] == qp.u[i] && !is_active_lo_[i] && !is_active_up_[i]) TryAppend(Side{i, 1.0});
+  return true;
+}
+
+bool DenseActiveSetSolver::IsWarmCandidate(const Side& w, const model::QpData& qp) const {
+  if (w.row < 0 || w.row >= m_ || qp.l[w.row] == qp.u[w.row]) return false;
+  return !(w.sign > 0 ? IsInfiniteBound(qp.l[w.row]) : IsInfiniteBound(qp.u[w.row]));
+}
+
+void DenseActiveSetSolver::InstallTarget(const model::QpData& qp) {
+  for (int k = 0; k < num_warm_; ++k) {
+    const Side& w = warm_[k];
+    if (IsWarmCandidate(w, qp)) (w.sign > 0 ? is_target_lo_ : is_target_up_)[w.row] = 1;
+  }
+  // Out: the kept inequality sides the target does not name, all at once.
+  int num_out = 0;
+  for (int j = 0; j < q_; ++j) {
+    const Side& s = active_[j];
+    const bool keep =
+        qp.l[s.row] == qp.u[s.row] || (s.sign > 0 ? is_target_lo_ : is_target_up_)[s.row];
+    drop_mask_[j] = keep ? 0 : 1;
+    num_out += keep ? 0 : 1;
+  }
+  if (num_out > 0) DropSides();
+  // In: the target's sides not yet active, in the target's order.
+  for (int k = 0; k < num_warm_; ++k) {
+    const Side w = warm_[k];
+    if (!IsWarmCandidate(w, qp)) continue;
+    (w.sign > 0 ? is_target_lo_ : is_target_up_)[w.row] = 0;
+    if (is_active_lo_[w.row] || is_active_up_[w.row]) continue;
+    TryAppend(w);
+  }
+}
+
+void DenseActiveSetSolver::DropSides() {
+  // Compact the kept columns (column c of the result has entries in rows
+  // 0..j_c, j_c its old index), then restore the triangle with rotations of
+  // adjacent rows, bottom up in each column. In passes of at most
+  // rot_c_.size() / q sides, the rotations' storage.
+  for (bool pending = true; pending;) {
+    const int q = q_;
+    const int per_pass = std::max<int>(1, static_cast<int>(rot_c_.size()) / std::max(1, q));
+    int c = 0, dropped = 0;
+    pending = false;
+    for (int j = 0; j < q; ++j) {
+      if (drop_mask_[j] && dropped < per_pass) {
+        const Side& gone = active_[j];
+        (gone.sign > 0 ? is_active_lo_ : is_active_up_)[gone.row] = 0;
+        ++dropped;
+        continue;
+      }
+      drop_mask_[c] = drop_mask_[j];
+      pending = pending || drop_mask_[j];
+      if (c != j) {
+        active_[c] = active_[j];
+        u_[c] = u_[j];
+        R_.col(c).head(j + 1) = R_.col(j).head(j + 1);
+        BW_.col(c) = BW_.col(j);
+      }
+      old_index_[c++] = j;
+    }
+    const int q_new = c;
+    // Column by column (contiguous): first the rotations of the columns on
+    // its left, in order, then the new ones zeroing its subdiagonal.
+    int num_rot = 0;
+    for (int col = 0; col < q_new; ++col) {
+      double* x = R_.col(col).data();
+      for (int k = 0; k < num_rot; ++k) {
+        const int r = rot_row_[k];
+        const double p = x[r - 1], t = x[r];
+        x[r - 1] = rot_c_[k] * p + rot_s_[k] * t;
+        x[r] = -rot_s_[k] * p + rot_c_[k] * t;
+      }
+      for (int r = old_index_[col]; r > col; --r) {
+        const double a = x[r - 1], b = x[r];
+        if (b == 0.0) continue;
+        const double h = std::hypot(a, b);
+        rot_row_[num_rot] = r;
+        rot_c_[num_rot] = a / h;
+        rot_s_[num_rot] = b / h;
+        ++num_rot;
+        x[r - 1] = h;
+        x[r] = 0.0;
+      }
+    }
+    for (int col = q_new; col < q; ++col) R_.col(col).head(q).setZero();
+    for (int col = 0; col < q_new; ++col) R_.col(col).segment(col + 1, q - col - 1).setZero();
+    q_ = q_new;
+  }
+}
+
 bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, bool* limit) {
   const int m = m_;
   *limit = false;
   at_ = a_;
   SolveL(at_.data());
-  const bool kept = RefreshActiveSet(qp);
-  if (!kept) {
+  const bool shift = shift_pending_;
+  shift_pending_ = false;
+  const bool kept = shift ? ApplyShift(qp) : RefreshActiveSet(qp);
+  const bool target = install_target_ && settings_.warm_start;
+  install_target_ = false;
+  if (kept && target) {
+    InstallTarget(qp);
+  } else if (!kept) {
     // Install the equalities and the warm-start sides at once (no primal
     // steps), skipping dependent normals.
     q_ = 0;
@@ -560,7 +790,8 @@ bool DenseActiveSetSolver::RunDual(const model::QpData& qp, int* iterations, boo
     }
   }
   keep_active_ = settings_.warm_start;
-  if (!(kept && Homotopy(qp, iterations))) {
+  // (After a shift the previous x is in the previous coordinates.)
+  if (!(kept && !target && !shift && Homotopy(qp, iterations))) {
     // Dual feasibility: drop the inequality with the most negative
     // multiplier until none is left.
     DropNegativeMultipliers(qp);

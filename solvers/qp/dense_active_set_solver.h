@@ -93,11 +93,29 @@ class DenseActiveSetSolver {
   // Replaces the remembered active set by the rows where |y_i| > 0 (side
   // from the sign, the layer's convention). y must have m entries.
   void SetWarmStartFromDuals(const Eigen::VectorXd& y);
+  // The next Solve's problem continues the last one's, shifted (an MPC
+  // horizon moved on by a sample): row i of the next problem continues row
+  // row_from[i] of the last (−1: none; m entries, lowered rows), variable j
+  // continues variable column_from[j] (−1: a new one; n entries, distinct).
+  // When P is diagonal and reads the same on the continued variables, the
+  // kept factorisation follows the shift instead of being rebuilt: the
+  // continued active sides keep their place, R is downdated by the rows of
+  // the variables that end (O(q²) each), and every continued side whose new
+  // normal differs from its continued one is dropped (and re-appended when
+  // the duals given to SetWarmStartFromDuals name it, or it is an
+  // equality). Otherwise the next solve installs the given duals' (or its
+  // own) active set from scratch. Throws std::invalid_argument on bad sizes.
+  void SetWarmStartShift(const std::vector<int>& row_from, const std::vector<int>& column_from);
   void ClearWarmStart() {
     num_warm_ = 0;
     keep_active_ = false;
+    install_target_ = false;
+    shift_pending_ = false;
   }
   int active_set_size() const { return q_; }
+  // Active sides the last solve's shift carried over with their
+  // factorisation (0: it had no shift, or could not apply it).
+  int shift_continued() const { return shift_continued_; }
   // Cold restarts after an infeasibility claim without a certificate.
   static constexpr int kMaxInfeasibleRetries = 3;
 
@@ -150,6 +168,25 @@ class DenseActiveSetSolver {
   // R_, BW_ and active_ still factorise the last active set for the current
   // L: the next run may start from it without re-installing it.
   bool keep_active_ = false;
+  // warm_ was given (SetWarmStartFromDuals) as the next solve's starting
+  // active set: reached from the kept one by structural drops and appends.
+  bool install_target_ = false;
+  bool IsWarmCandidate(const Side& w,
+                       const model::QpData& qp) const;  // an inequality with a finite bound
+  // The kept active set becomes warm_'s (its equalities stay): the sides it
+  // does not name are dropped at once (DropSides), the missing ones appended
+  // (skipping dependent normals). No primal steps.
+  void InstallTarget(const model::QpData& qp);
+  void DropSides();  // removes the sides j with drop_mask_[j] from W, R and BW_
+  // SetWarmStartShift's maps, applied to the kept active set; false (the
+  // caller installs from scratch) if they cannot be.
+  bool shift_pending_ = false;
+  int shift_continued_ = 0;
+  std::vector<int> shift_row_from_, row_to_, shift_col_from_;
+  std::vector<unsigned char> col_used_;
+  Eigen::MatrixXd BW_shift_;  // B_W in the shifted coordinates, swapped with BW_
+  bool ApplyShift(const model::QpData& qp);
+  bool Downdate(const double* d);  // RᵀR ← RᵀR − ddᵀ (d: q entries); false if singular
   // Starts from the kept active set, its changed normals re-appended; false
   // if there is none to keep.
   bool RefreshActiveSet(const model::QpData& qp);
@@ -171,6 +208,9 @@ class DenseActiveSetSolver {
   Eigen::VectorXd x0_, u0_, s0_lo_, s0_up_;  // homotopy start point and slacks
   std::vector<Side> active_, warm_, reinstall_;
   std::vector<unsigned char> is_active_lo_, is_active_up_;
+  std::vector<unsigned char> is_target_lo_, is_target_up_, drop_mask_;  // InstallTarget's marks
+  std::vector<int> old_index_, rot_row_;  // DropSides' compaction and rotations (rows r−1, r)
+  std::vector<double> rot_c_, rot_s_;
   int q_ = 0, num_warm_ = 0;
   // Residual work vectors.
   Eigen::VectorXd y_, rax_, rpx_, raty_;

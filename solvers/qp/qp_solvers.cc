@@ -100,6 +100,7 @@ class QpAdapter : public model::Solver {
   }
 
   const std::string& message() const { return result_.message; }
+  Core& core() { return core_; }
 
  private:
   void WarmStart(const model::Solution* solution, int rows, int n);
@@ -210,6 +211,14 @@ std::unique_ptr<model::Solver> MakeSparseSolver(const model::SolverOptions& opti
 std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& options) {
   return std::make_unique<QpAdapter<DenseActiveSetSolver>>(
       "dense", DenseActiveSetSolver(DenseSettingsFrom(options)));
+}
+
+bool SetWarmStartShift(model::Solver& solver, const std::vector<int>& row_from,
+                       const std::vector<int>& column_from) {
+  auto* d = dynamic_cast<QpAdapter<DenseActiveSetSolver>*>(&solver);
+  if (d == nullptr || !d->core().is_setup()) return false;
+  d->core().SetWarmStartShift(row_from, column_from);
+  return true;
 }
 
 const std::string& LastMessage(const model::Solver& solver) {

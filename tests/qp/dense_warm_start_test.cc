@@ -223,6 +223,153 @@ TEST(DenseWarmStart, AdapterKeepsItsActiveSetAlongASequence) {
   EXPECT_LE((sol.x - x).lpNorm<Eigen::Infinity>(), 1e-7);
 }
 
+// A condensed 1-D MPC as IS-MPC's (ismpc_problem.h): velocities u_0..u_{N−1},
+// cost Σ u², the sample positions z_i = z0 + δ Σ_{l<i} u_l (i = 1..N) in a box
+// moving with absolute time, one equality whose coefficients are not
+// shift-invariant (as the stability row), and free variable bounds (the
+// lowered layout). Tick t's sample i is absolute sample t + i.
+struct ShiftedMpc {
+  int N = 40;
+  double delta = 0.1, z0 = 0.0;
+  model::QpData qp;
+  explicit ShiftedMpc(int samples) : N(samples) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 1; i <= N; ++i)
+      for (int l = 0; l < i; ++l) t.emplace_back(i - 1, l, delta);
+    for (int l = 0; l < N; ++l) t.emplace_back(N, l, delta * W(l));
+    for (int j = 0; j < N; ++j) t.emplace_back(N + 1 + j, j, 1.0);
+    qp.A.resize(2 * N + 1, N);
+    qp.A.setFromTriplets(t.begin(), t.end());
+    qp.A.makeCompressed();
+    qp.P.resize(N, N);
+    qp.P.setIdentity();
+    qp.P *= 2.0;
+    qp.P.makeCompressed();
+    qp.q = Eigen::VectorXd::Zero(N);
+    qp.l = Eigen::VectorXd::Constant(2 * N + 1, -kInf);
+    qp.u = Eigen::VectorXd::Constant(2 * N + 1, kInf);
+  }
+  // The box of absolute sample k: a staircase of centres (footsteps).
+  static double Centre(int k) { return 0.3 * (k / 12) + 0.02 * std::sin(0.7 * k); }
+  static double W(int l) { return std::exp(-0.05 * l); }
+  void Tick(int t) {
+    for (int i = 1; i <= N; ++i) {
+      qp.l[i - 1] = Centre(t + i) - 0.05 - z0;
+      qp.u[i - 1] = Centre(t + i) + 0.05 - z0;
+    }
+    // Σ δ W_l u_l = W_{N−1} z_N + Σ_{i<N} (W_{i−1} − W_i) z_i − W_0 z0: its
+    // value with every z_i at its box centre (feasible).
+    double rhs = W(N - 1) * Centre(t + N) - W(0) * z0;
+    for (int i = 1; i < N; ++i) rhs += (W(i - 1) - W(i)) * Centre(t + i);
+    qp.l[N] = qp.u[N] = rhs;
+  }
+  void Advance(const Eigen::VectorXd& x) { z0 += delta * x[0]; }
+  // Row and variable maps of a one-sample shift, and the shifted duals.
+  void ShiftMaps(std::vector<int>* row_from, std::vector<int>* column_from) const {
+    row_from->assign(2 * N + 1, -1);
+    column_from->assign(N, -1);
+    for (int i = 0; i + 1 < N; ++i) {
+      (*row_from)[i] = i + 1;
+      (*row_from)[N + 1 + i] = N + 2 + i;
+      (*column_from)[i] = i + 1;
+    }
+    (*row_from)[N] = N;
+  }
+  Eigen::VectorXd ShiftedDuals(const Eigen::VectorXd& y) const {
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(y.size());
+    for (int i = 0; i < N; ++i) s[i] = y[std::min(i + 1, N - 1)];
+    s[N] = y[N];
+    return s;
+  }
+};
+
+// Solves `ticks` ticks after a first one, each warm-started through
+// SetWarmStartShift (and the shifted duals if `duals`), and checks each
+// against a cold solve. `identity_columns`: maps that claim the variables do
+// not shift (wrong for this data). Sums the active-set changes.
+struct ShiftRun {
+  long shifted_iterations = 0, cold_iterations = 0;
+  int max_active = 0;
+  int min_continued = 1 << 30, max_continued = 0;  // sides carried over per tick
+};
+ShiftRun RunShifted(ShiftedMpc* mpc, int ticks, bool duals, bool identity_columns) {
+  ShiftRun run;
+  DenseActiveSetSolver solver;
+  solver.Setup(mpc->qp);
+  QpResult warm;
+  mpc->Tick(0);
+  EXPECT_EQ(solver.Solve(mpc->qp, &warm), SolveStatus::kSolved);
+  std::vector<int> row_from, column_from;
+  mpc->ShiftMaps(&row_from, &column_from);
+  if (identity_columns)
+    for (int j = 0; j < mpc->N; ++j) column_from[j] = j;
+  for (int t = 1; t <= ticks; ++t) {
+    mpc->Advance(warm.x);
+    mpc->Tick(t);
+    if (duals) solver.SetWarmStartFromDuals(mpc->ShiftedDuals(warm.y));
+    solver.SetWarmStartShift(row_from, column_from);
+    EXPECT_EQ(solver.Solve(mpc->qp, &warm), SolveStatus::kSolved) << "tick " << t;
+    const QpResult cold = SolveCold(mpc->qp);
+    ExpectSameSolution(warm, cold);
+    run.shifted_iterations += warm.iterations;
+    run.cold_iterations += cold.iterations;
+    run.max_active = std::max(run.max_active, solver.active_set_size());
+    run.min_continued = std::min(run.min_continued, solver.shift_continued());
+    run.max_continued = std::max(run.max_continued, solver.shift_continued());
+  }
+  return run;
+}
+
+TEST(DenseWarmStart, ShiftedHorizonKeepsTheFactorisationAndMatchesColdSolves) {
+  ShiftedMpc mpc(40);
+  const ShiftRun run = RunShifted(&mpc, 30, /*duals=*/true, /*identity_columns=*/false);
+  EXPECT_GE(run.max_active, 5);  // the box is active somewhere: the shift has work to do
+  EXPECT_GE(run.max_continued, 5);  // and it carried sides over with their factorisation
+  // The shifted active set is (nearly) the next one: few changes per tick.
+  EXPECT_LE(run.shifted_iterations, 30 * 2);
+  EXPECT_LT(run.shifted_iterations, run.cold_iterations / 4);
+}
+
+TEST(DenseWarmStart, ShiftMapsThatDoNotFitTheDataStillGiveTheSolution) {
+  // The rows are said to shift but the variables not: every continued
+  // normal differs from the new one, is dropped, and the target re-added.
+  ShiftedMpc mpc(25);
+  const ShiftRun run = RunShifted(&mpc, 10, /*duals=*/true, /*identity_columns=*/true);
+  EXPECT_LE(run.max_continued, 1);  // (only the equality may happen to keep its normal)
+}
+
+TEST(DenseWarmStart, ShiftWithoutDualsOrOnADenseHessianStillGivesTheSolution) {
+  // No target duals: the continued set is the start. A non-diagonal P: the
+  // shift is not applicable and the solve starts from scratch.
+  for (bool dense_p : {false, true}) {
+    ShiftedMpc mpc(20);
+    if (dense_p) {
+      mpc.qp.P.coeffRef(0, 1) = 0.5;
+      mpc.qp.P.makeCompressed();
+    }
+    const ShiftRun run = RunShifted(&mpc, 8, /*duals=*/false, /*identity_columns=*/false);
+    if (dense_p) EXPECT_EQ(run.max_continued, 0);
+    if (!dense_p) EXPECT_GT(run.min_continued, 0);
+  }
+}
+
+TEST(DenseWarmStart, ShiftMapsAreChecked) {
+  ShiftedMpc mpc(5);
+  DenseActiveSetSolver solver;
+  std::vector<int> row_from(mpc.qp.m(), -1), column_from(mpc.qp.n(), -1);
+  EXPECT_THROW(solver.SetWarmStartShift(row_from, column_from), std::invalid_argument);  // no Setup
+  solver.Setup(mpc.qp);
+  EXPECT_NO_THROW(solver.SetWarmStartShift(row_from, column_from));
+  std::vector<int> short_rows(mpc.qp.m() - 1, -1);
+  EXPECT_THROW(solver.SetWarmStartShift(short_rows, column_from), std::invalid_argument);
+  std::vector<int> twice = column_from;
+  twice[0] = twice[1] = 2;  // two variables cannot continue the same one
+  EXPECT_THROW(solver.SetWarmStartShift(row_from, twice), std::invalid_argument);
+  row_from[0] = mpc.qp.m();
+  EXPECT_THROW(solver.SetWarmStartShift(row_from, column_from), std::invalid_argument);
+}
+
 // Degenerate, positive semidefinite (LP-like) Maros–Meszaros problems that
 // an earlier version wrongly reported primal infeasible: they are feasible,
 // and the solver may claim infeasibility only with a Farkas certificate.
