@@ -87,8 +87,9 @@ void IsmpcProblem::AddFootstepCost() {
   SparseMatrix Pf(2 * F, 2 * F);
   Pf.setIdentity();
   Pf *= 2.0 * config_.beta;
-  problem_.AddQuadraticCost("footstep_tracking", {blocks_.footstep_x, blocks_.footstep_y}, Pf,
-                            Eigen::VectorXd::Zero(2 * F));
+  footstep_cost_ =
+      &problem_.AddQuadraticCost("footstep_tracking", {blocks_.footstep_x, blocks_.footstep_y}, Pf,
+                                 Eigen::VectorXd::Zero(2 * F));
 }
 
 void IsmpcProblem::AddKinematicRows() {
@@ -234,7 +235,8 @@ void IsmpcProblem::BuildOffsetStructure() {
         t.emplace_back(fy + s, fy + j, 1.0);
       }
     }
-    p.AddQuadraticCost("zmp_velocity_effort", vf, FromPattern(n, n, t), Eigen::VectorXd::Zero(n));
+    offset_effort_ = &p.AddQuadraticCost("zmp_velocity_effort", vf, FromPattern(n, n, t),
+                                         Eigen::VectorXd::Zero(n));
   }
   AddFootstepCost();
   AddKinematicRows();
@@ -380,7 +382,7 @@ void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
     }
   }
 
-  model::QuadraticCost& effort = problem_.quadratic_cost("zmp_velocity_effort");
+  model::QuadraticCost& effort = *offset_effort_;
   WriteCsc(effort.P(), effort.mutable_hessian_values(), [&](int row, int col) {
     if (col < nv) {  // v–v: the diagonal or consecutive samples
       const int ar = row / C, kr = row % C, ac = col / C, kc = col % C;
@@ -517,7 +519,7 @@ void IsmpcProblem::UpdateFootstepCost(const IsmpcTick& tick) {
     f_lo_[s] = s < used ? -kInfinity : ref.x();
     f_hi_[s] = s < used ? kInfinity : ref.x();
   }
-  problem_.quadratic_cost("footstep_tracking").SetLinear(q_f_, constant);
+  footstep_cost_->SetLinear(q_f_, constant);
   problem_.SetVariableBounds(blocks_.footstep_x, f_lo_, f_hi_);
   for (int s = 0; s < F; ++s) {
     f_lo_[s] = s < used ? -kInfinity : fy_ref_[s];

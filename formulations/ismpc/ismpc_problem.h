@@ -148,6 +148,10 @@ class IsmpcProblem {
   Eigen::MatrixXd w_, b_, h_, bb_;
   Eigen::VectorXd q_effort_, cb_, v_guess_x_, v_guess_y_;
   bool updated_ = false;  // Update() has run
+  // Terms whose names exceed the short-string buffer (a lookup by name would
+  // allocate); the problem owns them, their addresses are stable.
+  model::QuadraticCost* footstep_cost_ = nullptr;
+  model::QuadraticCost* offset_effort_ = nullptr;  // offset only
 };
 
 }  // namespace steplab::ismpc
