@@ -11,7 +11,10 @@
 //   ZMP box           2C rows over u, f    2C rows over z, f    bounds of v
 //   integration       —                    2C equality rows     —
 //   effort P          2I                   2I                   block-tridiagonal + f arrow
-// ZmpVelocities() returns u for any of them.
+// ZmpVelocities() returns u for any of them. The offset P couples every
+// offset with every footstep slot structurally (which slot enters which box
+// changes from tick to tick), 4·C·F entries of which only those at the
+// samples where a box centre moves (double supports) are nonzero.
 //
 // Variables (blocks):
 //   zmp_velocity_x, zmp_velocity_y   ẋ_z^{k+i}, ẏ_z^{k+i}, i = 0..C−1   [m/s]
