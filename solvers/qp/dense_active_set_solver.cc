@@ -90,6 +90,7 @@ void DenseActiveSetSolver::Setup(const model::QpData& qp) {
   std::copy(qp.A.outerIndexPtr(), qp.A.outerIndexPtr() + n + 1, a_outer_.begin());
   std::copy(qp.A.innerIndexPtr(), qp.A.innerIndexPtr() + qp.A.nonZeros(), a_inner_.begin());
   pattern_cached_ = qp.A.isCompressed();
+  a_cache_finite_ = false;
   split_valid_ = pattern_cached_;
   factor_valid_ = false;
   keep_active_ = false;
@@ -183,13 +184,17 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
   }
   const int a_nnz = static_cast<int>(qp.A.nonZeros());
   const double* av = qp.A.valuePtr();
+  bool a_finite = true;
   if (a_same) {
     // Compare with the cached values in storage order; touch the dense
-    // copies only where a value changed.
-    for (int k = 0; k < a_nnz; ++k) finite = finite && std::isfinite(av[k]);
+    // copies only where a value changed. Unchanged values were checked
+    // finite when cached (unless a_cache_finite_ says otherwise).
+    if (!a_cache_finite_)
+      for (int k = 0; k < a_nnz; ++k) a_finite = a_finite && std::isfinite(av[k]);
     for (int j = 0; j < n; ++j)
       for (int k = a_outer_[j]; k < a_outer_[j + 1]; ++k) {
         if (av[k] == a_values_[k]) continue;
+        a_finite = a_finite && std::isfinite(av[k]);
         const int i = a_inner_[k];
         a_values_[k] = av[k];
         Ad_(j, i) = av[k];
@@ -204,11 +209,13 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
   } else {
     for (int j = 0; j < n; ++j)
       for (model::SparseMatrix::InnerIterator it(qp.A, j); it; ++it) {
-        finite = finite && std::isfinite(it.value());
+        a_finite = a_finite && std::isfinite(it.value());
         Ad_(j, it.row()) += it.value();
       }
     if (pattern_cached_) std::copy(av, av + a_nnz, a_values_.begin());
   }
+  a_cache_finite_ = a_finite;
+  finite = finite && a_finite;
   if (!finite) {
     result->message = "P, q or A has a non-finite value, or l has NaN or l > u";
     factor_valid_ = false;
@@ -581,13 +588,22 @@ bool DenseActiveSetSolver::Downdate(const double* d) {
     p[i] = b / norm;
     alpha = scale * norm;
   }
-  for (int j = 0; j < q; ++j) {
-    double* col = R_.col(j).data();
-    double xx = 0;
-    for (int i = j; i >= 0; --i) {
-      const double t = c[i] * xx + p[i] * col[i];
-      col[i] = c[i] * col[i] - p[i] * xx;
-      xx = t;
+  // Column j takes rotations i = j..0 in turn (a chain through xx); kBlock
+  // columns at a time keep kBlock independent chains in flight.
+  constexpr int kBlock = 8;
+  for (int j0 = 0; j0 < q; j0 += kBlock) {
+    const int jb = std::min(kBlock, q - j0);
+    double xx[kBlock] = {0, 0, 0, 0, 0, 0, 0, 0};
+    double* col[kBlock];
+    for (int b = 0; b < jb; ++b) col[b] = R_.col(j0 + b).data();
+    for (int i = j0 + jb - 1; i >= 0; --i) {
+      const double ci = c[i], si = p[i];
+      for (int b = std::max(0, i - j0); b < jb; ++b) {
+        const double r = col[b][i];
+        const double t = ci * xx[b] + si * r;
+        col[b][i] = ci * r - si * xx[b];
+        xx[b] = t;
+      }
     }
   }
   for (int j = 0; j < q; ++j)
@@ -729,25 +745,44 @@ void DenseActiveSetSolver::DropSides() {
     const int q_new = c;
     // Column by column (contiguous): first the rotations of the columns on
     // its left, in order, then the new ones zeroing its subdiagonal.
+    // kBlock columns at a time take the rotations of the columns before
+    // them together (independent chains), then their own in turn.
+    constexpr int kBlock = 4;
     int num_rot = 0;
-    for (int col = 0; col < q_new; ++col) {
-      double* x = R_.col(col).data();
-      for (int k = 0; k < num_rot; ++k) {
+    for (int c0 = 0; c0 < q_new; c0 += kBlock) {
+      const int cb = std::min(kBlock, q_new - c0);
+      double* x[kBlock];
+      for (int b = 0; b < cb; ++b) x[b] = R_.col(c0 + b).data();
+      const int before = num_rot;
+      for (int k = 0; k < before; ++k) {
         const int r = rot_row_[k];
-        const double p = x[r - 1], t = x[r];
-        x[r - 1] = rot_c_[k] * p + rot_s_[k] * t;
-        x[r] = -rot_s_[k] * p + rot_c_[k] * t;
+        const double cs = rot_c_[k], sn = rot_s_[k];
+        for (int b = 0; b < cb; ++b) {
+          const double p = x[b][r - 1], t = x[b][r];
+          x[b][r - 1] = cs * p + sn * t;
+          x[b][r] = -sn * p + cs * t;
+        }
       }
-      for (int r = old_index_[col]; r > col; --r) {
-        const double a = x[r - 1], b = x[r];
-        if (b == 0.0) continue;
-        const double h = std::hypot(a, b);
-        rot_row_[num_rot] = r;
-        rot_c_[num_rot] = a / h;
-        rot_s_[num_rot] = b / h;
-        ++num_rot;
-        x[r - 1] = h;
-        x[r] = 0.0;
+      for (int b = 0; b < cb; ++b) {
+        const int col = c0 + b;
+        double* y = x[b];
+        for (int k = before; k < num_rot; ++k) {
+          const int r = rot_row_[k];
+          const double p = y[r - 1], t = y[r];
+          y[r - 1] = rot_c_[k] * p + rot_s_[k] * t;
+          y[r] = -rot_s_[k] * p + rot_c_[k] * t;
+        }
+        for (int r = old_index_[col]; r > col; --r) {
+          const double a = y[r - 1], bb = y[r];
+          if (bb == 0.0) continue;
+          const double h = std::sqrt(a * a + bb * bb);
+          rot_row_[num_rot] = r;
+          rot_c_[num_rot] = a / h;
+          rot_s_[num_rot] = bb / h;
+          ++num_rot;
+          y[r - 1] = h;
+          y[r] = 0.0;
+        }
       }
     }
     for (int col = q_new; col < q; ++col) R_.col(col).head(q).setZero();

@@ -203,6 +203,7 @@ class DenseActiveSetSolver {
   Eigen::VectorXd l_diag_;                                  // L's diagonal
   std::vector<int> p_outer_, p_inner_, a_outer_, a_inner_;  // cached patterns
   std::vector<double> p_values_, a_values_;
+  bool a_cache_finite_ = false;  // a_values_ holds finite values only
   std::vector<unsigned char> b_valid_;
   Eigen::VectorXd a_, at_, x_, x_center_, w_, z_, v_, rt_, r_, u_, ax_, az_;
   Eigen::VectorXd x0_, u0_, s0_lo_, s0_up_;  // homotopy start point and slacks

@@ -168,6 +168,22 @@ TEST(DenseWarmStart, NonConvexValuesAfterACachedFactorisationAreRejected) {
   EXPECT_NEAR(r.x[1], 0.5, 1e-9);
 }
 
+TEST(DenseWarmStart, NonFiniteRowValuesAreRejectedEveryTimeTheyAreGiven) {
+  // Unchanged values are not checked again: a cached non-finite one must be.
+  model::QpData qp = testing::RandomQp(10, 8, 10, 8);
+  DenseActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  const double kept = qp.A.valuePtr()[3];
+  qp.A.valuePtr()[3] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(solver.Solve(qp, &r), SolveStatus::kInvalidProblem);
+  EXPECT_EQ(solver.Solve(qp, &r), SolveStatus::kInvalidProblem);  // same values again
+  qp.A.valuePtr()[3] = kept;
+  ASSERT_EQ(solver.Solve(qp, &r), SolveStatus::kSolved);
+  ExpectSameSolution(r, SolveCold(qp));
+}
+
 TEST(DenseWarmStart, InfeasibilityAfterAWarmSolveIsReported) {
   model::QpData qp = testing::PrimalInfeasibleQp();
   qp.u[0] = 1.0;  // x1 + x2 ≤ 1 with x ≥ 0: feasible
