@@ -398,7 +398,8 @@ bool DenseActiveSetSolver::TryAppend(const Side& s) {
   const int q = q_;
   if (q > 0) {
     // No primal step follows: R's new column rt = R⁻ᵀ B_Wᵀ b and
-    // ρ² = ‖b‖² − ‖rt‖² suffice unless cancellation is heavy.
+    // ρ² = ‖b‖² − ‖rt‖² suffice unless cancellation is heavy. (A looser
+    // test, ρ² > 1e-3‖b‖², cost a degenerate LP, QBRANDY, its solution.)
     rt_.head(q).noalias() = BW_.leftCols(q).transpose() * Eigen::Map<const Eigen::VectorXd>(b, n_);
     rt_.head(q) *= s.sign;
     R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().transpose().solveInPlace(rt_.head(q));
