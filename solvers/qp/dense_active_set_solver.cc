@@ -356,20 +356,24 @@ bool DenseActiveSetSolver::Violated(const Side& s, const model::QpData& qp, doub
   return *slack < -1e-3 * settings_.eps_abs;
 }
 
-double DenseActiveSetSolver::Project(const double* b_raw, double sign) {
+double DenseActiveSetSolver::Project(const double* b_raw, double sign, bool first_pass_done) {
   const int n = n_, q = q_;
   Eigen::Map<const Eigen::VectorXd> b(b_raw, n);
   w_ = sign * b;
   const double b_norm = w_.norm();
-  rt_.head(q).setZero();
+  if (!first_pass_done) rt_.head(q).setZero();
   r_.head(q).setZero();
   if (q == 0) return b_norm;
   const auto BW = BW_.leftCols(q);
   auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
   for (int pass = 0; pass < 2; ++pass) {
-    v_.head(q).noalias() = BW.transpose() * w_;
-    R.transpose().solveInPlace(v_.head(q));  // v ← R⁻ᵀ B_Wᵀ w
-    rt_.head(q) += v_.head(q);
+    if (pass == 0 && first_pass_done) {
+      v_.head(q) = rt_.head(q);  // R⁻ᵀ B_Wᵀ w, given
+    } else {
+      v_.head(q).noalias() = BW.transpose() * w_;
+      R.transpose().solveInPlace(v_.head(q));  // v ← R⁻ᵀ B_Wᵀ w
+      rt_.head(q) += v_.head(q);
+    }
     R.solveInPlace(v_.head(q));  // v ← R⁻¹ R⁻ᵀ B_Wᵀ w
     r_.head(q) += v_.head(q);
     w_.noalias() -= BW * v_.head(q);
@@ -409,7 +413,7 @@ bool DenseActiveSetSolver::TryAppend(const Side& s) {
       return true;
     }
   }
-  const double rho = Project(b, s.sign);
+  const double rho = Project(b, s.sign, /*first_pass_done=*/q > 0);
   if (!(rho > 1e-10 * std::max(1.0, b_norm))) return false;
   Append(s, rho, 0.0);
   return true;
@@ -665,7 +669,9 @@ bool DenseActiveSetSolver::ApplyShift(const model::QpData& qp) {
   }
   // 4. Checked, not trusted: a side whose new normal differs from its
   // continued one (or whose bound is gone) leaves too, to come back (if
-  // named by the target or an equality) with its own normal.
+  // named by the target or an equality) with its own normal. A kept side
+  // keeps its continued normal, which R factorises exactly (within 1e-12
+  // of the new one, checked again every solve).
   num_out = 0;
   for (int k = 0; k < q; ++k) {
     const Side& s = active_[k];
@@ -673,10 +679,8 @@ bool DenseActiveSetSolver::ApplyShift(const model::QpData& qp) {
     const Eigen::Map<const Eigen::VectorXd> b(Normal(s.row), n);
     const double scale = std::max(1.0, b.lpNorm<Eigen::Infinity>());
     const double diff = (BW_.col(k) - s.sign * b).lpNorm<Eigen::Infinity>();
-    const bool same = diff <= 1e-12 * scale;
-    drop_mask_[k] = unbounded || !same ? 1 : 0;
+    drop_mask_[k] = unbounded || !(diff <= 1e-12 * scale) ? 1 : 0;
     num_out += drop_mask_[k];
-    if (same) BW_.col(k) = s.sign * b;
   }
   if (num_out > 0) DropSides();
   shift_continued_ = q_;

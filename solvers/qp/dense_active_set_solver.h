@@ -143,8 +143,9 @@ class DenseActiveSetSolver {
   // on qp's original data (rpx_ ← Aᵀy).
   bool IsFarkasCertificate(const model::QpData& qp, const Side& p);
   // v ← B_Wᵀ b, rt ← R⁻ᵀ v, r ← R⁻¹ rt, w ← b − B_W r (one correction if
-  // cancellation). Returns ‖w‖.
-  double Project(const double* b, double sign);
+  // cancellation). Returns ‖w‖. first_pass_done: rt_ already holds
+  // R⁻ᵀ B_Wᵀ (sign·b).
+  double Project(const double* b, double sign, bool first_pass_done = false);
   bool TryAppend(const Side& s);  // structural add (no primal step); false if dependent
   void Append(const Side& s, double rho, double u_plus);  // R column [rt_; rho]
   void ComputeMultipliers(const model::QpData& qp);  // u of the equality-constrained minimiser of W
