@@ -21,6 +21,16 @@ sim::SimulateOverrides Flags(const std::string& controller, const std::string& s
   return f;
 }
 
+// RunSimulation takes the nominal plan from the registered plan provider;
+// registered once per process (a second registration throws).
+void UseScenarioPlanner() {
+  if (!sim::HasPlanProvider()) {
+    sim::RegisterPlanProvider("agreement_test", [](const scenario::Scenario& sc) {
+      return footsteps::PlanScenario(sc).plan;
+    });
+  }
+}
+
 TEST(ControllerHooks, ObserverSeesEveryQpTheRunSolves) {
   const ObservedRun run = RunObserved(SeedScenario("seed_push_sagittal"), Flags("dcm", "dense"));
   const sim::SimulationLog& log = run.report.result.log;
@@ -77,9 +87,7 @@ TEST(ControllerHooks, FactoriesShowTheirQpAndTail) {
 }
 
 TEST(ControllerHooks, SummaryNamesTheTailUsed) {
-  sim::RegisterPlanProvider("agreement_test", [](const scenario::Scenario& sc) {
-    return footsteps::PlanScenario(sc).plan;
-  });
+  UseScenarioPlanner();
   scenario::Scenario s = SeedScenario("seed_nominal");
   s.timing.duration_s = 0.05;  // 5 ticks: only the report matters here
   sim::SimulateOverrides f = Flags("ismpc", "sparse");
@@ -92,9 +100,7 @@ TEST(ControllerHooks, SummaryNamesTheTailUsed) {
 }
 
 TEST(ControllerHooks, SummaryNamesTheBackendsThatSolved) {
-  sim::RegisterPlanProvider("agreement_test", [](const scenario::Scenario& sc) {
-    return footsteps::PlanScenario(sc).plan;
-  });
+  UseScenarioPlanner();
   scenario::Scenario s = SeedScenario("seed_nominal");
   s.timing.duration_s = 0.05;
   sim::SimulateOverrides f = Flags("ismpc", "auto");
