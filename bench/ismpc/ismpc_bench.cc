@@ -16,8 +16,10 @@
 //      warm: the Solution of the previous tick of the window, shifted by
 //            one sample (ismpc::ShiftSolutionBySample), is passed in (its
 //            duals name the starting active set for dense, x/duals for ipopt
-//            with warm_start = yes) and the initial guess is the previous
-//            solution shifted by one sample, as in IsmpcController;
+//            with warm_start = yes), the dense solver is told the shift
+//            (ismpc::SampleShiftMaps, qp::SetWarmStartShift) and the initial
+//            guess is the previous solution shifted by one sample: what
+//            IsmpcController does with SetShiftSink(qp::SetWarmStartShift);
 //      cold: a fresh Solution, warm starts off, ZMP velocities guessed zero.
 //    The sparse interior-point solver has no warm start: it is run once
 //    ("cold").

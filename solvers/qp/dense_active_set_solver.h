@@ -50,7 +50,11 @@
 // equality-constrained minimiser are computed, and the inequality with the
 // most negative multiplier is dropped until all are nonnegative -- which is a
 // dual-feasible start for the method; then the most violated constraint rule
-// continues. Real time: after Setup, Solve allocates no heap memory.
+// continues. A kept factorisation is reused rather than rebuilt: the kept set
+// alone is followed parametrically (Homotopy); a set given from duals is
+// reached from it by structural drops and appends (InstallTarget); a
+// horizon shift (SetWarmStartShift) is applied to it first. Real time: after
+// Setup, Solve allocates no heap memory.
 #ifndef STEPLAB_QP_DENSE_ACTIVE_SET_SOLVER_H_
 #define STEPLAB_QP_DENSE_ACTIVE_SET_SOLVER_H_
 

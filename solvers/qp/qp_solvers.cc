@@ -121,7 +121,11 @@ void QpAdapter<SparseIpmSolver>::WarmStart(const model::Solution*, int, int) {}
 // The dense solver starts from the active set of the duals it is given, when
 // sized for this problem and warm_start is on; otherwise from its own last
 // one. Duals equal to the ones it returned last name that same set: it is
-// kept (with its order and factorisation) rather than rebuilt from the duals.
+// kept (with its order and factorisation) and followed parametrically to
+// the new data. Other duals (e.g. the last ones shifted by a sample, as
+// IsmpcController passes them) are reached from the kept set by structural
+// drops and appends; with SetWarmStartShift the kept set first follows the
+// shift.
 template <>
 void QpAdapter<DenseActiveSetSolver>::WarmStart(const model::Solution* solution, int rows, int n) {
   if (!core_.settings().warm_start) return;
