@@ -161,7 +161,28 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
     K_idx_[next[r]] = n + r;
   }
   K_val_.assign(K_idx_.size(), 0.0);
-  kkt_.Analyze(Nr, K_ptr_, K_idx_);
+  // The entries of K that are nonzero for `qp`'s values (free rows count as
+  // zero), for the ordering: a controller's pattern holds many exact zeros.
+  std::vector<unsigned char> likely_nonzero(K_idx_.size(), 0);
+  {
+    const double* pv = qp.P.valuePtr();
+    const double* av = qp.A.valuePtr();
+    auto on = [&](int k) {
+      const int i = A_inner_[k];
+      return av[k] != 0.0 && !(IsInfiniteBound(qp.l[i]) && IsInfiniteBound(qp.u[i]));
+    };
+    for (int k = 0; k < nnzP; ++k)
+      if (pv[k] != 0.0) likely_nonzero[K_of_P_[k]] = 1;
+    for (int k = 0; k < nnzA; ++k)
+      if (K_of_A_[k] >= 0 && on(k)) likely_nonzero[K_of_A_[k]] = 1;
+    for (int i = 0; i < m; ++i) {
+      int t = E_pair_ptr_[i];
+      for (int p = E_ptr_[i]; p < E_ptr_[i + 1]; ++p)
+        for (int q = p; q < E_ptr_[i + 1]; ++q, ++t)
+          if (on(E_val_[p]) && on(E_val_[q])) likely_nonzero[E_pair_pos_[t]] = 1;
+    }
+  }
+  kkt_.Analyze(Nr, K_ptr_, K_idx_, &likely_nonzero);
   kkt_sign_.assign(Nr, -1);
   std::fill(kkt_sign_.begin(), kkt_sign_.begin() + n, 1);
   red_.setZero(Nr);
@@ -339,14 +360,17 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
       }
     }
     for (int j = 0; j < n; ++j) col_norm_[j] = 1.0 / std::sqrt(ClipNorm(col_norm_[j]));
-    for (int i = 0; i < m; ++i) row_norm_[i] = 1.0 / std::sqrt(ClipNorm(row_norm_[i]));
+    for (int c = 0; c < num_con_; ++c) {  // free rows have no entries in Ac_: E = 1
+      const int i = con_rows_[c];
+      row_norm_[i] = 1.0 / std::sqrt(ClipNorm(row_norm_[i]));
+    }
     for (int j = 0; j < n; ++j) {
       for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
         pv[k] *= col_norm_[P_inner_[k]] * col_norm_[j];
       for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) av[k] *= row_norm_[Ac_idx_[k]] * col_norm_[j];
     }
     D_.array() *= col_norm_.array();
-    E_.array() *= row_norm_.array();
+    for (int c = 0; c < num_con_; ++c) E_[con_rows_[c]] *= row_norm_[con_rows_[c]];
   }
   // Cost scaling: 1 / max(mean column norm of P, ‖Dq‖∞).
   cost_scale_ = 1.0;

@@ -23,8 +23,10 @@
 // Which rows are eliminated depends on the pattern and on the row types
 // given to Setup only; a row that changes type later is still handled
 // (an eliminated equality gets W̃ = 1/δ). It is factorised by sparse LDLᵀ
-// (sparse_ldl.h: AMD ordering and symbolic analysis once in Setup, numeric
-// refactorisation per iteration), with iterative refinement against the
+// (sparse_ldl.h: AMD ordering and symbolic analysis once in Setup, the
+// ordering of the entries nonzero in Setup's QP when its pattern holds many
+// exact zeros; per Solve the elimination tree of that Solve's nonzeros;
+// numeric refactorisation per iteration), with iterative refinement against the
 // full unregularised system. Entries that are exactly zero (a pattern shared
 // by many QPs, as a controller's, holds many) cost nothing in the
 // factorisation or the products: Solve keeps a copy of A's nonzeros. The data are equilibrated by Ruiz

@@ -12,7 +12,52 @@ extern "C" {  // ldl.h has no C++ guard
 
 namespace steplab::qp {
 
-void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx) {
+namespace {
+
+// Bound on the symbolic factor (all entries of the pattern: the memory of L)
+// that the ordering of the likely nonzeros may cost: this factor times the
+// one under the pattern's own ordering, or kSymbolicAllowance entries.
+constexpr long kMaxSymbolicGrowth = 4;
+constexpr long kSymbolicAllowance = 1L << 21;
+// The second ordering is tried when at least this share of the entries is
+// expected to be zero.
+constexpr double kMinZeroShare = 0.1;
+
+void AmdOrder(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx,
+              std::vector<int>* perm) {
+  if (N == 0) return;
+  double control[AMD_CONTROL], info[AMD_INFO];
+  amd_defaults(control);
+  const int status = amd_order(N, col_ptr.data(), row_idx.data(), perm->data(), control, info);
+  if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
+    throw std::invalid_argument("SparseLdl::Analyze: AMD ordering failed (status " +
+                                std::to_string(status) + ")");
+}
+
+// Entries of L for the upper pattern (col_ptr, row_idx) permuted by pinv.
+long SymbolicNonzeros(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx,
+                      const std::vector<int>& pinv) {
+  std::vector<int> cp(N + 1, 0), ci(col_ptr[N]);
+  for (int j = 0; j < N; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k)
+      ++cp[std::max(pinv[row_idx[k]], pinv[j]) + 1];
+  for (int j = 0; j < N; ++j) cp[j + 1] += cp[j];
+  std::vector<int> next(cp.begin(), cp.end() - 1);
+  for (int j = 0; j < N; ++j)
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int a = pinv[row_idx[k]], b = pinv[j];
+      ci[next[std::max(a, b)]++] = std::min(a, b);
+    }
+  std::vector<int> lp(N + 1), parent(N), lnz(N), flag(N);
+  ldl_symbolic(N, cp.data(), ci.data(), lp.data(), parent.data(), lnz.data(), flag.data(), nullptr,
+               nullptr);
+  return lp[N];
+}
+
+}  // namespace
+
+void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx,
+                        const std::vector<unsigned char>* likely_nonzero) {
   if (N < 0 || static_cast<int>(col_ptr.size()) != N + 1 ||
       static_cast<int>(row_idx.size()) < col_ptr[N])
     throw std::invalid_argument("SparseLdl::Analyze: inconsistent CSC pattern");
@@ -34,15 +79,32 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   // AMD ordering of the symmetric pattern (AMD symmetrises the upper pattern).
   perm_.assign(N, 0);
   pinv_.assign(N, 0);
-  if (N > 0) {
-    double control[AMD_CONTROL], info[AMD_INFO];
-    amd_defaults(control);
-    const int status = amd_order(N, col_ptr.data(), row_idx.data(), perm_.data(), control, info);
-    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED)
-      throw std::invalid_argument("SparseLdl::Analyze: AMD ordering failed (status " +
-                                  std::to_string(status) + ")");
-  }
+  AmdOrder(N, col_ptr, row_idx, &perm_);
   for (int k = 0; k < N; ++k) pinv_[perm_[k]] = k;
+  long zeros = 0;  // off-diagonal entries not flagged
+  if (likely_nonzero != nullptr)
+    for (int j = 0; j < N; ++j)
+      for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k)
+        zeros += row_idx[k] != j && !(*likely_nonzero)[k];
+  if (likely_nonzero != nullptr && N > 0 && zeros >= kMinZeroShare * nnz) {
+    // The ordering of the entries expected to be nonzero, if the whole
+    // pattern's symbolic factor under it stays within kMaxSymbolicGrowth of
+    // the one under the whole pattern's own ordering.
+    std::vector<int> sub_ptr(N + 1, 0), sub_idx, sub_perm(N), sub_pinv(N);
+    for (int j = 0; j < N; ++j) {
+      for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k)
+        if (row_idx[k] == j || (*likely_nonzero)[k]) sub_idx.push_back(row_idx[k]);
+      sub_ptr[j + 1] = static_cast<int>(sub_idx.size());
+    }
+    AmdOrder(N, sub_ptr, sub_idx, &sub_perm);
+    for (int k = 0; k < N; ++k) sub_pinv[sub_perm[k]] = k;
+    const long own = SymbolicNonzeros(N, col_ptr, row_idx, pinv_);
+    const long sub = SymbolicNonzeros(N, col_ptr, row_idx, sub_pinv);
+    if (sub <= kMaxSymbolicGrowth * own || sub <= kSymbolicAllowance) {
+      perm_ = sub_perm;
+      pinv_ = sub_pinv;
+    }
+  }
 
   // Upper triangle of C = A(perm, perm): entry (i, j) goes to (min, max) of
   // (pinv[i], pinv[j]); count, place, then sort each column.
@@ -83,13 +145,15 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   Cx_.assign(nnz, 0.0);
 
   // Symbolic factorisation (elimination tree, column counts) of C.
-  Lp_.assign(N + 1, 0);
-  Parent_.assign(N, 0);
+  Lp_full_.assign(N + 1, 0);
+  Parent_full_.assign(N, 0);
   Lnz_.assign(N, 0);
   Flag_.assign(N, 0);
   Pattern_.assign(N, 0);
-  ldl_symbolic(N, Cp_.data(), Ci_.data(), Lp_.data(), Parent_.data(), Lnz_.data(), Flag_.data(),
-               nullptr, nullptr);
+  ldl_symbolic(N, Cp_.data(), Ci_.data(), Lp_full_.data(), Parent_full_.data(), Lnz_.data(),
+               Flag_.data(), nullptr, nullptr);
+  Lp_ = Lp_full_;
+  Parent_ = Parent_full_;
   Li_.assign(std::max(1, Lp_[N]), 0);
   Lx_.assign(std::max(1, Lp_[N]), 0.0);
   D_.assign(N, 0.0);
@@ -122,17 +186,14 @@ int SparseLdl::RowPattern(int k) {
   return top;
 }
 
+// The nonzero entries of C per column, the elimination tree and column
+// offsets of L for them (within the whole pattern's, under the same
+// ordering), then each row's pattern in that tree.
 void SparseLdl::AnalyzeNonzeros(const double* values) {
   const int N = N_;
   const int nnz = static_cast<int>(map_.size());
   for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
   int count = 0;
-  for (int k = 0; k < N; ++k) {
-    Rp_[k] = count;
-    for (int top = RowPattern(k); top < N; ++top) Ri_[count++] = Pattern_[top];
-  }
-  Rp_[N] = count;
-  count = 0;
   for (int k = 0; k < N; ++k) {
     Np_[k] = count;
     for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
@@ -142,10 +203,24 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
     }
   }
   Np_[N] = count;
+  if (N > 0)
+    ldl_symbolic(N, Np_.data(), Ni_.data(), Lp_.data(), Parent_.data(), Lnz_.data(), Flag_.data(),
+                 nullptr, nullptr);
+  count = 0;
+  for (int k = 0; k < N; ++k) {
+    Rp_[k] = count;
+    for (int top = RowPattern(k); top < N; ++top) Ri_[count++] = Pattern_[top];
+  }
+  Rp_[N] = count;
   have_rows_ = true;
 }
 
 bool SparseLdl::Factor(const double* values) {
+  if (have_rows_) {  // back to the whole pattern's tree
+    std::copy(Lp_full_.begin(), Lp_full_.end(), Lp_.begin());
+    std::copy(Parent_full_.begin(), Parent_full_.end(), Parent_.begin());
+    have_rows_ = false;
+  }
   const int nnz = static_cast<int>(map_.size());
   for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
   const int done = ldl_numeric(N_, Cp_.data(), Ci_.data(), Cx_.data(), Lp_.data(), Parent_.data(),

@@ -21,8 +21,14 @@ class SparseLdl {
  public:
   // The pattern of the UPPER triangle of an N×N symmetric matrix in CSC
   // (col_ptr has N + 1 entries); every diagonal entry must be present.
-  // Throws std::invalid_argument otherwise.
-  void Analyze(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx);
+  // Throws std::invalid_argument otherwise. With `likely_nonzero` (a flag
+  // per entry of row_idx), the ordering is that of the flagged entries (a
+  // pattern whose values hold many exact zeros factors with far less work
+  // under it) if at least 10 % of the entries are not flagged, unless it
+  // makes the symbolic factor of the whole pattern more than 4× larger (and
+  // above 2²¹ entries); every matrix of the pattern can still be factorised.
+  void Analyze(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx,
+               const std::vector<unsigned char>* likely_nonzero = nullptr);
 
   // Numeric factorisation from values in the order of Analyze's row_idx.
   // Returns false on a zero (or non-finite) pivot.
@@ -38,8 +44,8 @@ class SparseLdl {
   // Row patterns of L for the matrices whose nonzeros lie where `values`
   // (as for Factor) is nonzero, and the permuted matrix reduced to those
   // entries: FactorSigned then skips the elimination-tree walks and reads
-  // only those entries of its `values`. Valid until the next Analyze; a
-  // matrix with a nonzero outside them must not be factorised by
+  // only those entries of its `values`. Valid until the next Analyze or
+  // Factor; a matrix with a nonzero outside them must not be factorised by
   // FactorSigned (its other entries are ignored).
   void AnalyzeNonzeros(const double* values);
 
@@ -51,7 +57,7 @@ class SparseLdl {
   void Solve(double* b);
 
   int size() const { return N_; }
-  long factor_nonzeros() const { return N_ > 0 ? Lp_[N_] : 0; }  // symbolic (all patterns)
+  long factor_nonzeros() const { return N_ > 0 ? Lp_full_[N_] : 0; }  // symbolic (all patterns)
   long factor_entries() const;  // entries of the last factor (exact zeros skipped)
 
  private:
@@ -61,6 +67,9 @@ class SparseLdl {
   std::vector<int> perm_, pinv_;          // AMD ordering and its inverse
   std::vector<int> Cp_, Ci_, map_;        // permuted upper pattern; value k -> C index
   std::vector<double> Cx_;
+  // Column offsets and elimination tree of L: of the whole pattern (_full_)
+  // and the ones in use (the nonzeros' after AnalyzeNonzeros).
+  std::vector<int> Lp_full_, Parent_full_;
   std::vector<int> Lp_, Parent_, Lnz_, Li_, Pattern_, Flag_;
   std::vector<double> Lx_, D_, Y_, work_;
   std::vector<signed char> sign_perm_;
