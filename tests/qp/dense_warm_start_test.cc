@@ -365,8 +365,11 @@ TEST(DenseWarmStart, ShiftWithoutDualsOrOnADenseHessianStillGivesTheSolution) {
       mpc.qp.P.makeCompressed();
     }
     const ShiftRun run = RunShifted(&mpc, 8, /*duals=*/false, /*identity_columns=*/false);
-    if (dense_p) EXPECT_EQ(run.max_continued, 0);
-    if (!dense_p) EXPECT_GT(run.min_continued, 0);
+    if (dense_p) {
+      EXPECT_EQ(run.max_continued, 0);
+    } else {
+      EXPECT_GT(run.min_continued, 0);
+    }
   }
 }
 
