@@ -83,36 +83,65 @@ model::QpResiduals ComputeResiduals(const model::QpData& qp, const Eigen::Vector
   return ResidualsFromProducts(qp, x, y, *Ax, *Px, *Aty, scales);
 }
 
-model::QpResiduals ResidualsFromProducts(const model::QpData& qp, const Eigen::VectorXd& x,
-                                         const Eigen::VectorXd& y, const Eigen::VectorXd& Ax,
-                                         const Eigen::VectorXd& Px, const Eigen::VectorXd& Aty,
-                                         ResidualScales* scales) {
+namespace {
+
+// The residuals from x, y and the products Ax, Px, Aᵀy given element-wise
+// (functors of the index), so that scaled products are read as unscaled
+// ones without a copy.
+template <typename X, typename Y, typename AX, typename PX, typename ATY>
+model::QpResiduals Residuals(const model::QpData& qp, X x, Y y, AX Ax, PX Px, ATY Aty,
+                             ResidualScales* scales) {
   const int n = qp.n(), m = qp.m();
   model::QpResiduals res;
   ResidualScales sc;
   double support = 0.0;
   for (int i = 0; i < m; ++i) {
-    const double ax = Ax[i];
+    const double ax = Ax(i), yi = y(i);
     double proj = ax;
     if (!model::IsInfiniteBound(qp.u[i]) && ax > qp.u[i]) proj = qp.u[i];
     if (!model::IsInfiniteBound(qp.l[i]) && ax < qp.l[i]) proj = qp.l[i];
     res.primal = std::max(res.primal, std::abs(ax - proj));
     sc.primal = std::max({sc.primal, std::abs(ax), std::abs(proj)});
-    if (y[i] > 0 && !model::IsInfiniteBound(qp.u[i])) support += qp.u[i] * y[i];
-    if (y[i] < 0 && !model::IsInfiniteBound(qp.l[i])) support += qp.l[i] * y[i];
+    if (yi > 0 && !model::IsInfiniteBound(qp.u[i])) support += qp.u[i] * yi;
+    if (yi < 0 && !model::IsInfiniteBound(qp.l[i])) support += qp.l[i] * yi;
   }
   double xPx = 0.0, qx = 0.0;
   for (int j = 0; j < n; ++j) {
-    const double g = Px[j] + qp.q[j] + Aty[j];
+    const double px = Px(j), aty = Aty(j), xj = x(j);
+    const double g = px + qp.q[j] + aty;
     res.dual = std::max(res.dual, std::abs(g));
-    sc.dual = std::max({sc.dual, std::abs(Px[j]), std::abs(Aty[j]), std::abs(qp.q[j])});
-    xPx += x[j] * Px[j];
-    qx += qp.q[j] * x[j];
+    sc.dual = std::max({sc.dual, std::abs(px), std::abs(aty), std::abs(qp.q[j])});
+    xPx += xj * px;
+    qx += qp.q[j] * xj;
   }
   res.gap = std::abs(xPx + qx + support);
   sc.gap = std::max({std::abs(xPx), std::abs(qx), std::abs(support)});
   if (scales) *scales = sc;
   return res;
+}
+
+}  // namespace
+
+model::QpResiduals ResidualsFromProducts(const model::QpData& qp, const Eigen::VectorXd& x,
+                                         const Eigen::VectorXd& y, const Eigen::VectorXd& Ax,
+                                         const Eigen::VectorXd& Px, const Eigen::VectorXd& Aty,
+                                         ResidualScales* scales) {
+  auto at = [](const Eigen::VectorXd& v) { return [&v](int i) { return v[i]; }; };
+  return Residuals(qp, at(x), at(y), at(Ax), at(Px), at(Aty), scales);
+}
+
+model::QpResiduals ResidualsFromScaledProducts(const model::QpData& qp, const Eigen::VectorXd& x,
+                                               const Eigen::VectorXd& y,
+                                               const Eigen::VectorXd& D, const Eigen::VectorXd& E,
+                                               double c, const Eigen::VectorXd& Ax_s,
+                                               const Eigen::VectorXd& Px_s,
+                                               const Eigen::VectorXd& Aty_s,
+                                               ResidualScales* scales) {
+  auto at = [](const Eigen::VectorXd& v) { return [&v](int i) { return v[i]; }; };
+  return Residuals(
+      qp, at(x), at(y), [&](int i) { return Ax_s[i] / E[i]; },
+      [&](int j) { return Px_s[j] / D[j] / c; }, [&](int j) { return Aty_s[j] / D[j] / c; },
+      scales);
 }
 
 }  // namespace steplab::qp

@@ -61,6 +61,17 @@ model::QpResiduals ResidualsFromProducts(const model::QpData& qp, const Eigen::V
                                          const Eigen::VectorXd& Px, const Eigen::VectorXd& Aty,
                                          ResidualScales* scales);
 
+// The same from the products of scaled data Ā = EAD, P̄ = cDPD (diagonal
+// D, E, c > 0): Ax = E⁻¹(Āx̄), Px = D⁻¹(P̄x̄)/c, Aᵀy = D⁻¹(Āᵀȳ)/c, read
+// element by element (no unscaled copies); x and y are unscaled.
+model::QpResiduals ResidualsFromScaledProducts(const model::QpData& qp, const Eigen::VectorXd& x,
+                                               const Eigen::VectorXd& y,
+                                               const Eigen::VectorXd& D, const Eigen::VectorXd& E,
+                                               double c, const Eigen::VectorXd& Ax_s,
+                                               const Eigen::VectorXd& Px_s,
+                                               const Eigen::VectorXd& Aty_s,
+                                               ResidualScales* scales);
+
 // ½xᵀPx + qᵀx + r given Px.
 inline double ObjectiveFromProduct(const model::QpData& qp, const Eigen::VectorXd& x,
                                    const Eigen::VectorXd& Px) {

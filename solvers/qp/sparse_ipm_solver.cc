@@ -693,16 +693,10 @@ double SparseIpmSolver::StepToBoundary() const {
   return alpha;
 }
 
-// The unscaled point and its products from the scaled ones (Ā = EAD,
-// P̄ = cDPD): Ax = E⁻¹Āx̄, Px = D⁻¹P̄x̄ / c, Aᵀy = D⁻¹Āᵀȳ / c.
-void SparseIpmSolver::Unscale(const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                              const Eigen::VectorXd& ax, const Eigen::VectorXd& px,
-                              const Eigen::VectorXd& aty) {
+// The unscaled point from the scaled one (x = D x̄, y = E ȳ / c).
+void SparseIpmSolver::Unscale(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   xu_ = D_.cwiseProduct(x);
   yu_ = E_.cwiseProduct(y) / cost_scale_;
-  axu_ = ax.cwiseQuotient(E_);
-  pxu_ = px.cwiseQuotient(D_) / cost_scale_;
-  atyu_ = aty.cwiseQuotient(D_) / cost_scale_;
 }
 
 bool SparseIpmSolver::Converged(const model::QpResiduals& res, const ResidualScales& sc) const {
@@ -912,8 +906,8 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
   best_y_ = yu_;
   for (;; ++iter) {
     Residuals();
-    Unscale(x_, y_, ax_, px_, aty_);
-    res = ResidualsFromProducts(qp, xu_, yu_, axu_, pxu_, atyu_, &scales);
+    Unscale(x_, y_);
+    res = ResidualsFromScaledProducts(qp, xu_, yu_, D_, E_, cost_scale_, ax_, px_, aty_, &scales);
     const double merit = std::max({res.primal / (s.eps_abs + s.eps_rel * scales.primal),
                                    res.dual / (s.eps_abs + s.eps_rel * scales.dual),
                                    res.gap / (s.eps_abs + s.eps_rel * scales.gap)});
@@ -963,7 +957,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
         break;
       }
       polish_failed_ = true;
-      Unscale(x_, y_, ax_, px_, aty_);
+      Unscale(x_, y_);
     } else if (!same) {
       polish_failed_ = false;
     }

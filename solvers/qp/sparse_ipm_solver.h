@@ -115,8 +115,7 @@ class SparseIpmSolver {
   void SolveReduced(const double* rhs, double* sol);  // full layout in and out
   void NewtonDirection(bool refine);
   double StepToBoundary() const;
-  void Unscale(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& ax,
-               const Eigen::VectorXd& px, const Eigen::VectorXd& aty);
+  void Unscale(const Eigen::VectorXd& x, const Eigen::VectorXd& y);
   bool Converged(const model::QpResiduals& res, const ResidualScales& scales) const;
   bool Polish(const model::QpData& qp, model::QpResiduals* res, ResidualScales* scales);
   bool PrimalInfeasible(const model::QpData& qp);

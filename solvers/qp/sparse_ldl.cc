@@ -193,6 +193,7 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
   const int N = N_;
   const int nnz = static_cast<int>(map_.size());
   for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
+  if (have_rows_ && SameNonzeros()) return;  // as the last call: trees and patterns hold
   int count = 0;
   for (int k = 0; k < N; ++k) {
     Np_[k] = count;
@@ -213,6 +214,20 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
   }
   Rp_[N] = count;
   have_rows_ = true;
+}
+
+// Whether the nonzeros of Cx_ are those of the last AnalyzeNonzeros.
+bool SparseLdl::SameNonzeros() const {
+  int count = 0;
+  for (int k = 0; k < N_; ++k) {
+    if (Np_[k] != count) return false;
+    for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+      if (Cx_[p] == 0.0) continue;
+      if (count >= Np_[N_] || Ns_[count] != origin_[p]) return false;
+      ++count;
+    }
+  }
+  return count == Np_[N_];
 }
 
 bool SparseLdl::Factor(const double* values) {
@@ -309,9 +324,8 @@ void SparseLdl::Solve(double* b) {
   const double* __restrict D = D_.data();
   const int* __restrict pinv = pinv_.data();
   for (int j = 0; j < N; ++j) x[pinv[j]] = b[j];
-  for (int j = 0; j < N; ++j) {
+  for (int j = 0; j < N; ++j) {  // no test for x_j = 0: it mispredicts more than it saves
     const double xj = x[j];
-    if (xj == 0.0) continue;
     for (int p = Lp[j], end = Lp[j] + Lnz[j]; p < end; ++p) x[Li[p]] -= Lx[p] * xj;
   }
   for (int j = N - 1; j >= 0; --j) {

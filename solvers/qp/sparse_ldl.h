@@ -62,6 +62,7 @@ class SparseLdl {
 
  private:
   int RowPattern(int k);
+  bool SameNonzeros() const;
 
   int N_ = 0;
   std::vector<int> perm_, pinv_;          // AMD ordering and its inverse
