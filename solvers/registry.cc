@@ -29,9 +29,15 @@ class AutoSolver : public model::Solver {
   bool Supports(model::ProblemType) const override { return true; }
   model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
     model::Solver& backend = Pick(problem);
+    last_ = &backend;
     const model::SolveStatus status = backend.Solve(problem, solution);
     solution->backend = backend.name();
     return status;
+  }
+  // To the back-end of the last solve: the shift continues that problem.
+  bool SetWarmStartShift(const std::vector<int>& row_from,
+                         const std::vector<int>& column_from) override {
+    return last_ != nullptr && last_->SetWarmStartShift(row_from, column_from);
   }
 
  private:
@@ -45,14 +51,23 @@ class AutoSolver : public model::Solver {
 
   model::SolverOptions options_;
   std::unique_ptr<model::Solver> ipopt_, dense_, sparse_;
+  model::Solver* last_ = nullptr;
 };
 
 }  // namespace
 
 const char* AutoSolverName(const model::Problem& problem) {
 #ifdef STEPLAB_HAVE_QP
-  if (problem.type() != model::ProblemType::kNLP)
-    return problem.num_variables() <= kAutoDenseMaxVariables ? "dense" : "sparse";
+  if (problem.type() != model::ProblemType::kNLP) {
+    const int n = problem.num_variables();
+    if (n <= kAutoDenseMaxVariables) return "dense";
+    if (n > kAutoDenseRowsMaxVariables) return "sparse";
+    double entries = 0;  // structural nonzeros of the linear rows
+    for (int i = 0; i < problem.num_linear_constraints(); ++i)
+      entries += static_cast<double>(problem.linear_constraint(i).A().nonZeros());
+    const double rows = problem.num_linear_rows();
+    return rows > 0 && entries >= kAutoDenseRowsMinDensity * rows * n ? "dense" : "sparse";
+  }
 #else
   (void)problem;
 #endif

@@ -7,7 +7,9 @@
 // Names: "ipopt" (solvers/ipopt, any problem); "sparse" and "dense" (steplab's
 // own QP solvers, solvers/qp, LP/QP only; present when steplab::qp is built);
 // "auto" picks per problem at Solve time:
-//   LP/QP with n ≤ 60 variables -> dense, larger LP/QP -> sparse, NLP -> ipopt
+//   LP/QP with n ≤ 60 variables, or n ≤ 1000 with dense linear rows (at
+//   least 20 % of rows × n structural entries: a condensed MPC) -> dense,
+//   other LP/QP -> sparse, NLP -> ipopt
 // (without the qp solvers, "auto" always uses ipopt). "auto" passes its
 // options to the back-end it picks, which checks them (so options meant for
 // one back-end may be rejected by another; use a concrete name then).
@@ -25,6 +27,10 @@ namespace steplab::solvers {
 
 // Largest LP/QP (number of variables) that "auto" gives to the dense solver.
 inline constexpr int kAutoDenseMaxVariables = 60;
+// Larger LP/QPs still go to the dense solver when their linear rows are dense:
+// up to this many variables, with at least this structural density of A.
+inline constexpr int kAutoDenseRowsMaxVariables = 1000;
+inline constexpr double kAutoDenseRowsMinDensity = 0.2;
 
 // Throws std::invalid_argument for an unknown name (the message lists the
 // known names) and whatever the back-end throws for bad options.

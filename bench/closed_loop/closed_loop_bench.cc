@@ -8,9 +8,10 @@
 // controller with its own; only the solver changes. Both are built by the
 // `steplab simulate` factories (lib/cli/*_controller_factory.cc).
 //
-// Quick mode (--quick or BENCH_QUICK=1): IS-MPC only with the sparse
-// formulation and solver; the full mode adds auto (the scenario's
-// formulation), Ipopt and the condensed QP.
+// Quick mode (--quick or BENCH_QUICK=1): IS-MPC with the sparse solver on the
+// sparse and offset formulations and the warm-started dense solver on the
+// condensed one; the full mode adds auto (the scenario's formulation), Ipopt
+// and the sparse solver on the condensed QP.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -98,13 +99,13 @@ int main(int argc, char** argv) {
   };
   // IS-MPC solves ~800 QPs of C = 160 per run (milliseconds each with the
   // sparse formulation, a few hundred with the condensed one): one run per
-  // case, and in quick mode only the sparse formulation with the sparse
-  // solver (the fastest IS-MPC configuration of bench_ismpc).
+  // case; quick mode keeps the fastest IS-MPC configurations of bench_ismpc.
   const int n = quick ? 3 : 10;
   std::vector<Case> cases = {
       {"dcm", "dense", "", n},  {"dcm", "sparse", "", n},
       {"dcm", "auto", "", n},   {"dcm", "ipopt", "", 1},
-      {"ismpc", "sparse", "sparse", 1},
+      {"ismpc", "sparse", "sparse", 1}, {"ismpc", "sparse", "offset", 1},
+      {"ismpc", "dense", "condensed", 1},
   };
   if (!quick) {
     cases.push_back({"ismpc", "auto", "", 1});

@@ -17,9 +17,10 @@
 //            one sample (ismpc::ShiftSolutionBySample), is passed in (its
 //            duals name the starting active set for dense, x/duals for ipopt
 //            with warm_start = yes), the dense solver is told the shift
-//            (ismpc::SampleShiftMaps, qp::SetWarmStartShift) and the initial
-//            guess is the previous solution shifted by one sample: what
-//            IsmpcController does with SetShiftSink(qp::SetWarmStartShift);
+//            (ismpc::SampleShiftMaps, model::Solver::SetWarmStartShift) and
+//            the initial guess is the previous solution's ZMP velocities
+//            (IsmpcProblem::ZmpVelocities) shifted by one sample: what
+//            IsmpcController does;
 //      cold: a fresh Solution, warm starts off, ZMP velocities guessed zero.
 //    The sparse interior-point solver has no warm start: it is run once
 //    ("cold").
@@ -32,9 +33,10 @@
 // A (tail, C) is recorded when its first benchmark runs, so a
 // --benchmark_filter also skips the closed-loop runs it does not need.
 // Quick mode (--quick or BENCH_QUICK=1): the anticipative tail, C ∈ {100,
-// 160}, a shorter window, no dense solver on the sparse formulation. Full:
+// 160}, a shorter window, no dense solver on the sparse and offset
+// formulations. Full:
 // every tail, C ∈ {50, 100, 160, 200}, Ipopt everywhere on the first ticks
-// of the window, the dense solver on the sparse formulation on those ticks
+// of the window, the dense solver on the sparse and offset formulations on those ticks
 // for C ≤ 100.
 #include <benchmark/benchmark.h>
 
@@ -183,12 +185,21 @@ class Replay {
                    rec.settings.sampling_s),
         qp_(Config(rec.settings, formulation, robot, nominal)),
         guess_x_(Eigen::VectorXd::Zero(C_)),
-        guess_y_(Eigen::VectorXd::Zero(C_)) {
+        guess_y_(Eigen::VectorXd::Zero(C_)),
+        u_x_(Eigen::VectorXd::Zero(C_)),
+        u_y_(Eigen::VectorXd::Zero(C_)) {
     context_.layout = &layout_;
     context_.eta = robot.eta();
     tick_.layout = &layout_;
     tick_.nominal = &nominal_;
     tick_.stability = &stability_;
+  }
+
+  // After a solve of the current tick: its ZMP velocities, for the next
+  // tick's initial guess (IsmpcController keeps them the same way).
+  void AfterSolve(const model::Solution& solution) {
+    have_u_ = model::IsSuccess(solution.status);
+    if (have_u_) qp_.ZmpVelocities(solution, tick_, &u_x_, &u_y_);
   }
 
   // Writes snapshot k's values; `previous` (may be null) is the previous
@@ -205,15 +216,11 @@ class Replay {
     tick_.plan = &snap.plan;
     tick_.zmp = snap.state.zmp;
     qp_.Update(tick_);
-    const model::Problem& p = qp_.problem();
-    if (previous != nullptr && model::IsSuccess(previous->status) &&
-        previous->x.size() == p.num_variables()) {
-      const int ox = p.block(qp_.blocks().zmp_velocity_x).offset;
-      const int oy = p.block(qp_.blocks().zmp_velocity_y).offset;
+    if (previous != nullptr && have_u_) {
       for (int i = 0; i < C_; ++i) {
         const int src = std::min(i + 1, C_ - 1);
-        guess_x_[i] = previous->x[ox + src];
-        guess_y_[i] = previous->x[oy + src];
+        guess_x_[i] = u_x_[src];
+        guess_y_[i] = u_y_[src];
       }
     } else {
       guess_x_.setZero();
@@ -224,9 +231,9 @@ class Replay {
         previous->status != model::SolveStatus::kNotSolved) {
       const int slot_shift = layout_.first_adaptable() - previous_first_adaptable_;
       ismpc::ShiftSolutionBySample(qp_, slot_shift, previous);
-      if (solver != nullptr) {  // the controller's shift sink (qp::SetWarmStartShift)
+      if (solver != nullptr) {  // the controller's hint (model::Solver::SetWarmStartShift)
         ismpc::SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
-        qp::SetWarmStartShift(*solver, shift_rows_, shift_columns_);
+        solver->SetWarmStartShift(shift_rows_, shift_columns_);
       }
     }
     previous_first_adaptable_ = layout_.first_adaptable();
@@ -260,6 +267,8 @@ class Replay {
   ismpc::TailContext context_;
   ismpc::IsmpcTick tick_;
   Eigen::VectorXd guess_x_, guess_y_;
+  Eigen::VectorXd u_x_, u_y_;  // ZMP velocities of the last solve (AfterSolve)
+  bool have_u_ = false;
   int previous_first_adaptable_ = -1;  // the layout's at the last Update
   std::vector<int> shift_rows_, shift_columns_;
 };
@@ -322,6 +331,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
     if (warm && k == 1) {  // prime: the tick before the window
       replay.Update(0, nullptr);
       solver->Solve(replay.problem(), &solution);
+      replay.AfterSolve(solution);
     }
     if (!warm) solution = model::Solution();
     const double ucpu0 = ThreadCpuSeconds();
@@ -331,6 +341,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
     const model::SolveStatus status = solver->Solve(replay.problem(), &solution);
     const double wall = SecondsSince(t0);
     solve_cpu_s.push_back(ThreadCpuSeconds() - cpu0);
+    replay.AfterSolve(solution);
     update_cpu_s.push_back(cpu0 - ucpu0 + solution.timing.update_s);
     state.SetIterationTime(wall);
     update_s.push_back(up + solution.timing.update_s);
@@ -402,12 +413,12 @@ int main(int argc, char** argv) {
   };
   for (TailKind tail : plan.tails) {
     for (int C : plan.horizons) {
-      for (Formulation f : {Formulation::kCondensed, Formulation::kSparse}) {
+      for (Formulation f : {Formulation::kCondensed, Formulation::kSparse, Formulation::kOffset}) {
         for (const Variant& v : variants) {
           const bool is_ipopt = std::string(v.solver) == "ipopt";
           if (is_ipopt && !has(plan.ipopt_tails, tail)) continue;
           const bool dense_on_sparse =
-              std::string(v.solver) == "dense" && f == Formulation::kSparse;
+              std::string(v.solver) == "dense" && f != Formulation::kCondensed;
           if (dense_on_sparse && C > plan.dense_sparse_max_C) continue;
           const bool few = is_ipopt || dense_on_sparse;
           const int measured = few ? plan.ipopt_ticks : plan.window_ticks;

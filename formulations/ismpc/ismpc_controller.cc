@@ -61,9 +61,10 @@ void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Soluti
   const IsmpcBlocks& b = qp.blocks();
   Eigen::VectorXd& rows = solution->y_rows;
   Eigen::VectorXd& bounds = solution->y_bounds;
-  ShiftGroups(&rows, p.linear_row_offset("zmp_box"), 2, C, 1, true);
+  if (b.zmp_offset_x < 0) ShiftGroups(&rows, p.linear_row_offset("zmp_box"), 2, C, 1, true);
   ShiftGroups(&rows, p.linear_row_offset("kinematic"), 2, F, slot_shift, false);
-  for (model::BlockId block : {b.zmp_velocity_x, b.zmp_velocity_y, b.zmp_x, b.zmp_y})
+  for (model::BlockId block : {b.zmp_velocity_x, b.zmp_velocity_y, b.zmp_x, b.zmp_y,
+                               b.zmp_offset_x, b.zmp_offset_y})
     if (block >= 0) ShiftGroups(&bounds, p.block(block).offset, 1, C, 1, true);
   for (model::BlockId block : {b.footstep_x, b.footstep_y})
     ShiftGroups(&bounds, p.block(block).offset, 1, F, slot_shift, false);
@@ -95,9 +96,11 @@ void SampleShiftMaps(const IsmpcProblem& qp, int slot_shift, std::vector<int>* r
   auto same = [&](int offset, int count) {
     for (int i = 0; i < count; ++i) (*row_from)[offset + i] = offset + i;
   };
-  const int box = p.linear_row_offset("zmp_box");
   const int kin = p.linear_row_offset("kinematic");
-  shift(row_from, box, 2, C, 1, box);
+  if (b.zmp_offset_x < 0) {  // offset: the box is the offset blocks' bounds
+    const int box = p.linear_row_offset("zmp_box");
+    shift(row_from, box, 2, C, 1, box);
+  }
   shift(row_from, kin, 2, F, slot_shift, kin);
   same(p.linear_row_offset("stability"), 2);
   if (b.zmp_x >= 0) {
@@ -105,7 +108,8 @@ void SampleShiftMaps(const IsmpcProblem& qp, int slot_shift, std::vector<int>* r
     shift(row_from, dyn, 1, C, 1, dyn);
     shift(row_from, dyn + C, 1, C, 1, dyn + C);
   }
-  for (model::BlockId block : {b.zmp_velocity_x, b.zmp_velocity_y, b.zmp_x, b.zmp_y}) {
+  for (model::BlockId block : {b.zmp_velocity_x, b.zmp_velocity_y, b.zmp_x, b.zmp_y,
+                               b.zmp_offset_x, b.zmp_offset_y}) {
     if (block < 0) continue;
     const int o = p.block(block).offset;
     shift(column_from, o, 1, C, 1, o);
@@ -208,10 +212,8 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
   if (previous_first_adaptable_ >= 0 && solution_.status != model::SolveStatus::kNotSolved) {
     const int slot_shift = layout_.first_adaptable() - previous_first_adaptable_;
     ShiftSolutionBySample(qp_, slot_shift, &solution_);
-    if (shift_sink_) {
-      SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
-      shift_sink_(*solver_, shift_rows_, shift_columns_);
-    }
+    SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
+    solver_->SetWarmStartShift(shift_rows_, shift_columns_);  // a hint; used by the dense solver
   }
   previous_first_adaptable_ = layout_.first_adaptable();
   if (hook_) hook_(*this, qp_.problem());
@@ -229,8 +231,7 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
   const IsmpcBlocks& b = qp_.blocks();
   if (model::IsSuccess(status)) {
     const model::Problem& p = qp_.problem();
-    ux_ = solution_.x.segment(p.block(b.zmp_velocity_x).offset, C);
-    uy_ = solution_.x.segment(p.block(b.zmp_velocity_y).offset, C);
+    qp_.ZmpVelocities(solution_, tick_, &ux_, &uy_);
     const int fx = p.block(b.footstep_x).offset, fy = p.block(b.footstep_y).offset;
     for (int s = 0; s < layout_.num_adaptable(); ++s) {
       plan_.steps[layout_.first_adaptable() + s].position = {solution_.x[fx + s],

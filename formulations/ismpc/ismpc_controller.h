@@ -38,8 +38,8 @@ namespace steplab::ismpc {
 // The warm start of a tick's QP from the previous tick's solution, shifted
 // by one sample as the horizon moves on (the same shift as the initial
 // guess): the duals of sample i+1's rows and variables become sample i's
-// (zmp_box rows 2i, 2i+1; zmp_dynamics rows; the bounds of the ZMP velocity
-// and ZMP blocks), the last sample keeps its own, and when the first
+// (zmp_box rows 2i, 2i+1; zmp_dynamics rows; the bounds of the ZMP velocity,
+// ZMP and ZMP offset blocks), the last sample keeps its own, and when the first
 // adaptable footstep moved on by slot_shift plan steps, slot s takes slot
 // s + slot_shift's kinematic rows and bound duals (zero past the end). The
 // stability rows keep theirs. A solution not sized for qp is left alone.
@@ -47,7 +47,8 @@ namespace steplab::ismpc {
 void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Solution* solution);
 
 // The same shift as maps, for a solver that keeps its own factorisation
-// across solves (qp::SetWarmStartShift), in the lowered QP's indexing
+// across solves (model::Solver::SetWarmStartShift, which IsmpcController
+// calls every tick), in the lowered QP's indexing
 // (linear rows, then one bound row per variable): row i / variable j of this
 // tick continues row_from[i] / column_from[j] of the last (−1: none). The
 // last sample's rows and variables, and slots past the end, are new; the
@@ -62,10 +63,6 @@ class IsmpcController : public sim::Controller {
   // Called every tick after the IS-MPC values are written and before the
   // solve, to update terms a user added to qp().problem().
   using TickHook = std::function<void(const IsmpcController&, model::Problem&)>;
-  // Hands a solver the shift of this tick's QP from the last one
-  // (SampleShiftMaps), e.g. qp::SetWarmStartShift for the dense solver.
-  using ShiftSink = std::function<bool(model::Solver&, const std::vector<int>& row_from,
-                                       const std::vector<int>& column_from)>;
 
   // Throws scenario::InputError for bad settings and std::invalid_argument
   // for a null solver, a plan with fewer than 2 steps, or a solver that
@@ -84,7 +81,6 @@ class IsmpcController : public sim::Controller {
   const IsmpcProblem& qp() const { return qp_; }
   void SetTickHook(TickHook hook) { hook_ = std::move(hook); }
   // Called before each solve after the first with the shift maps; none by default.
-  void SetShiftSink(ShiftSink sink) { shift_sink_ = std::move(sink); }
   const IsmpcSettings& settings() const { return settings_; }
   const walk::FootstepPlan& nominal() const { return nominal_; }
   const HorizonLayout& layout() const { return layout_; }
@@ -113,7 +109,6 @@ class IsmpcController : public sim::Controller {
   IsmpcProblem qp_;
   StepTimingSettings timing_;
   TickHook hook_;
-  ShiftSink shift_sink_;
   std::vector<int> shift_rows_, shift_columns_;
 
   sim::PlantState state_;

@@ -437,8 +437,8 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--plants", o->plants, "Plant modes (default: ideal physical)")
       ->check(CLI::IsMember({"ideal", "physical"}));
   cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
-                  "IS-MPC QP formulation: condensed|sparse (default: sparse)")
-      ->check(CLI::IsMember({"condensed", "sparse"}));
+                  "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md; default: sparse)")
+      ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
   cmd->add_option("--capability-tails", o->capability_tails,
                   "IS-MPC tails of the recoverable-push search (default: anticipative, the seed's)")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
@@ -479,8 +479,8 @@ void AddCapabilityCommand(CLI::App& app) {
                   "Push direction: x, y, or an angle in degrees from +x (counter-clockwise)")
       ->required();
   cmd->add_option("--solver", o->solver, "QP solver: ipopt|sparse|dense|auto (default: auto)");
-  cmd->add_option("--formulation", o->formulation, "IS-MPC QP formulation: condensed|sparse")
-      ->check(CLI::IsMember({"condensed", "sparse"}));
+  cmd->add_option("--formulation", o->formulation, "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md)")
+      ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
   cmd->add_option("--max-force", o->max_force_n, "Largest force tried [N] (default: 400)");
   cmd->add_option("--resolution", o->resolution_n, "Bisection resolution [N] (default: 1)");
   cmd->add_option("--out", o->out_dir, "Output directory DIR")->required();

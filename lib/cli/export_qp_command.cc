@@ -263,8 +263,9 @@ void AddExportQpCommand(CLI::App& app) {
                   ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
   o->o_solver = cmd->add_option("--solver", o->solver,
                                 "QP solver of the run by name (solvers/registry.h), e.g. sparse");
-  o->o_formulation = cmd->add_option("--formulation", o->formulation, "IS-MPC QP formulation")
-                         ->check(CLI::IsMember({"condensed", "sparse"}));
+  o->o_formulation = cmd->add_option("--formulation", o->formulation,
+                                     "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md)")
+                         ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
   o->o_horizon = cmd->add_option("--horizon", o->horizon_s, "IS-MPC control horizon T_c [s]");
   o->o_preview = cmd->add_option("--preview", o->preview_s,
                                  "IS-MPC preview horizon T_p [s] (anticipative tail)");

@@ -55,7 +55,7 @@ ismpc::IsmpcSettings IsmpcSettingsFromScenario(const scenario::Scenario& s,
     try {
       settings.formulation = ismpc::ParseFormulation(*flags.formulation);
     } catch (const std::invalid_argument&) {
-      FlagError("--formulation", "condensed|sparse", "'" + *flags.formulation + "'");
+      FlagError("--formulation", ismpc::FormulationChoices(), "'" + *flags.formulation + "'");
     }
   }
   if (flags.horizon_s) {

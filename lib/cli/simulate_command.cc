@@ -115,8 +115,8 @@ void AddSimulateCommand(CLI::App& app) {
   o->o_preview = cmd->add_option("--preview", o->preview_s,
                                  "IS-MPC preview horizon T_p [s] (anticipative tail)");
   o->o_formulation = cmd->add_option("--formulation", o->formulation,
-                                     "IS-MPC QP formulation (no unit)")
-                         ->check(CLI::IsMember({"condensed", "sparse"}));
+                                     "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md)")
+                         ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
   o->o_timing = cmd->add_option("--timing-adaptation", o->timing_adaptation,
                                 "IS-MPC step timing adaptation on|off")
                     ->check(CLI::IsMember({"on", "off"}));

@@ -13,6 +13,7 @@
 #define STEPLAB_MODEL_SOLVER_H_
 
 #include <string>
+#include <vector>
 
 #include "model/problem.h"
 #include "model/solution.h"
@@ -27,6 +28,21 @@ class Solver {
   // Returns solution->status. Throws std::invalid_argument if the problem's
   // type is not supported; every other failure is reported in the status.
   virtual SolveStatus Solve(Problem& problem, Solution* solution) = 0;
+
+  // Warm-start hint before the next Solve, for a back-end that keeps a
+  // factorisation across solves: the next problem continues the last one
+  // shifted (an MPC horizon moved on). Row i of the lowered QP (QpData: the
+  // linear rows, then one row per variable bound) continues row row_from[i]
+  // of the last one (−1: new), variable j continues column_from[j] (−1: new).
+  // Returns whether the back-end uses it (the dense active-set solver does;
+  // by default nothing happens). May throw std::invalid_argument on maps
+  // that do not fit the last problem.
+  virtual bool SetWarmStartShift(const std::vector<int>& row_from,
+                                 const std::vector<int>& column_from) {
+    (void)row_from;
+    (void)column_from;
+    return false;
+  }
 };
 
 }  // namespace steplab::model

@@ -84,6 +84,7 @@ class QpAdapter : public model::Solver {
     const double solver_s = Since(solve_start);
     solution->status = result_.status;
     solution->solver_status = result_.detail;
+    solution->backend = name_;
     solution->x = result_.x;
     solution->y_rows = result_.y.head(rows);
     solution->y_bounds = result_.y.tail(n);
@@ -98,6 +99,9 @@ class QpAdapter : public model::Solver {
     solution->timing.total_s = Since(start);
     return solution->status;
   }
+
+  bool SetWarmStartShift(const std::vector<int>& row_from,
+                         const std::vector<int>& column_from) override;
 
   const std::string& message() const { return result_.message; }
   Core& core() { return core_; }
@@ -117,6 +121,21 @@ class QpAdapter : public model::Solver {
 // starts rarely help); it has no warm_start option.
 template <>
 void QpAdapter<SparseIpmSolver>::WarmStart(const model::Solution*, int, int) {}
+template <>
+bool QpAdapter<SparseIpmSolver>::SetWarmStartShift(const std::vector<int>&,
+                                                   const std::vector<int>&) {
+  return false;
+}
+
+// The kept factorisation follows the shift (DenseActiveSetSolver::
+// SetWarmStartShift); nothing to follow before the first solve of a structure.
+template <>
+bool QpAdapter<DenseActiveSetSolver>::SetWarmStartShift(const std::vector<int>& row_from,
+                                                        const std::vector<int>& column_from) {
+  if (!core_.is_setup()) return false;
+  core_.SetWarmStartShift(row_from, column_from);
+  return true;
+}
 
 // The dense solver starts from the active set of the duals it is given, when
 // sized for this problem and warm_start is on; otherwise from its own last
@@ -217,13 +236,6 @@ std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& optio
       "dense", DenseActiveSetSolver(DenseSettingsFrom(options)));
 }
 
-bool SetWarmStartShift(model::Solver& solver, const std::vector<int>& row_from,
-                       const std::vector<int>& column_from) {
-  auto* d = dynamic_cast<QpAdapter<DenseActiveSetSolver>*>(&solver);
-  if (d == nullptr || !d->core().is_setup()) return false;
-  d->core().SetWarmStartShift(row_from, column_from);
-  return true;
-}
 
 const std::string& LastMessage(const model::Solver& solver) {
   static const std::string none;

@@ -29,17 +29,6 @@ const model::OptionTable& DenseSolverOptions();
 std::unique_ptr<model::Solver> MakeSparseSolver(const model::SolverOptions& options = {});
 std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& options = {});
 
-// For a solver made by MakeDenseSolver: the next Solve's problem continues
-// the last one's shifted (an MPC horizon moved on), row i of the lowered QP
-// (linear rows, then the n variable bounds) continuing row row_from[i] (−1:
-// none) and variable j continuing column_from[j] (−1: new); the kept
-// factorisation follows the shift (DenseActiveSetSolver::SetWarmStartShift).
-// Returns false, doing nothing, for other solvers or when the dense solver
-// has not solved a problem of this structure yet (nothing to continue).
-// Throws std::invalid_argument on bad sizes or entries.
-bool SetWarmStartShift(model::Solver& solver, const std::vector<int>& row_from,
-                       const std::vector<int>& column_from);
-
 // The reason the last solve rejected its problem ("" otherwise), for a
 // solver made by MakeSparseSolver / MakeDenseSolver.
 const std::string& LastMessage(const model::Solver& solver);

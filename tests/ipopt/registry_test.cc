@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "model/problem.h"
 
@@ -69,6 +70,23 @@ TEST(Registry, AutoPicksByProblemTypeAndSize) {
                          Eigen::VectorXd::Ones(kAutoDenseMaxVariables + 1));
   EXPECT_STREQ(AutoSolverName(small), have_qp ? "dense" : "ipopt");
   EXPECT_STREQ(AutoSolverName(large), have_qp ? "sparse" : "ipopt");
+  // Dense rows (a condensed MPC): dense up to kAutoDenseRowsMaxVariables.
+  const int nd = 200;
+  for (double density : {0.1, 0.3}) {
+    model::Problem p;
+    const auto x = p.AddVariables("x", nd);
+    p.AddQuadraticCost("c", {x}, Identity(nd), Eigen::VectorXd::Ones(nd));
+    const int rows = 10, per_row = static_cast<int>(density * nd);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int r = 0; r < rows; ++r)
+      for (int j = 0; j < per_row; ++j) t.emplace_back(r, (r + j) % nd, 1.0);
+    model::SparseMatrix A(rows, nd);
+    A.setFromTriplets(t.begin(), t.end());
+    p.AddLinearConstraint("rows", {x}, A, Eigen::VectorXd::Constant(rows, -1),
+                          Eigen::VectorXd::Constant(rows, 1));
+    EXPECT_STREQ(AutoSolverName(p), !have_qp ? "ipopt" : density > 0.2 ? "dense" : "sparse")
+        << density;
+  }
 
   class Quartic : public model::NonlinearCost {
    public:

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "model/problem.h"
 #include "qp/dense_active_set_solver.h"
@@ -110,6 +111,36 @@ TEST(Allocation, DenseSolveAllocatesNothingAfterSetup) {
   qp.q *= -0.7;
   EXPECT_EQ(CountAllocations([&] { solver.Solve(qp, &r); }), 0);
   EXPECT_EQ(r.status, model::SolveStatus::kSolved);
+}
+
+// The MPC warm start: duals shifted by a sample and the kept factorisation
+// following the shift (SetWarmStartShift), tick after tick.
+TEST(Allocation, DenseShiftedWarmStartAllocatesNothing) {
+  testing::ShiftedMpc mpc(30);
+  DenseActiveSetSolver solver;
+  solver.Setup(mpc.qp);
+  QpResult r;
+  mpc.Tick(0);
+  ASSERT_EQ(solver.Solve(mpc.qp, &r), model::SolveStatus::kSolved);
+  std::vector<int> row_from, column_from;
+  mpc.ShiftMaps(&row_from, &column_from);
+  Eigen::VectorXd shifted(r.y.size());
+  long during = 0;
+  int continued = 0;
+  for (int t = 1; t <= 20; ++t) {
+    mpc.Advance(r.x);
+    mpc.Tick(t);
+    during += CountAllocations([&] {
+      mpc.ShiftDuals(r.y, &shifted);
+      solver.SetWarmStartFromDuals(shifted);
+      solver.SetWarmStartShift(row_from, column_from);
+      solver.Solve(mpc.qp, &r);
+    });
+    ASSERT_EQ(r.status, model::SolveStatus::kSolved) << "tick " << t;
+    continued += solver.shift_continued();
+  }
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(continued, 0);  // the shift path ran
 }
 
 // Through the layer: Problem::LowerToQp plus the adapter, bounds updated in

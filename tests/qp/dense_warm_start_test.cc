@@ -239,66 +239,7 @@ TEST(DenseWarmStart, AdapterKeepsItsActiveSetAlongASequence) {
   EXPECT_LE((sol.x - x).lpNorm<Eigen::Infinity>(), 1e-7);
 }
 
-// A condensed 1-D MPC as IS-MPC's (ismpc_problem.h): velocities u_0..u_{N−1},
-// cost Σ u², the sample positions z_i = z0 + δ Σ_{l<i} u_l (i = 1..N) in a box
-// moving with absolute time, one equality whose coefficients are not
-// shift-invariant (as the stability row), and free variable bounds (the
-// lowered layout). Tick t's sample i is absolute sample t + i.
-struct ShiftedMpc {
-  int N = 40;
-  double delta = 0.1, z0 = 0.0;
-  model::QpData qp;
-  explicit ShiftedMpc(int samples) : N(samples) {
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    std::vector<Eigen::Triplet<double>> t;
-    for (int i = 1; i <= N; ++i)
-      for (int l = 0; l < i; ++l) t.emplace_back(i - 1, l, delta);
-    for (int l = 0; l < N; ++l) t.emplace_back(N, l, delta * W(l));
-    for (int j = 0; j < N; ++j) t.emplace_back(N + 1 + j, j, 1.0);
-    qp.A.resize(2 * N + 1, N);
-    qp.A.setFromTriplets(t.begin(), t.end());
-    qp.A.makeCompressed();
-    qp.P.resize(N, N);
-    qp.P.setIdentity();
-    qp.P *= 2.0;
-    qp.P.makeCompressed();
-    qp.q = Eigen::VectorXd::Zero(N);
-    qp.l = Eigen::VectorXd::Constant(2 * N + 1, -kInf);
-    qp.u = Eigen::VectorXd::Constant(2 * N + 1, kInf);
-  }
-  // The box of absolute sample k: a staircase of centres (footsteps).
-  static double Centre(int k) { return 0.3 * (k / 12) + 0.02 * std::sin(0.7 * k); }
-  static double W(int l) { return std::exp(-0.05 * l); }
-  void Tick(int t) {
-    for (int i = 1; i <= N; ++i) {
-      qp.l[i - 1] = Centre(t + i) - 0.05 - z0;
-      qp.u[i - 1] = Centre(t + i) + 0.05 - z0;
-    }
-    // Σ δ W_l u_l = W_{N−1} z_N + Σ_{i<N} (W_{i−1} − W_i) z_i − W_0 z0: its
-    // value with every z_i at its box centre (feasible).
-    double rhs = W(N - 1) * Centre(t + N) - W(0) * z0;
-    for (int i = 1; i < N; ++i) rhs += (W(i - 1) - W(i)) * Centre(t + i);
-    qp.l[N] = qp.u[N] = rhs;
-  }
-  void Advance(const Eigen::VectorXd& x) { z0 += delta * x[0]; }
-  // Row and variable maps of a one-sample shift, and the shifted duals.
-  void ShiftMaps(std::vector<int>* row_from, std::vector<int>* column_from) const {
-    row_from->assign(2 * N + 1, -1);
-    column_from->assign(N, -1);
-    for (int i = 0; i + 1 < N; ++i) {
-      (*row_from)[i] = i + 1;
-      (*row_from)[N + 1 + i] = N + 2 + i;
-      (*column_from)[i] = i + 1;
-    }
-    (*row_from)[N] = N;
-  }
-  Eigen::VectorXd ShiftedDuals(const Eigen::VectorXd& y) const {
-    Eigen::VectorXd s = Eigen::VectorXd::Zero(y.size());
-    for (int i = 0; i < N; ++i) s[i] = y[std::min(i + 1, N - 1)];
-    s[N] = y[N];
-    return s;
-  }
-};
+using testing::ShiftedMpc;
 
 // Solves `ticks` ticks after a first one, each warm-started through
 // SetWarmStartShift (and the shifted duals if `duals`), and checks each
