@@ -7,6 +7,7 @@ extern "C" {  // ldl.h has no C++ guard
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -154,14 +155,18 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
                Flag_.data(), nullptr, nullptr);
   Lp_ = Lp_full_;
   Parent_ = Parent_full_;
-  Li_.assign(std::max(1, Lp_[N]), 0);
-  Lx_.assign(std::max(1, Lp_[N]), 0.0);
+  // Sized for the whole pattern, left uninitialised: a factor of the
+  // nonzeros touches only its own part (the whole pattern's symbolic factor
+  // under the ordering of the nonzeros may be 10× larger).
+  const std::size_t capacity = std::max(1, Lp_full_[N]);
+  Li_.reset(new int[capacity]);
+  Lx_.reset(new double[capacity]);
   D_.assign(N, 0.0);
   Y_.assign(N, 0.0);
   work_.assign(N, 0.0);
   sign_perm_.assign(N, 1);
   Rp_.assign(N + 1, 0);
-  Ri_.assign(std::max(1, Lp_[N]), 0);
+  Ri_.reset(new int[capacity]);
   Np_.assign(N + 1, 0);
   Ni_.assign(nnz, 0);
   Ns_.assign(nnz, 0);
@@ -239,7 +244,7 @@ bool SparseLdl::Factor(const double* values) {
   const int nnz = static_cast<int>(map_.size());
   for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
   const int done = ldl_numeric(N_, Cp_.data(), Ci_.data(), Cx_.data(), Lp_.data(), Parent_.data(),
-                               Lnz_.data(), Li_.data(), Lx_.data(), D_.data(), Y_.data(),
+                               Lnz_.data(), Li_.get(), Lx_.get(), D_.data(), Y_.data(),
                                Pattern_.data(), Flag_.data(), nullptr, nullptr);
   if (done != N_) return false;
   for (int j = 0; j < N_; ++j)
@@ -265,9 +270,9 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
   for (int j = 0; j < N; ++j) sign_perm_[pinv_[j]] = sign[j];
   int replaced = 0;
   double* __restrict Y = Y_.data();
-  double* __restrict Lx = Lx_.data();
+  double* __restrict Lx = Lx_.get();
   double* __restrict D = D_.data();
-  int* __restrict Li = Li_.data();
+  int* __restrict Li = Li_.get();
   int* __restrict Lnz = Lnz_.data();
   const int* Lp = Lp_.data();
   for (int k = 0; k < N; ++k) {
@@ -275,8 +280,8 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
     const int* first = Pattern_.data() + N;
     const int* last = first;
     if (have_rows_) {
-      first = Ri_.data() + Rp_[k];
-      last = Ri_.data() + Rp_[k + 1];
+      first = Ri_.get() + Rp_[k];
+      last = Ri_.get() + Rp_[k + 1];
       for (int p = Np_[k]; p < Np_[k + 1]; ++p) Y[Ni_[p]] += values[Ns_[p]];
     } else {
       first = Pattern_.data() + RowPattern(k);
@@ -319,8 +324,8 @@ void SparseLdl::Solve(double* b) {
   double* __restrict x = work_.data();
   const int* __restrict Lp = Lp_.data();
   const int* __restrict Lnz = Lnz_.data();
-  const int* __restrict Li = Li_.data();
-  const double* __restrict Lx = Lx_.data();
+  const int* __restrict Li = Li_.get();
+  const double* __restrict Lx = Lx_.get();
   const double* __restrict D = D_.data();
   const int* __restrict pinv = pinv_.data();
   for (int j = 0; j < N; ++j) x[pinv[j]] = b[j];

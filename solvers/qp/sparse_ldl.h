@@ -13,6 +13,7 @@
 #ifndef STEPLAB_QP_SPARSE_LDL_H_
 #define STEPLAB_QP_SPARSE_LDL_H_
 
+#include <memory>
 #include <vector>
 
 namespace steplab::qp {
@@ -71,10 +72,13 @@ class SparseLdl {
   // Column offsets and elimination tree of L: of the whole pattern (_full_)
   // and the ones in use (the nonzeros' after AnalyzeNonzeros).
   std::vector<int> Lp_full_, Parent_full_;
-  std::vector<int> Lp_, Parent_, Lnz_, Li_, Pattern_, Flag_;
-  std::vector<double> Lx_, D_, Y_, work_;
+  std::vector<int> Lp_, Parent_, Lnz_, Pattern_, Flag_;
+  std::vector<double> D_, Y_, work_;
+  std::unique_ptr<int[]> Li_;      // Lp_full_[N] entries (not initialised)
+  std::unique_ptr<double[]> Lx_;
   std::vector<signed char> sign_perm_;
-  std::vector<int> Rp_, Ri_;  // row patterns (AnalyzeNonzeros), topological order
+  std::vector<int> Rp_;
+  std::unique_ptr<int[]> Ri_;  // row patterns (AnalyzeNonzeros), topological order
   std::vector<int> origin_;   // C index -> value index
   // AnalyzeNonzeros: the nonzero entries of C per column (row, value index).
   std::vector<int> Np_, Ni_, Ns_;
