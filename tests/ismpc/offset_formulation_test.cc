@@ -305,7 +305,7 @@ TEST(IsmpcOffset, ZmpVelocitiesAndObjectiveAtAPoint) {
     uy[i] = -0.2 * std::cos(0.07 * i);
   }
   double objective = 0;
-  Eigen::Vector2d stability_residual;
+  Eigen::Vector2d stability_residual = Eigen::Vector2d::Zero();
   for (Formulation f : kAll) {
     IsmpcProblem qp(ConfigFor(t, f));
     const IsmpcTick tick = t.Tick();
