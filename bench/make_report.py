@@ -198,7 +198,7 @@ def by_name(benchmarks):
 # IS-MPC -------------------------------------------------------------------
 
 TAILS = ["truncated", "periodic", "anticipative"]
-FORMS = ["condensed", "sparse"]
+FORMS = ["condensed", "sparse", "offset"]
 VARIANTS = [("sparse", "cold"), ("dense", "warm"), ("dense", "cold"),
             ("ipopt", "warm"), ("ipopt", "cold")]
 NATIVE = [v for v in VARIANTS if v[0] != "ipopt"]
@@ -322,7 +322,7 @@ def ismpc_section(benchmarks, context):
             notes.append("* %s: the warm start is slower than the cold start in %d of %d "
                          "configurations (warm ÷ cold CPU median from %.2f to %.2f)."
                          % (solver, slower, len(pairs), min(pairs), max(pairs)))
-    for form_a, form_b in [("condensed", "sparse")]:
+    for form_a, form_b in [("condensed", "sparse"), ("offset", "sparse")]:
         ratios = []
         for (tail, c, form, s, m, subset), a in idx.items():
             if form != form_a or s != "sparse" or subset:
