@@ -17,6 +17,7 @@ std::unique_ptr<model::Solver> MakeConcrete(const std::string& name,
 #ifdef STEPLAB_HAVE_QP
   if (name == "sparse") return qp::MakeSparseSolver(options);
   if (name == "dense") return qp::MakeDenseSolver(options);
+  if (name == "pdas") return qp::MakePdasSolver(options);
 #endif
   return nullptr;
 }
@@ -76,7 +77,7 @@ const char* AutoSolverName(const model::Problem& problem) {
 
 std::vector<std::string> SolverNames() {
 #ifdef STEPLAB_HAVE_QP
-  return {"ipopt", "sparse", "dense", "auto"};
+  return {"ipopt", "sparse", "dense", "pdas", "auto"};
 #else
   return {"ipopt", "auto"};
 #endif

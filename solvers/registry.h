@@ -4,8 +4,9 @@
 //   auto solver = solvers::MakeSolver("ipopt", {{"tol", 1e-9}});
 //   solver->Solve(problem, &solution);
 //
-// Names: "ipopt" (solvers/ipopt, any problem); "sparse" and "dense" (steplab's
-// own QP solvers, solvers/qp, LP/QP only; present when steplab::qp is built);
+// Names: "ipopt" (solvers/ipopt, any problem); "sparse", "dense" and "pdas"
+// (steplab's own QP solvers, solvers/qp, LP/QP only; present when steplab::qp
+// is built; "auto" never picks "pdas");
 // "auto" picks per problem at Solve time:
 //   LP/QP with n ≤ 60 variables, or n ≤ 1000 with dense linear rows (at
 //   least 20 % of rows × n structural entries: a condensed MPC) -> dense,

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "qp/dense_active_set_solver.h"
+#include "qp/primal_dual_active_set_solver.h"
 #include "qp/qp_result.h"
 #include "qp/sparse_ipm_solver.h"
 
@@ -54,7 +55,33 @@ DenseActiveSetSettings DenseSettingsFrom(const model::SolverOptions& given) {
   return s;
 }
 
-// Shared adapter logic; Core is SparseIpmSolver or DenseActiveSetSolver.
+PdasSettings PdasSettingsFrom(const model::SolverOptions& given) {
+  const model::SolverOptions o = PdasSolverOptions().Resolve(given);
+  PdasSettings s;
+  s.eps_abs = model::GetDouble(o, "eps_abs");
+  s.max_iter = model::GetInt(o, "max_iter");
+  s.warm_start = model::GetInt(o, "warm_start") != 0;
+  s.time_limit_s = model::GetDouble(o, "time_limit_s");
+  s.pivot_tolerance = model::GetDouble(o, "pivot_tolerance");
+  s.pivot_delta = model::GetDouble(o, "pivot_delta");
+  s.refinement_iterations = model::GetInt(o, "refinement_iterations");
+  s.verbose = model::GetInt(o, "verbose");
+  return s;
+}
+
+// The back-end name a solve reports: the adapter's, except for a PDAS solve
+// that fell back to the interior-point solver.
+template <typename Core>
+const char* BackendName(const Core&, const char* name) {
+  return name;
+}
+template <>
+const char* BackendName(const PrimalDualActiveSetSolver& core, const char* name) {
+  return core.fell_back() ? "pdas(sparse)" : name;
+}
+
+// Shared adapter logic; Core is SparseIpmSolver, DenseActiveSetSolver or
+// PrimalDualActiveSetSolver.
 template <typename Core>
 class QpAdapter : public model::Solver {
  public:
@@ -84,7 +111,7 @@ class QpAdapter : public model::Solver {
     const double solver_s = Since(solve_start);
     solution->status = result_.status;
     solution->solver_status = result_.detail;
-    solution->backend = name_;
+    solution->backend = BackendName(core_, name_);
     solution->x = result_.x;
     solution->y_rows = result_.y.head(rows);
     solution->y_bounds = result_.y.tail(n);
@@ -105,6 +132,7 @@ class QpAdapter : public model::Solver {
 
   const std::string& message() const { return result_.message; }
   Core& core() { return core_; }
+  const Core& core() const { return core_; }
 
  private:
   void WarmStart(const model::Solution* solution, int rows, int n);
@@ -147,6 +175,31 @@ bool QpAdapter<DenseActiveSetSolver>::SetWarmStartShift(const std::vector<int>& 
 // shift.
 template <>
 void QpAdapter<DenseActiveSetSolver>::WarmStart(const model::Solution* solution, int rows, int n) {
+  if (!core_.settings().warm_start) return;
+  if (solution->y_rows.size() != rows || solution->y_bounds.size() != n) return;
+  if (solution->status == model::SolveStatus::kNotSolved) return;
+  if (result_.y.size() == rows + n && solution->y_rows == result_.y.head(rows) &&
+      solution->y_bounds == result_.y.tail(n))
+    return;
+  y_warm_.head(rows) = solution->y_rows;
+  y_warm_.tail(n) = solution->y_bounds;
+  core_.SetWarmStartFromDuals(y_warm_);
+}
+
+// PDAS: the sides of the given duals (the shifted ones of a controller), or
+// -- when they are the ones it returned last -- its own final sides, which
+// SetWarmStartShift may have shifted.
+template <>
+bool QpAdapter<PrimalDualActiveSetSolver>::SetWarmStartShift(const std::vector<int>& row_from,
+                                                             const std::vector<int>& column_from) {
+  if (!core_.is_setup()) return false;
+  core_.SetWarmStartShift(row_from, column_from);
+  return true;
+}
+
+template <>
+void QpAdapter<PrimalDualActiveSetSolver>::WarmStart(const model::Solution* solution, int rows,
+                                                     int n) {
   if (!core_.settings().warm_start) return;
   if (solution->y_rows.size() != rows || solution->y_bounds.size() != n) return;
   if (solution->status == model::SolveStatus::kNotSolved) return;
@@ -226,6 +279,35 @@ const model::OptionTable& DenseSolverOptions() {
   return table;
 }
 
+const model::OptionTable& PdasSolverOptions() {
+  static const model::OptionTable table = [] {
+    model::OptionTable t("pdas");
+    const PdasSettings d;
+    t.Add({"eps_abs", OptionType::kDouble, d.eps_abs, 1e-14, 1.0, {},
+           "absolute tolerance on the final primal residual, dual residual and duality gap "
+           "(original data); a bound counts as violated above 1e-2 * eps_abs"});
+    t.Add({"max_iter", OptionType::kInt, d.max_iter, 1, 1e6, {},
+           "PDAS iterations (one KKT factorisation each) before the interior-point fallback"});
+    t.Add({"warm_start", OptionType::kInt, 1, 0, 1, {},
+           "1 = start from the given duals' sides (or the last solve's, shifted by "
+           "SetWarmStartShift); 0 = equalities and fixed variables only"});
+    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
+           "wall-time limit per solve in s, fallback included; 0 = none"});
+    t.Add({"pivot_tolerance", OptionType::kDouble, d.pivot_tolerance, 0.0, 1.0, {},
+           "KKT pivots of the wrong sign or below this in magnitude are replaced by "
+           "+-pivot_delta (then iterative refinement)"});
+    t.Add({"pivot_delta", OptionType::kDouble, d.pivot_delta, 1e-16, 1.0, {},
+           "magnitude of a replaced KKT pivot"});
+    t.Add({"refinement_iterations", OptionType::kInt, d.refinement_iterations, 0, 100, {},
+           "iterative-refinement steps against the unregularised KKT system (only when "
+           "pivots were replaced)"});
+    t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {},
+           "1 = one line per iteration; 2 = also the fallback's iterations"});
+    return t;
+  }();
+  return table;
+}
+
 std::unique_ptr<model::Solver> MakeSparseSolver(const model::SolverOptions& options) {
   return std::make_unique<QpAdapter<SparseIpmSolver>>(
       "sparse", SparseIpmSolver(SparseSettingsFrom(options)));
@@ -235,12 +317,22 @@ std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& optio
   return std::make_unique<QpAdapter<DenseActiveSetSolver>>(
       "dense", DenseActiveSetSolver(DenseSettingsFrom(options)));
 }
+std::unique_ptr<model::Solver> MakePdasSolver(const model::SolverOptions& options) {
+  return std::make_unique<QpAdapter<PrimalDualActiveSetSolver>>(
+      "pdas", PrimalDualActiveSetSolver(PdasSettingsFrom(options)));
+}
 
+long PdasFallbacks(const model::Solver& solver) {
+  auto* p = dynamic_cast<const QpAdapter<PrimalDualActiveSetSolver>*>(&solver);
+  return p != nullptr ? p->core().fallbacks() : 0;
+}
 
 const std::string& LastMessage(const model::Solver& solver) {
   static const std::string none;
   if (auto* s = dynamic_cast<const QpAdapter<SparseIpmSolver>*>(&solver)) return s->message();
   if (auto* d = dynamic_cast<const QpAdapter<DenseActiveSetSolver>*>(&solver)) return d->message();
+  if (auto* p = dynamic_cast<const QpAdapter<PrimalDualActiveSetSolver>*>(&solver))
+    return p->message();
   return none;
 }
 

@@ -3,6 +3,10 @@
 //
 //   "sparse"  SparseIpmSolver (sparse_ipm_solver.h), any size of LP/QP
 //   "dense"   DenseActiveSetSolver (dense_active_set_solver.h), small LP/QP
+//   "pdas"    PrimalDualActiveSetSolver (primal_dual_active_set_solver.h),
+//             QPs that are mostly variable bounds with a sparse P; falls back
+//             to SparseIpmSolver when it cannot finish (Solution::backend is
+//             then "pdas(sparse)")
 //
 // Each adapter lowers the problem (Problem::LowerToQp), sets up its workspace
 // on the first solve and again only when problem.structure_version() changes,
@@ -25,12 +29,18 @@ namespace steplab::qp {
 
 const model::OptionTable& SparseSolverOptions();
 const model::OptionTable& DenseSolverOptions();
+const model::OptionTable& PdasSolverOptions();
 
 std::unique_ptr<model::Solver> MakeSparseSolver(const model::SolverOptions& options = {});
 std::unique_ptr<model::Solver> MakeDenseSolver(const model::SolverOptions& options = {});
+std::unique_ptr<model::Solver> MakePdasSolver(const model::SolverOptions& options = {});
+
+// For a solver made by MakePdasSolver: the solves that fell back to the
+// sparse interior-point solver since it was made (0 for other solvers).
+long PdasFallbacks(const model::Solver& solver);
 
 // The reason the last solve rejected its problem ("" otherwise), for a
-// solver made by MakeSparseSolver / MakeDenseSolver.
+// solver made by MakeSparseSolver / MakeDenseSolver / MakePdasSolver.
 const std::string& LastMessage(const model::Solver& solver);
 
 }  // namespace steplab::qp

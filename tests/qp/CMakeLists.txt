@@ -9,3 +9,4 @@ target_link_options(test_qp_allocation PRIVATE -Wl,--wrap=malloc -Wl,--wrap=call
 steplab_add_test(NAME test_qp_maros_meszaros SOURCES maros_meszaros_test.cc DEPS steplab::qp)
 steplab_add_test(NAME test_qp_dense_warm_start SOURCES dense_warm_start_test.cc DEPS steplab::qp)
 steplab_add_test(NAME test_qp_sparse_ldl SOURCES sparse_ldl_test.cc DEPS steplab::qp)
+steplab_add_test(NAME test_qp_pdas SOURCES pdas_test.cc DEPS steplab::qp)

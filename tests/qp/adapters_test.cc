@@ -1,4 +1,4 @@
-// The "sparse" and "dense" back-ends through model::Solver on a Problem:
+// The "sparse", "dense" and "pdas" back-ends through model::Solver on a Problem:
 // dual split into y_rows / y_bounds, options checked, set-up reuse, errors.
 #include <gtest/gtest.h>
 
@@ -29,7 +29,9 @@ void BuildSmall(model::Problem* p) {
 class Adapter : public ::testing::TestWithParam<const char*> {
  protected:
   std::unique_ptr<model::Solver> Make(const model::SolverOptions& o = {}) {
-    return std::string(GetParam()) == "sparse" ? MakeSparseSolver(o) : MakeDenseSolver(o);
+    const std::string name = GetParam();
+    return name == "sparse" ? MakeSparseSolver(o)
+                            : (name == "dense" ? MakeDenseSolver(o) : MakePdasSolver(o));
   }
 };
 
@@ -90,7 +92,7 @@ TEST_P(Adapter, RejectsNonConvexWithAMessage) {
   EXPECT_NE(LastMessage(*solver).find("not positive semidefinite"), std::string::npos);
 }
 
-INSTANTIATE_TEST_SUITE_P(Qp, Adapter, ::testing::Values("sparse", "dense"));
+INSTANTIATE_TEST_SUITE_P(Qp, Adapter, ::testing::Values("sparse", "dense", "pdas"));
 
 TEST(DenseAdapter, ChecksPdToleranceAndInfeasibilityTolerance) {
   EXPECT_NO_THROW(MakeDenseSolver({{"pd_tolerance", 1e-6}, {"eps_infeasible", 1e-8}}));

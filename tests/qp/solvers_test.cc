@@ -2,10 +2,12 @@
 // other and the KKT conditions, infeasibility, non-convexity, bad input.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "model/qp_data.h"
 #include "qp/dense_active_set_solver.h"
+#include "qp/primal_dual_active_set_solver.h"
 #include "qp/sparse_ipm_solver.h"
 #include "test_problems.h"
 
@@ -25,6 +27,14 @@ QpResult SolveSparse(const model::QpData& qp, SparseIpmSettings s = {}) {
 
 QpResult SolveDense(const model::QpData& qp, DenseActiveSetSettings s = {}) {
   DenseActiveSetSolver solver(s);
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  return r;
+}
+
+QpResult SolvePdas(const model::QpData& qp, PdasSettings s = {}) {
+  PrimalDualActiveSetSolver solver(s);
   solver.Setup(qp);
   QpResult r;
   solver.Solve(qp, &r);
@@ -52,7 +62,8 @@ void ExpectKkt(const model::QpData& qp, const QpResult& r, double tol) {
 class BothSolvers : public ::testing::TestWithParam<const char*> {
  protected:
   QpResult Solve(const model::QpData& qp) {
-    return std::string(GetParam()) == "sparse" ? SolveSparse(qp) : SolveDense(qp);
+    const std::string name = GetParam();
+    return name == "sparse" ? SolveSparse(qp) : (name == "dense" ? SolveDense(qp) : SolvePdas(qp));
   }
 };
 
@@ -123,6 +134,9 @@ TEST_P(BothSolvers, RejectsInconsistentDimensions) {
   if (std::string(GetParam()) == "sparse") {
     SparseIpmSolver s;
     EXPECT_THROW(s.Setup(qp), std::invalid_argument);
+  } else if (std::string(GetParam()) == "pdas") {
+    PrimalDualActiveSetSolver s;
+    EXPECT_THROW(s.Setup(qp), std::invalid_argument);
   } else {
     DenseActiveSetSolver s;
     EXPECT_THROW(s.Setup(qp), std::invalid_argument);
@@ -133,7 +147,7 @@ TEST_P(BothSolvers, RejectsInconsistentDimensions) {
   EXPECT_THROW(s.Setup(lower), std::invalid_argument);
 }
 
-INSTANTIATE_TEST_SUITE_P(Qp, BothSolvers, ::testing::Values("sparse", "dense"));
+INSTANTIATE_TEST_SUITE_P(Qp, BothSolvers, ::testing::Values("sparse", "dense", "pdas"));
 
 TEST(SparseIpm, RejectsAChangedPattern) {
   SparseIpmSolver solver;
@@ -246,15 +260,21 @@ struct RandomCase {
 
 class RandomQps : public ::testing::TestWithParam<RandomCase> {};
 
-TEST_P(RandomQps, SparseAndDenseAgree) {
+TEST_P(RandomQps, SparseDenseAndPdasAgree) {
   const RandomCase c = GetParam();
   const model::QpData qp = testing::RandomQp(c.n, c.m, c.rank, c.seed);
-  const QpResult s = SolveSparse(qp), d = SolveDense(qp);
+  const QpResult s = SolveSparse(qp), d = SolveDense(qp), p = SolvePdas(qp);
   ASSERT_EQ(s.status, SolveStatus::kSolved) << s.detail;
   ASSERT_EQ(d.status, SolveStatus::kSolved) << d.detail;
+  ASSERT_EQ(p.status, SolveStatus::kSolved) << p.detail;
   EXPECT_NEAR(s.objective, d.objective, 1e-6 * std::max(1.0, std::abs(d.objective)));
+  EXPECT_NEAR(p.objective, d.objective, 1e-6 * std::max(1.0, std::abs(d.objective)))
+      << p.detail;
   ExpectKkt(qp, s, 1e-6);
   ExpectKkt(qp, d, 1e-6);
+  ExpectKkt(qp, p, 1e-6);
+  std::printf("n %d m %d rank %d: pdas %d iterations, %s\n", c.n, c.m, c.rank, p.iterations,
+              p.detail);
 }
 
 INSTANTIATE_TEST_SUITE_P(Qp, RandomQps,
