@@ -59,7 +59,6 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   P_inner_.assign(qp.P.innerIndexPtr(), qp.P.innerIndexPtr() + qp.P.nonZeros());
   A_outer_.assign(qp.A.outerIndexPtr(), qp.A.outerIndexPtr() + n + 1);
   A_inner_.assign(qp.A.innerIndexPtr(), qp.A.innerIndexPtr() + qp.A.nonZeros());
-  Pw_ = qp.P;
   Aw_ = qp.A;
 
   // Which rows stay in the KKT system: by the row types of `qp` and the
@@ -220,6 +219,10 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   }
   C_val_.assign(C_idx_.size(), 0.0);
   if (nnzP > 0) psd_.Analyze(n, C_ptr_, C_idx_);
+  Pc_ptr_.assign(n + 1, 0);
+  for (std::vector<int>* v : {&Pc_idx_, &Pc_src_, &Kpc_pos_, &Cpc_pos_}) v->assign(nnzP, 0);
+  Pc_val_.assign(nnzP, 0.0);
+  num_pc_ = -1;
 
   for (Eigen::VectorXd* v : {&D_, &col_norm_, &qs_, &x_, &dx_, &px_, &aty_, &rd_, &xu_, &pxu_,
                              &atyu_, &best_x_})
@@ -278,6 +281,58 @@ bool SparseIpmSolver::CheckValues(const model::QpData& qp, QpResult* result) {
   return true;
 }
 
+// The compact copy of P's nonzeros with qp's values. Along a controller's
+// run the nonzeros stay where they were: one pass over P compares them with
+// the copy while copying the values; the copy is rebuilt when they moved.
+void SparseIpmSolver::CompactP(const model::QpData& qp) {
+  const double* p_in = qp.P.valuePtr();
+  const int nnzP = static_cast<int>(P_inner_.size());
+  if (num_pc_ >= 0) {
+    int c = 0;
+    bool same = true;
+    for (int k = 0; k < nnzP; ++k) {
+      if (p_in[k] == 0.0) continue;
+      if (c == num_pc_ || Pc_src_[c] != k) {
+        same = false;
+        break;
+      }
+      Pc_val_[c++] = p_in[k];
+    }
+    if (same && c == num_pc_) return;
+  }
+  int c = 0;
+  for (int j = 0; j < n_; ++j) {
+    Pc_ptr_[j] = c;
+    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+      if (p_in[k] == 0.0) continue;
+      Pc_idx_[c] = P_inner_[k];
+      Pc_src_[c] = k;
+      Kpc_pos_[c] = K_of_P_[k];
+      Cpc_pos_[c] = C_of_P_[k];
+      Pc_val_[c++] = p_in[k];
+    }
+  }
+  Pc_ptr_[n_] = c;
+  num_pc_ = c;
+}
+
+// out = P̄ x, P̄ symmetric given by the compact copy of its upper triangle
+// (the sums of qp_kernels' SymmetricUpperProduct without the zero terms).
+void SparseIpmSolver::ProductP(const double* x, double* out) const {
+  const int* ptr = Pc_ptr_.data();
+  const int* idx = Pc_idx_.data();
+  const double* val = Pc_val_.data();
+  for (int j = 0; j < n_; ++j) out[j] = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const double xj = x[j];
+    for (int k = ptr[j]; k < ptr[j + 1]; ++k) {
+      const int i = idx[k];
+      out[i] += val[k] * xj;
+      if (i != j) out[j] += val[k] * x[i];
+    }
+  }
+}
+
 // Row types; Ac_ = the nonzeros of A in rows that are not free (exact
 // zeros and free rows cost nothing from here on); Ruiz equilibration of P
 // and Ac_; the scaled values back into Aw_ (zero elsewhere), the eliminated
@@ -319,8 +374,10 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
       (*v)[i] = 0.0;
     kdiag_true_[i] = -1.0;
   }
-  double* pv = Pw_.valuePtr();
-  std::copy(qp.P.valuePtr(), qp.P.valuePtr() + P_inner_.size(), pv);
+  CompactP(qp);
+  double* pv = Pc_val_.data();
+  const int* p_ptr = Pc_ptr_.data();
+  const int* p_idx = Pc_idx_.data();
   const double* a_in = qp.A.valuePtr();
   int c = 0;
   for (int j = 0; j < n; ++j) {
@@ -348,10 +405,10 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
     col_norm_.setZero();
     row_norm_.setZero();
     for (int j = 0; j < n; ++j) {
-      for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+      for (int k = p_ptr[j]; k < p_ptr[j + 1]; ++k) {
         const double a = std::abs(pv[k]);
         col_norm_[j] = std::max(col_norm_[j], a);
-        col_norm_[P_inner_[k]] = std::max(col_norm_[P_inner_[k]], a);
+        col_norm_[p_idx[k]] = std::max(col_norm_[p_idx[k]], a);
       }
       for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) {
         const double a = std::abs(av[k]);
@@ -365,8 +422,7 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
       row_norm_[i] = 1.0 / std::sqrt(ClipNorm(row_norm_[i]));
     }
     for (int j = 0; j < n; ++j) {
-      for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
-        pv[k] *= col_norm_[P_inner_[k]] * col_norm_[j];
+      for (int k = p_ptr[j]; k < p_ptr[j + 1]; ++k) pv[k] *= col_norm_[p_idx[k]] * col_norm_[j];
       for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) av[k] *= row_norm_[Ac_idx_[k]] * col_norm_[j];
     }
     D_.array() *= col_norm_.array();
@@ -377,17 +433,17 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
   if (settings_.scaling_iterations > 0) {
     col_norm_.setZero();
     for (int j = 0; j < n; ++j)
-      for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k) {
+      for (int k = p_ptr[j]; k < p_ptr[j + 1]; ++k) {
         const double a = std::abs(pv[k]);
         col_norm_[j] = std::max(col_norm_[j], a);
-        col_norm_[P_inner_[k]] = std::max(col_norm_[P_inner_[k]], a);
+        col_norm_[p_idx[k]] = std::max(col_norm_[p_idx[k]], a);
       }
     double qmax = 0.0;
     for (int j = 0; j < n; ++j) qmax = std::max(qmax, std::abs(D_[j] * qp.q[j]));
     const double s = std::max(col_norm_.mean(), qmax);
     cost_scale_ = 1.0 / ClipNorm(s);
   }
-  for (std::size_t k = 0; k < P_inner_.size(); ++k) pv[k] *= cost_scale_;
+  for (int k = 0; k < num_pc_; ++k) pv[k] *= cost_scale_;
   qs_ = cost_scale_ * D_.cwiseProduct(qp.q);
 
   double* aw = Aw_.valuePtr();
@@ -411,14 +467,14 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
 
 bool SparseIpmSolver::CheckConvexity(QpResult* result) {
   if (P_inner_.empty()) return true;
-  const double* pv = Pw_.valuePtr();
+  const double* pv = Pc_val_.data();
   double diag_max = 1e-300;
   for (int j = 0; j < n_; ++j)
-    for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
-      if (P_inner_[k] == j) diag_max = std::max(diag_max, std::abs(pv[k]));
+    for (int k = Pc_ptr_[j]; k < Pc_ptr_[j + 1]; ++k)
+      if (Pc_idx_[k] == j) diag_max = std::max(diag_max, std::abs(pv[k]));
   const double rho = 1e-7 * std::max(diag_max, 1e-8);
   std::fill(C_val_.begin(), C_val_.end(), 0.0);
-  for (std::size_t k = 0; k < P_inner_.size(); ++k) C_val_[C_of_P_[k]] += pv[k];
+  for (int k = 0; k < num_pc_; ++k) C_val_[Cpc_pos_[k]] += pv[k];
   for (int j = 0; j < n_; ++j) C_val_[C_diag_[j]] += rho;
   bool ok = psd_.Factor(C_val_.data());
   int bad = -1;
@@ -443,11 +499,11 @@ bool SparseIpmSolver::CheckConvexity(QpResult* result) {
 // wherever any iterate's K of this Solve may be (|values|, W = 1), for
 // SparseLdl::AnalyzeNonzeros.
 void SparseIpmSolver::FillKkt(double reg, bool magnitudes) {
-  const double* pv = Pw_.valuePtr();
+  const double* pv = Pc_val_.data();
   const double* av = Aw_.valuePtr();
   auto v = [magnitudes](double a) { return magnitudes ? std::abs(a) : a; };
   std::fill(K_val_.begin(), K_val_.end(), 0.0);
-  for (std::size_t k = 0; k < P_inner_.size(); ++k) K_val_[K_of_P_[k]] += v(pv[k]);
+  for (int k = 0; k < num_pc_; ++k) K_val_[Kpc_pos_[k]] += v(pv[k]);
   for (int t = 0; t < num_kac_; ++t) {  // kept rows' nonzeros
     const int c = Kac_src_[t];
     K_val_[Kac_pos_[t]] += v(Ac_val_[c]) * row_on_[Ac_idx_[c]];
@@ -538,7 +594,7 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
   for (int it = 0; it < settings_.refinement_iterations; ++it) {
     // kv = K_true sol.
     // (free rows have no entries in Ac_)
-    SymmetricUpperProduct(Pw_, Pw_.valuePtr(), sol, kv_.data());
+    ProductP(sol, kv_.data());
     if (masked_) {  // Polish: rows with row_on_ = 0 are left out
       for (int i = 0; i < m_; ++i) pol_y_[i] = row_on_[i] * sol[n_ + i];
       CscProducts(Ac_, sol, pol_y_.data(), tmp_m_.data(), res_.data());
@@ -571,7 +627,7 @@ void SparseIpmSolver::Residuals() {
     if (type_[i] != kEqual) y_[i] = zu_[i] - zl_[i];
   }
   CscProducts(Ac_, x_.data(), y_.data(), ax_.data(), aty_.data());
-  SymmetricUpperProduct(Pw_, Pw_.valuePtr(), x_.data(), px_.data());
+  ProductP(x_.data(), px_.data());
   rd_ = px_ + qs_ + aty_;
   double comp = 0;
   for (int c = 0; c < num_con_; ++c) {
@@ -818,7 +874,7 @@ bool SparseIpmSolver::DualInfeasible(const model::QpData& /*qp*/) {
     if ((t == kUpper || t == kBoth || t == kEqual) && adx_[i] > eps * nd) return false;
     if ((t == kLower || t == kBoth || t == kEqual) && adx_[i] < -eps * nd) return false;
   }
-  SymmetricUpperProduct(Pw_, Pw_.valuePtr(), dx_.data(), kv_.data());
+  ProductP(dx_.data(), kv_.data());
   for (int j = 0; j < n_; ++j)
     if (std::abs(kv_[j]) > eps * nd) return false;
   return true;

@@ -29,7 +29,8 @@
 // numeric refactorisation per iteration), with iterative refinement against the
 // full unregularised system. Entries that are exactly zero (a pattern shared
 // by many QPs, as a controller's, holds many) cost nothing in the
-// factorisation or the products: Solve keeps a copy of A's nonzeros. The data are equilibrated by Ruiz
+// factorisation, the products or the scaling: Solve keeps a copy of A's and
+// of P's nonzeros. The data are equilibrated by Ruiz
 // scaling (Ruiz 2001, as in OSQP, Stellato et al. 2020) plus a cost scaling;
 // tolerances are checked on the unscaled residuals of qp_kernels.h.
 // Infeasibility is detected from the iterates (Farkas certificates, as in
@@ -105,7 +106,9 @@ class SparseIpmSolver {
 
   bool PatternMatches(const model::QpData& qp) const;
   bool CheckValues(const model::QpData& qp, QpResult* result);
+  void CompactP(const model::QpData& qp);
   void Scale(const model::QpData& qp);
+  void ProductP(const double* x, double* out) const;  // out = P̄ x (compact P̄)
   bool CheckConvexity(QpResult* result);
   void Residuals();
   double RowRegularisation(double reg, int i) const;
@@ -126,7 +129,15 @@ class SparseIpmSolver {
   int n_ = -1, m_ = 0;
   // Pattern seen at Setup.
   std::vector<int> P_outer_, P_inner_, A_outer_, A_inner_;
-  model::SparseMatrix Pw_, Aw_;  // scaled copies (same pattern as the input)
+  model::SparseMatrix Aw_;  // scaled copy of A (same pattern as the input)
+  // The nonzeros of P's upper triangle (CSC, in P's order; Pc_src_: index
+  // in P, Kpc_pos_ / Cpc_pos_: position in K / in P + ρ_c I), scaled in
+  // place by Scale. Rebuilt only when the nonzeros move (CompactP): a
+  // controller's pattern holds many exact zeros (IS-MPC offset formulation:
+  // P's footstep arrow, 810 nonzeros of 6690 entries at C = 100).
+  std::vector<int> Pc_ptr_, Pc_idx_, Pc_src_, Kpc_pos_, Cpc_pos_;
+  std::vector<double> Pc_val_;
+  int num_pc_ = -1;  // nonzeros in the compact copy; −1: not built
 
   // Reduced KKT pattern (upper triangle; x, then the kept rows) and where
   // each input value goes (K_of_A_ is −1 for entries of rows not kept).
