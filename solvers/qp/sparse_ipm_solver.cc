@@ -219,15 +219,16 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
   }
   C_val_.assign(C_idx_.size(), 0.0);
   if (nnzP > 0) psd_.Analyze(n, C_ptr_, C_idx_);
+  psd_sign_.assign(n, 1);
   Pc_ptr_.assign(n + 1, 0);
   for (std::vector<int>* v : {&Pc_idx_, &Pc_src_, &Kpc_pos_, &Cpc_pos_}) v->assign(nnzP, 0);
   Pc_val_.assign(nnzP, 0.0);
   num_pc_ = -1;
 
-  for (Eigen::VectorXd* v : {&D_, &col_norm_, &qs_, &x_, &dx_, &px_, &aty_, &rd_, &xu_, &pxu_,
+  for (Eigen::VectorXd* v : {&D_, &col_norm_, &col_norm_p_, &col_norm_a_, &qs_, &x_, &dx_, &px_, &aty_, &rd_, &xu_, &pxu_,
                              &atyu_, &best_x_})
     v->setZero(n);
-  for (Eigen::VectorXd* v : {&wref_, &E_, &row_norm_, &ls_, &us_, &row_on_, &y_, &sl_, &zl_, &su_, &zu_,
+  for (Eigen::VectorXd* v : {&wref_, &E_, &row_norm_, &row_norm_a_, &ls_, &us_, &row_on_, &y_, &sl_, &zl_, &su_, &zu_,
                              &dy_, &dsl_, &dzl_, &dsu_, &dzu_, &ax_, &adx_, &rl_, &ru_, &w_,
                              &kdiag_true_, &rcl_, &rcu_, &yu_, &axu_, &best_y_, &tmp_m_})
     v->setZero(m);
@@ -322,14 +323,21 @@ void SparseIpmSolver::ProductP(const double* x, double* out) const {
   const int* ptr = Pc_ptr_.data();
   const int* idx = Pc_idx_.data();
   const double* val = Pc_val_.data();
-  for (int j = 0; j < n_; ++j) out[j] = 0.0;
+  // out[j] gets column j's terms first (in a register: the other columns'
+  // entries in it come later), then the later columns' (i = j) terms.
   for (int j = 0; j < n_; ++j) {
     const double xj = x[j];
+    double oj = 0.0;
     for (int k = ptr[j]; k < ptr[j + 1]; ++k) {
       const int i = idx[k];
-      out[i] += val[k] * xj;
-      if (i != j) out[j] += val[k] * x[i];
+      if (i == j) {
+        oj += val[k] * xj;
+      } else {
+        out[i] += val[k] * xj;
+        oj += val[k] * x[i];
+      }
     }
+    out[j] = oj;
   }
 }
 
@@ -399,48 +407,62 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
     Kac_src_[num_kac_++] = k;
   }
   double* av = Ac_val_.data();
+  // Ruiz equilibration of [P Aᵀ; A 0]: D, E divided by the square roots of
+  // the column / row ∞-norms, repeated. Each pass over the entries scales
+  // them by the last factors and measures the norms for the next (P's part
+  // of the column norms apart: the cost scaling needs it); the maxima are
+  // kept in registers where no other entry can write them.
   D_.setOnes();
   E_.setOnes();
-  for (int it = 0; it < settings_.scaling_iterations; ++it) {
-    col_norm_.setZero();
-    row_norm_.setZero();
+  const int* a_ptr = Ac_ptr_.data();
+  const int* a_idx = Ac_idx_.data();
+  double* cp = col_norm_p_.data();  // of P's entries
+  double* ca = col_norm_a_.data();  // of A's entries
+  double* rn = row_norm_a_.data();
+  double* fc = col_norm_.data();    // factors of the columns, rows
+  double* fr = row_norm_.data();
+  auto pass = [&](bool scale) {
+    col_norm_a_.setZero();
+    row_norm_a_.setZero();
     for (int j = 0; j < n; ++j) {
+      const double fj = scale ? fc[j] : 1.0;
+      double cpj = 0.0;  // no other column writes cp[j] before column j ends
       for (int k = p_ptr[j]; k < p_ptr[j + 1]; ++k) {
+        const int i = p_idx[k];
+        if (scale) pv[k] *= fc[i] * fj;
         const double a = std::abs(pv[k]);
-        col_norm_[j] = std::max(col_norm_[j], a);
-        col_norm_[p_idx[k]] = std::max(col_norm_[p_idx[k]], a);
+        cpj = std::max(cpj, a);
+        if (i != j) cp[i] = std::max(cp[i], a);
       }
-      for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) {
+      cp[j] = cpj;
+      double caj = 0.0;
+      for (int k = a_ptr[j]; k < a_ptr[j + 1]; ++k) {
+        const int i = a_idx[k];
+        if (scale) av[k] *= fr[i] * fj;
         const double a = std::abs(av[k]);
-        col_norm_[j] = std::max(col_norm_[j], a);
-        row_norm_[Ac_idx_[k]] = std::max(row_norm_[Ac_idx_[k]], a);
+        caj = std::max(caj, a);
+        rn[i] = std::max(rn[i], a);
       }
+      ca[j] = caj;
     }
-    for (int j = 0; j < n; ++j) col_norm_[j] = 1.0 / std::sqrt(ClipNorm(col_norm_[j]));
+  };
+  if (settings_.scaling_iterations > 0) pass(false);
+  for (int it = 0; it < settings_.scaling_iterations; ++it) {
+    for (int j = 0; j < n; ++j) fc[j] = 1.0 / std::sqrt(ClipNorm(std::max(cp[j], ca[j])));
     for (int c = 0; c < num_con_; ++c) {  // free rows have no entries in Ac_: E = 1
       const int i = con_rows_[c];
-      row_norm_[i] = 1.0 / std::sqrt(ClipNorm(row_norm_[i]));
+      fr[i] = 1.0 / std::sqrt(ClipNorm(rn[i]));
     }
-    for (int j = 0; j < n; ++j) {
-      for (int k = p_ptr[j]; k < p_ptr[j + 1]; ++k) pv[k] *= col_norm_[p_idx[k]] * col_norm_[j];
-      for (int k = Ac_ptr_[j]; k < Ac_ptr_[j + 1]; ++k) av[k] *= row_norm_[Ac_idx_[k]] * col_norm_[j];
-    }
+    pass(true);
     D_.array() *= col_norm_.array();
-    for (int c = 0; c < num_con_; ++c) E_[con_rows_[c]] *= row_norm_[con_rows_[c]];
+    for (int c = 0; c < num_con_; ++c) E_[con_rows_[c]] *= fr[con_rows_[c]];
   }
   // Cost scaling: 1 / max(mean column norm of P, ‖Dq‖∞).
   cost_scale_ = 1.0;
   if (settings_.scaling_iterations > 0) {
-    col_norm_.setZero();
-    for (int j = 0; j < n; ++j)
-      for (int k = p_ptr[j]; k < p_ptr[j + 1]; ++k) {
-        const double a = std::abs(pv[k]);
-        col_norm_[j] = std::max(col_norm_[j], a);
-        col_norm_[p_idx[k]] = std::max(col_norm_[p_idx[k]], a);
-      }
     double qmax = 0.0;
     for (int j = 0; j < n; ++j) qmax = std::max(qmax, std::abs(D_[j] * qp.q[j]));
-    const double s = std::max(col_norm_.mean(), qmax);
+    const double s = std::max(col_norm_p_.mean(), qmax);
     cost_scale_ = 1.0 / ClipNorm(s);
   }
   for (int k = 0; k < num_pc_; ++k) pv[k] *= cost_scale_;
@@ -476,6 +498,13 @@ bool SparseIpmSolver::CheckConvexity(QpResult* result) {
   std::fill(C_val_.begin(), C_val_.end(), 0.0);
   for (int k = 0; k < num_pc_; ++k) C_val_[Cpc_pos_[k]] += pv[k];
   for (int j = 0; j < n_; ++j) C_val_[C_diag_[j]] += rho;
+  // First over the nonzeros only (P's stored zeros cost nothing: pivots
+  // d ≤ 0 count as replaced); a failure is confirmed, and located, by the
+  // factorisation of the whole pattern.
+  psd_.AnalyzeNonzeros(C_val_.data());
+  if (psd_.FactorSigned(C_val_.data(), psd_sign_.data(), std::numeric_limits<double>::denorm_min(),
+                        -1.0) == 0)
+    return true;
   bool ok = psd_.Factor(C_val_.data());
   int bad = -1;
   for (int j = 0; ok && j < n_; ++j)

@@ -161,9 +161,11 @@ class SparseIpmSolver {
   std::vector<int> C_ptr_, C_idx_, C_of_P_, C_diag_;
   std::vector<double> C_val_;
   SparseLdl psd_;
+  std::vector<signed char> psd_sign_;  // +1: every pivot of P + ρ_c I
 
   // Scaling: x = D x̄, y = E ȳ / c.
-  Eigen::VectorXd D_, E_, col_norm_, row_norm_;
+  Eigen::VectorXd D_, E_, col_norm_, row_norm_;  // (Scale: the Ruiz factors of a pass)
+  Eigen::VectorXd col_norm_p_, col_norm_a_, row_norm_a_;  // Ruiz: ∞-norms of P's, A's entries
   double cost_scale_ = 1;
   Eigen::VectorXd qs_, ls_, us_;
   std::vector<unsigned char> type_;
