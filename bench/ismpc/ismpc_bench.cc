@@ -23,12 +23,13 @@
 //            IsmpcController does;
 //      cold: a fresh Solution, warm starts off, ZMP velocities guessed zero.
 //    The sparse interior-point solver has no warm start: it is run once
-//    ("cold").
+//    ("cold"). pdas warm gets the same shifted duals and shift maps as dense.
 // Each benchmark iteration is one tick; times are per solve (manual time =
 // wall time of Solver::Solve). Counters: median/p90/max of the update, the
 // solve (wall and thread CPU time), the solver proper
 // (Solution::timing.solver_s) and the whole tick;
-// failures; the largest relative objective difference to the recording run.
+// failures; fallbacks (pdas solves answered by its interior-point fallback,
+// Solution::backend "pdas(sparse)"); the largest relative objective difference to the recording run.
 //
 // A (tail, C) is recorded when its first benchmark runs, so a
 // --benchmark_filter also skips the closed-loop runs it does not need.
@@ -44,6 +45,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -274,7 +276,7 @@ class Replay {
 };
 
 model::SolverOptions Options(const std::string& solver, bool warm) {
-  if (solver == "dense") return {{"warm_start", warm ? 1 : 0}};
+  if (solver == "dense" || solver == "pdas") return {{"warm_start", warm ? 1 : 0}};
   if (solver == "ipopt") return {{"warm_start", std::string(warm ? "yes" : "no")}};
   return {};
 }
@@ -325,7 +327,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
   model::Solution solution;
   std::vector<double> update_s, lowering_s, solver_s, solve_s, tick_s, solve_cpu_s, update_cpu_s;
   double max_obj_diff = 0, iterations = 0, active = 0;
-  int failures = 0, i = 0;
+  int failures = 0, fallbacks = 0, i = 0;
   for (auto _ : state) {
     const int k = 1 + (i++ % measured);
     if (warm && k == 1) {  // prime: the tick before the window
@@ -350,6 +352,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
     solve_s.push_back(wall);
     tick_s.push_back(up + wall);
     iterations += solution.iterations;
+    fallbacks += std::strcmp(solution.backend, "pdas(sparse)") == 0;
     active += static_cast<double>((solution.y_rows.array() != 0).count() +
                                   (solution.y_bounds.array() != 0).count());
     if (!model::IsSuccess(status)) {
@@ -369,6 +372,7 @@ void RunCase(benchmark::State& state, RecordingSource* source, TailKind tail, in
   state.counters["C"] = rec->C;
   state.counters["ticks"] = measured;
   state.counters["failures"] = failures;
+  state.counters["fallbacks"] = fallbacks;
   state.counters["iterations_mean"] = iterations / std::max<double>(1, solve_s.size());
   state.counters["active_mean"] = active / std::max<double>(1, solve_s.size());
   state.counters["max_rel_objective_diff"] = max_obj_diff;
@@ -407,7 +411,8 @@ int main(int argc, char** argv) {
     bool warm;
   };
   const std::vector<Variant> variants = {
-      {"sparse", false}, {"dense", true}, {"dense", false}, {"ipopt", true}, {"ipopt", false}};
+      {"sparse", false}, {"dense", true},  {"dense", false},
+      {"pdas", true},    {"pdas", false},  {"ipopt", true}, {"ipopt", false}};
   auto has = [](const std::vector<TailKind>& v, TailKind t) {
     return std::find(v.begin(), v.end(), t) != v.end();
   };

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,7 +36,7 @@ namespace steplab::bench {
 namespace {
 
 model::SolverOptions Options(const std::string& solver, bool warm) {
-  if (solver == "dense") return {{"warm_start", warm ? 1 : 0}};
+  if (solver == "dense" || solver == "pdas") return {{"warm_start", warm ? 1 : 0}};
   if (solver == "ipopt") return {{"warm_start", std::string(warm ? "yes" : "no")}};
   return {};
 }
@@ -47,7 +48,7 @@ void RunCase(benchmark::State& state, const std::vector<RecordedQp>* records,
   model::Solution solution;
   std::vector<double> update_s, solver_s, solve_s, tick_s, solve_cpu_s;
   double max_obj_diff = 0, iterations = 0;
-  int failures = 0, i = 0;
+  int failures = 0, fallbacks = 0, i = 0;
   for (auto _ : state) {
     const RecordedQp& r = (*records)[i++ % measured];
     if (!warm) solution = model::Solution();
@@ -65,6 +66,7 @@ void RunCase(benchmark::State& state, const std::vector<RecordedQp>* records,
     solve_s.push_back(wall);
     tick_s.push_back(up + wall);
     iterations += solution.iterations;
+    fallbacks += std::strcmp(solution.backend, "pdas(sparse)") == 0;
     if (!model::IsSuccess(status)) {
       ++failures;
     } else if (model::IsSuccess(r.solution.status)) {
@@ -79,6 +81,7 @@ void RunCase(benchmark::State& state, const std::vector<RecordedQp>* records,
   SetTimeCounters(state, "tick", tick_s);
   state.counters["ticks"] = measured;
   state.counters["failures"] = failures;
+  state.counters["fallbacks"] = fallbacks;
   state.counters["iterations_mean"] = iterations / std::max<double>(1, solve_s.size());
   state.counters["max_rel_objective_diff"] = max_obj_diff;
   state.counters["n"] = (*records)[0].qp.n();
@@ -125,7 +128,8 @@ int main(int argc, char** argv) {
     bool warm;
   };
   for (const Variant& v : {Variant{"dense", true}, Variant{"dense", false},
-                           Variant{"sparse", false}, Variant{"ipopt", true},
+                           Variant{"sparse", false}, Variant{"pdas", true},
+                           Variant{"pdas", false}, Variant{"ipopt", true},
                            Variant{"ipopt", false}}) {
     const std::string solver = v.solver;
     const bool warm = v.warm;

@@ -35,6 +35,27 @@ constexpr const char* kFallbackResiduals =
     "pdas: residuals above eps_abs at the repeated set; solved by the sparse interior-point "
     "fallback";
 
+// out = P x, P symmetric given by its upper triangle, diag[j] the index of
+// P_jj (−1: none): the column sum accumulates in a register, without the
+// branch of the generic kernel (SymmetricUpperProduct).
+void UpperProduct(const int* outer, const int* inner, const int* diag, const double* values,
+                  int n, const double* x, double* out) {
+  for (int j = 0; j < n; ++j) out[j] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const int begin = outer[j], end = outer[j + 1];
+    if (begin == end) continue;
+    const double xj = x[j];
+    double s = 0.0;
+    for (int k = begin; k < end; ++k) {
+      const int i = inner[k];
+      out[i] += values[k] * xj;
+      s += values[k] * x[i];
+    }
+    if (diag[j] >= 0) s -= values[diag[j]] * xj;  // the diagonal was added twice
+    out[j] += s;
+  }
+}
+
 }  // namespace
 
 void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
@@ -163,7 +184,10 @@ void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
   aty_.setZero(n);
   y_full_.setZero(m);
   ax_.setZero(m);
-  px_r_.setZero(n);
+  P_diag_.assign(n, -1);
+  for (int j = 0; j < n; ++j)
+    for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p)
+      if (P_inner_[p] == j) P_diag_[j] = p;
   aty_r_.setZero(n);
   agx_.setZero(mg);
   history_.assign(std::max(1, settings_.max_iter) + 1, 0);
@@ -194,7 +218,10 @@ bool PrimalDualActiveSetSolver::CheckConvexity(const model::QpData& qp, QpResult
   const double* pv = qp.P.valuePtr();
   const std::size_t nnz = P_inner_.size();
   if (nnz == 0) return true;
-  if (P_checked_valid_ && std::equal(P_checked_.begin(), P_checked_.end(), pv)) return true;
+  if (settings_.check_convexity == 0) return true;
+  if (P_checked_valid_ &&
+      (settings_.check_convexity == 1 || std::equal(P_checked_.begin(), P_checked_.end(), pv)))
+    return true;
   double diag_max = 1e-300;
   for (int j = 0; j < n_; ++j)
     for (int k = P_outer_[j]; k < P_outer_[j + 1]; ++k)
@@ -386,7 +413,7 @@ void PrimalDualActiveSetSolver::Multipliers(const model::QpData& qp) {
   const int n = n_;
   for (int j = 0; j < n; ++j) x_[j] = var_side_[j] == 0 ? sol_[j] : xfix_[j];
   for (int k = 0; k < mg_; ++k) yg_[k] = row_side_[k] == 0 ? 0.0 : sol_[n + k];
-  SymmetricUpperProduct(qp.P, qp.P.valuePtr(), x_.data(), px_.data());
+  UpperProduct(P_outer_.data(), P_inner_.data(), P_diag_.data(), qp.P.valuePtr(), n, x_.data(), px_.data());
   const double* av = qp.A.valuePtr();
   agx_.setZero();
   for (int j = 0; j < n; ++j) {
@@ -473,9 +500,12 @@ void PrimalDualActiveSetSolver::WriteResult(const model::QpData& qp, QpResult* r
     if (row >= 0) y_full_[row] = z_[j] / av[row_entry_[row]];
   }
   result->y = y_full_;
+  // Px is Multipliers' (same x); Ax and Aᵀy are cheap (A is short).
+  SparseProduct(qp.A, av, x_.data(), ax_.data());
+  SparseTransposeProduct(qp.A, av, y_full_.data(), aty_r_.data());
   ResidualScales scales;
-  result->residuals = ComputeResiduals(qp, result->x, result->y, &ax_, &px_r_, &aty_r_, &scales);
-  result->objective = ObjectiveFromProduct(qp, result->x, px_r_);
+  result->residuals = ResidualsFromProducts(qp, result->x, result->y, ax_, px_, aty_r_, &scales);
+  result->objective = ObjectiveFromProduct(qp, result->x, px_);
 }
 
 SolveStatus PrimalDualActiveSetSolver::Fallback(const model::QpData& qp, QpResult* result,

@@ -35,9 +35,9 @@
 // follow from stationarity, z = −(Px + q + A_gᵀy_g) on the fixed variables.
 //
 // Convexity. P + ρI (ρ = 1e-7 · max(1e-8, max |P_jj|)) is factorised as the
-// sparse solver does, on the first Solve and whenever P's values change; a
-// non-positive pivot rejects the problem (kInvalidProblem, "not positive
-// semidefinite").
+// sparse solver does, on the first Solve and (check_convexity = 2, the
+// default) whenever P's values change; a non-positive pivot rejects the
+// problem (kInvalidProblem, "not positive semidefinite").
 //
 // Guaranteed answer. PDAS can cycle when P is not an M-matrix, and a guess
 // may give a singular system (dependent rows, an LP). After max_iter
@@ -83,6 +83,10 @@ struct PdasSettings {
   // the wrong sign or below pivot_tolerance in magnitude becomes ±pivot_delta.
   double pivot_tolerance = 1e-12;
   double pivot_delta = 1e-8;
+  // LDLᵀ of P + ρI: 2 = on every Solve whose P values differ from the last
+  // ones found convex, 1 = on the first Solve after Setup only (later value
+  // changes are trusted), 0 = never.
+  int check_convexity = 2;
   int refinement_iterations = 5;  // against the unregularised system (when pivots were replaced)
   int verbose = 0;                // 1: one line per iteration on stdout
 };
@@ -168,7 +172,8 @@ class PrimalDualActiveSetSolver {
   // Iterate: KKT solution (x, y_g), rhs, refinement work, products.
   Eigen::VectorXd rhs_, sol_, res_, corr_;
   Eigen::VectorXd x_, yg_, z_, px_, aty_, agx_;  // agx_: A_g x
-  Eigen::VectorXd y_full_, ax_, px_r_, aty_r_;  // result duals (m) and residual products
+  Eigen::VectorXd y_full_, ax_, aty_r_;  // result duals (m) and residual products
+  std::vector<int> P_diag_;              // index of P_jj in P's values (−1: none)
   std::vector<std::uint64_t> history_;          // hashes of the guesses of this Solve
 
   // Convexity check: P + ρI, and the P values last checked.

@@ -65,6 +65,7 @@ PdasSettings PdasSettingsFrom(const model::SolverOptions& given) {
   s.pivot_tolerance = model::GetDouble(o, "pivot_tolerance");
   s.pivot_delta = model::GetDouble(o, "pivot_delta");
   s.refinement_iterations = model::GetInt(o, "refinement_iterations");
+  s.check_convexity = model::GetInt(o, "check_convexity");
   s.verbose = model::GetInt(o, "verbose");
   return s;
 }
@@ -301,6 +302,9 @@ const model::OptionTable& PdasSolverOptions() {
     t.Add({"refinement_iterations", OptionType::kInt, d.refinement_iterations, 0, 100, {},
            "iterative-refinement steps against the unregularised KKT system (only when "
            "pivots were replaced)"});
+    t.Add({"check_convexity", OptionType::kInt, d.check_convexity, 0, 2, {},
+           "reject a non-convex P (LDL' of P + rho*I): 2 = whenever P's values change, "
+           "1 = on the first solve of a structure only, 0 = never"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {},
            "1 = one line per iteration; 2 = also the fallback's iterations"});
     return t;

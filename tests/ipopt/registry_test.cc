@@ -59,6 +59,21 @@ TEST(Registry, EveryNameSolvesAQp) {
   }
 }
 
+// The native QP solvers by name, "pdas" among them (and never picked by auto).
+TEST(Registry, KnowsTheNativeQpSolversByName) {
+  const auto names = SolverNames();
+  if (names.size() <= 2) GTEST_SKIP() << "built without steplab::qp";
+  for (const char* name : {"sparse", "dense", "pdas"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+    auto s = MakeSolver(name);
+    EXPECT_STREQ(s->name(), name);
+    EXPECT_TRUE(s->Supports(model::ProblemType::kQP));
+    EXPECT_FALSE(s->Supports(model::ProblemType::kNLP));
+  }
+  EXPECT_THROW(MakeSolver("pdas", {{"no_such_option", 1}}), std::invalid_argument);
+  EXPECT_NO_THROW(MakeSolver("pdas", {{"warm_start", 0}, {"max_iter", 20}}));
+}
+
 TEST(Registry, AutoPicksByProblemTypeAndSize) {
   const bool have_qp = SolverNames().size() > 2;
   model::Problem small, large;

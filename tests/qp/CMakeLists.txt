@@ -10,3 +10,9 @@ steplab_add_test(NAME test_qp_maros_meszaros SOURCES maros_meszaros_test.cc DEPS
 steplab_add_test(NAME test_qp_dense_warm_start SOURCES dense_warm_start_test.cc DEPS steplab::qp)
 steplab_add_test(NAME test_qp_sparse_ldl SOURCES sparse_ldl_test.cc DEPS steplab::qp)
 steplab_add_test(NAME test_qp_pdas SOURCES pdas_test.cc DEPS steplab::qp)
+# pdas along closed-loop IS-MPC runs, against the sparse solver (seconds).
+if(TARGET steplab::ismpc)
+  steplab_add_test(NAME test_qp_ismpc_pdas SOURCES ismpc_pdas_test.cc
+                   DEPS steplab::qp steplab::ismpc steplab::footsteps steplab::sim steplab::solvers
+                   LABELS slow)
+endif()

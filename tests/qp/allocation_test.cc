@@ -11,6 +11,7 @@
 
 #include "model/problem.h"
 #include "qp/dense_active_set_solver.h"
+#include "qp/primal_dual_active_set_solver.h"
 #include "qp/qp_problem.h"
 #include "qp/qp_solvers.h"
 #include "qp/sparse_ipm_solver.h"
@@ -143,6 +144,63 @@ TEST(Allocation, DenseShiftedWarmStartAllocatesNothing) {
   EXPECT_GT(continued, 0);  // the shift path ran
 }
 
+TEST(Allocation, PdasSolveAllocatesNothingAfterSetup) {
+  model::QpData qp = testing::RandomQp(40, 30, 40, 5);
+  PrimalDualActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  ASSERT_EQ(r.status, model::SolveStatus::kSolved);
+  qp.q *= 0.5;
+  qp.u.array() += 0.1;
+  PdasSettings cold;
+  cold.warm_start = false;  // several iterations, new sides
+  solver.set_settings(cold);
+  EXPECT_EQ(CountAllocations([&] { solver.Solve(qp, &r); }), 0);
+  EXPECT_EQ(r.status, model::SolveStatus::kSolved);
+  EXPECT_FALSE(solver.fell_back());
+  EXPECT_GT(r.iterations, 1);
+}
+
+// The fallback's Setup allocates on its first use; later fallbacks do not.
+TEST(Allocation, PdasFallbackAllocatesNothingAfterItsFirstUse) {
+  model::QpData qp = testing::PrimalInfeasibleQp();
+  PrimalDualActiveSetSolver solver;
+  solver.Setup(qp);
+  QpResult r;
+  solver.Solve(qp, &r);
+  ASSERT_TRUE(solver.fell_back());
+  qp.u[0] = -2;
+  EXPECT_EQ(CountAllocations([&] { solver.Solve(qp, &r); }), 0);
+  EXPECT_TRUE(solver.fell_back());
+  EXPECT_EQ(r.status, model::SolveStatus::kPrimalInfeasible);
+}
+
+TEST(Allocation, PdasShiftedWarmStartAllocatesNothing) {
+  testing::ShiftedMpc mpc(30);
+  PrimalDualActiveSetSolver solver;
+  solver.Setup(mpc.qp);
+  QpResult r;
+  mpc.Tick(0);
+  ASSERT_EQ(solver.Solve(mpc.qp, &r), model::SolveStatus::kSolved);
+  std::vector<int> row_from, column_from;
+  mpc.ShiftMaps(&row_from, &column_from);
+  Eigen::VectorXd shifted(r.y.size());
+  long during = 0;
+  for (int t = 1; t <= 20; ++t) {
+    mpc.Advance(r.x);
+    mpc.Tick(t);
+    during += CountAllocations([&] {
+      solver.SetWarmStartShift(row_from, column_from);
+      solver.Solve(mpc.qp, &r);
+      mpc.ShiftDuals(r.y, &shifted);
+      solver.SetWarmStartFromDuals(shifted);
+    });
+    ASSERT_EQ(r.status, model::SolveStatus::kSolved) << "tick " << t;
+  }
+  EXPECT_EQ(during, 0);
+}
+
 // Through the layer: Problem::LowerToQp plus the adapter, bounds updated in
 // place between ticks as a controller does.
 class AdapterAllocation : public ::testing::TestWithParam<const char*> {};
@@ -150,7 +208,9 @@ class AdapterAllocation : public ::testing::TestWithParam<const char*> {};
 TEST_P(AdapterAllocation, SecondTickAllocatesNothing) {
   model::Problem p;
   BuildProblemFromQp(testing::RandomQp(10, 6, 10, 1), &p);
-  auto solver = std::string(GetParam()) == "sparse" ? MakeSparseSolver() : MakeDenseSolver();
+  const std::string name = GetParam();
+  auto solver = name == "sparse" ? MakeSparseSolver()
+                                 : (name == "dense" ? MakeDenseSolver() : MakePdasSolver());
   model::Solution sol;
   ASSERT_EQ(solver->Solve(p, &sol), model::SolveStatus::kSolved);
   Eigen::VectorXd& upper = p.linear_constraint("rows").mutable_upper();
@@ -159,7 +219,7 @@ TEST_P(AdapterAllocation, SecondTickAllocatesNothing) {
   EXPECT_EQ(sol.status, model::SolveStatus::kSolved);
 }
 
-INSTANTIATE_TEST_SUITE_P(Qp, AdapterAllocation, ::testing::Values("sparse", "dense"));
+INSTANTIATE_TEST_SUITE_P(Qp, AdapterAllocation, ::testing::Values("sparse", "dense", "pdas"));
 
 }  // namespace
 }  // namespace steplab::qp

@@ -10,6 +10,7 @@
 #include "model/qp_data.h"
 #include "qp/dense_active_set_solver.h"
 #include "qp/mat_io.h"
+#include "qp/primal_dual_active_set_solver.h"
 #include "qp/sparse_ipm_solver.h"
 
 namespace steplab::qp {
@@ -18,6 +19,11 @@ namespace {
 // Of the 28 files in tests/data/maros_meszaros.
 constexpr int kMinSolvedSparse = 28;
 constexpr int kMinSolvedDense = 23;  // DUALC2, PRIMALC2, QADLITTL, QSCAGR7, QSHARE2B fail
+// pdas (with its interior-point fallback, which most of these LPs and
+// degenerate QPs end in); pdas_alone counts those solved without it.
+constexpr int kMinSolvedPdas = 28;
+constexpr int kMinSolvedPdasAlone = 20;  // HS118, QADLITTL, QAFIRO, QPCBLEND, QRECIPE, QSC205,
+                                         // QSCAGR7, QSHARE2B need the fallback
 
 bool MidAccuracy(const model::QpData& qp, const QpResult& r) {
   if (!model::IsSuccess(r.status)) return false;
@@ -31,7 +37,7 @@ std::string Directory() {
 }
 
 TEST(MarosMeszaros, SmallProblemsSolvedToMidAccuracy) {
-  int sparse_ok = 0, dense_ok = 0, total = 0;
+  int sparse_ok = 0, dense_ok = 0, pdas_ok = 0, pdas_alone = 0, total = 0;
   for (const std::string& file : ListQpFiles(Directory())) {
     const model::QpData qp = ReadQpMat(file);
     ++total;
@@ -58,13 +64,30 @@ TEST(MarosMeszaros, SmallProblemsSolvedToMidAccuracy) {
             << QpNameFromPath(file);
       }
     }
-    std::printf("%-10s sparse %-18s dense %s\n", QpNameFromPath(file).c_str(),
-                s_ok ? "ok" : model::ToString(rs.status), d_ok ? "ok" : "-");
+    PdasSettings ps;
+    ps.time_limit_s = 60;
+    PrimalDualActiveSetSolver pdas(ps);
+    pdas.Setup(qp);
+    QpResult rp;
+    pdas.Solve(qp, &rp);
+    const bool p_ok = MidAccuracy(qp, rp);
+    pdas_ok += p_ok;
+    pdas_alone += p_ok && !pdas.fell_back();
+    if (s_ok && p_ok) {
+      EXPECT_NEAR(rs.objective, rp.objective, 1e-5 * std::max(1.0, std::abs(rs.objective)))
+          << QpNameFromPath(file);
+    }
+    std::printf("%-10s sparse %-18s dense %-3s pdas %s%s\n", QpNameFromPath(file).c_str(),
+                s_ok ? "ok" : model::ToString(rs.status), d_ok ? "ok" : "-",
+                p_ok ? "ok" : model::ToString(rp.status), pdas.fell_back() ? " (fallback)" : "");
   }
-  std::printf("solved: sparse %d / %d, dense %d / %d\n", sparse_ok, total, dense_ok, total);
+  std::printf("solved: sparse %d / %d, dense %d / %d, pdas %d / %d (%d without the fallback)\n",
+              sparse_ok, total, dense_ok, total, pdas_ok, total, pdas_alone);
   if (!std::getenv("STEPLAB_MAROS_MESZAROS_DIR")) {
     EXPECT_GE(sparse_ok, kMinSolvedSparse);
     EXPECT_GE(dense_ok, kMinSolvedDense);
+    EXPECT_GE(pdas_ok, kMinSolvedPdas);
+    EXPECT_GE(pdas_alone, kMinSolvedPdasAlone);
   }
 }
 
