@@ -18,12 +18,15 @@ FeasibilityRegion ComputeFeasibilityRegion(const HorizonLayout& layout,
   const Eigen::VectorXd& c = stability.coefficients();
   Eigen::Vector2d upper = -c[0] * zmp / delta + stability.tail_sum().b;
   Eigen::Vector2d lower = upper;
+  Eigen::Vector2d h = Eigen::Vector2d::Zero();
   for (int i = 1; i <= C; ++i) {
     const double w = (c[i - 1] - (i < C ? c[i] : 0.0)) / delta;
     const SampleSupport& s = layout.sample(i);
     const Eigen::Vector2d centre = SupportCentre(plan, s);
-    const Eigen::Vector2d h =
-        BoxHalfExtent(s.yaw_rad, 2.0 * s.half_extent.x(), 2.0 * s.half_extent.y());
+    const SampleSupport& before = layout.sample(i - 1);
+    if (i == 1 || s.yaw_rad != before.yaw_rad || s.half_extent != before.half_extent) {
+      h = BoxHalfExtent(s.yaw_rad, 2.0 * s.half_extent.x(), 2.0 * s.half_extent.y());
+    }  // else the previous sample's box: no trigonometry
     // w_i ≥ 0 for the tails of this library; the sign test keeps it general.
     const Eigen::Vector2d hi = centre + (w >= 0 ? h : Eigen::Vector2d(-h));
     const Eigen::Vector2d lo = centre - (w >= 0 ? h : Eigen::Vector2d(-h));

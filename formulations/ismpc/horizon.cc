@@ -26,11 +26,27 @@ bool GridInterior(double t, double t_begin, double t_end, double d) {
   return t > GridCeil(t_begin, d) + 1e-9 && t < GridFloor(t_end, d) - 1e-9;
 }
 
-}  // namespace
+// WrapAngle(yaw_b − yaw_a) of the last pair asked for: the samples of one
+// double support share their feet, and the trigonometry is most of a sample's cost.
+class YawDifference {
+ public:
+  double operator()(double yaw_a, double yaw_b) {
+    if (!(yaw_a == yaw_a_ && yaw_b == yaw_b_)) {
+      yaw_a_ = yaw_a;
+      yaw_b_ = yaw_b;
+      wrapped_ = WrapAngle(yaw_b - yaw_a);
+    }
+    return wrapped_;
+  }
 
-SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s,
-                        double d_x_m, double d_y_m) {
-  const walk::SupportPhase phase = walk::PhaseAt(plan, t_s);
+ private:
+  double yaw_a_ = std::nan(""), yaw_b_ = std::nan(""), wrapped_ = 0.0;
+};
+
+// SupportAt for t_s in `phase` (walk::PhaseAt at t_s; its lambda is not used).
+SampleSupport SupportInPhase(const walk::FootstepPlan& plan, const walk::SupportPhase& phase,
+                             double t_s, double delta_s, double d_x_m, double d_y_m,
+                             YawDifference* yaw_difference) {
   SampleSupport s;
   s.half_extent = {0.5 * d_x_m, 0.5 * d_y_m};
   if (!phase.double_support) {
@@ -65,8 +81,17 @@ SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta
     s.weight_b = lambda;
   }
   const double yaw_a = plan.steps[s.foot_a].yaw_rad, yaw_b = plan.steps[s.foot_b].yaw_rad;
-  s.yaw_rad = yaw_a + s.weight_b * WrapAngle(yaw_b - yaw_a);
+  s.yaw_rad = yaw_a + s.weight_b * (*yaw_difference)(yaw_a, yaw_b);
   return s;
+}
+
+}  // namespace
+
+SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s,
+                        double d_x_m, double d_y_m) {
+  YawDifference yaw_difference;
+  return SupportInPhase(plan, walk::PhaseAt(plan, t_s), t_s, delta_s, d_x_m, d_y_m,
+                        &yaw_difference);
 }
 
 Eigen::Vector2d SupportCentre(const walk::FootstepPlan& plan, const SampleSupport& s) {
@@ -88,39 +113,62 @@ HorizonLayout::HorizonLayout(int control_samples, int preview_samples, int max_a
   samples_.resize(P_ + 1);
 }
 
+// The samples' times increase, so the phase of sample i is still the one of
+// an earlier sample while t < its end (PhaseAt returns the first phase in
+// plan order whose end exceeds t): PhaseAt runs once per phase, not per sample.
 void HorizonLayout::Update(const walk::FootstepPlan& plan, double t_k_s) {
   t_k_ = t_k_s;
+  walk::SupportPhase phase;
+  YawDifference yaw_difference;
   for (int i = 0; i <= P_; ++i) {
-    samples_[i] = SupportAt(plan, t_k_s + i * delta_, delta_, d_zx_, d_zy_);
+    const double t = t_k_s + i * delta_;
+    if (i == 0 || !(t < phase.t_end_s)) phase = walk::PhaseAt(plan, t);
+    samples_[i] = SupportInPhase(plan, phase, t, delta_, d_zx_, d_zy_, &yaw_difference);
   }
   last_fixed_ = std::max(samples_[0].foot_a, samples_[0].foot_b);
-  // Double supports on two data feet: the largest centred box in their hull.
+  // Double supports on two data feet: the largest centred box in their hull
+  // (the same for every sample of the pair: computed once per pair).
+  int pair_a = -1, pair_b = -1;
+  bool widen = false;
+  double pair_yaw = 0;
+  Eigen::Vector2d half_extent = Eigen::Vector2d::Zero();
   for (int i = 1; i <= P_; ++i) {
     SampleSupport& s = samples_[i];
     if (!s.double_support || !s.interior || s.foot_b > last_fixed_) continue;
-    const walk::Footstep& a = plan.steps[s.foot_a];
-    const walk::Footstep& b = plan.steps[s.foot_b];
-    if (std::abs(WrapAngle(b.yaw_rad - a.yaw_rad)) > 1e-9) continue;
-    const double c = std::cos(a.yaw_rad), sn = std::sin(a.yaw_rad);
-    const Eigen::Vector2d d = b.position - a.position;
-    const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
-    const double ex = d_zx_ - std::abs(local.x()), ey = d_zy_ - std::abs(local.y());
-    // Offset mostly along y: box (d_x − |Δx|) × (d_y + |Δy|); along x: the converse.
-    Eigen::Vector2d extent;
-    if (std::abs(local.y()) >= std::abs(local.x()) && ex >= 0.5 * d_zx_) {
-      extent = {ex, d_zy_ + std::abs(local.y())};
-    } else if (std::abs(local.x()) > std::abs(local.y()) && ey >= 0.5 * d_zy_) {
-      extent = {d_zx_ + std::abs(local.x()), ey};
-    } else {
-      continue;
+    if (s.foot_a != pair_a || s.foot_b != pair_b) {
+      pair_a = s.foot_a;
+      pair_b = s.foot_b;
+      widen = WidenedBox(plan.steps[s.foot_a], plan.steps[s.foot_b], &half_extent);
+      pair_yaw = plan.steps[s.foot_a].yaw_rad;
     }
+    if (!widen) continue;
     s.weight_a = s.weight_b = 0.5;
-    s.yaw_rad = a.yaw_rad;
-    s.half_extent = 0.5 * extent;
+    s.yaw_rad = pair_yaw;
+    s.half_extent = half_extent;
   }
   int last_in_horizon = last_fixed_;
   for (int i = 1; i <= C_; ++i) last_in_horizon = std::max(last_in_horizon, samples_[i].foot_b);
   num_adaptable_ = std::clamp(last_in_horizon - last_fixed_, 0, max_adaptable_);
+}
+
+bool HorizonLayout::WidenedBox(const walk::Footstep& a, const walk::Footstep& b,
+                               Eigen::Vector2d* half_extent) const {
+  if (std::abs(WrapAngle(b.yaw_rad - a.yaw_rad)) > 1e-9) return false;
+  const double c = std::cos(a.yaw_rad), sn = std::sin(a.yaw_rad);
+  const Eigen::Vector2d d = b.position - a.position;
+  const Eigen::Vector2d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+  const double ex = d_zx_ - std::abs(local.x()), ey = d_zy_ - std::abs(local.y());
+  // Offset mostly along y: box (d_x − |Δx|) × (d_y + |Δy|); along x: the converse.
+  Eigen::Vector2d extent;
+  if (std::abs(local.y()) >= std::abs(local.x()) && ex >= 0.5 * d_zx_) {
+    extent = {ex, d_zy_ + std::abs(local.y())};
+  } else if (std::abs(local.x()) > std::abs(local.y()) && ey >= 0.5 * d_zy_) {
+    extent = {d_zx_ + std::abs(local.x()), ey};
+  } else {
+    return false;
+  }
+  *half_extent = 0.5 * extent;
+  return true;
 }
 
 int HorizonLayout::slot(int j) const {

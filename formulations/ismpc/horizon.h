@@ -86,6 +86,11 @@ class HorizonLayout {
   int slot(int j) const;
 
  private:
+  // The both-feet-data box of a double support from a to b (half extents,
+  // box frame), or false when it does not apply.
+  bool WidenedBox(const walk::Footstep& a, const walk::Footstep& b,
+                  Eigen::Vector2d* half_extent) const;
+
   int C_, P_, max_adaptable_;
   double delta_, d_zx_, d_zy_;
   double t_k_ = 0;

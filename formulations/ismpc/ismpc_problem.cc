@@ -34,6 +34,31 @@ void WriteValues(model::LinearConstraint& term, F value) {
   WriteCsc(term.A(), term.mutable_values(), value);
 }
 
+// Position of entry (row, col) in the CSC value array of m (set-up only).
+int EntryIndex(const SparseMatrix& m, int row, int col) {
+  const int* inner = m.innerIndexPtr();
+  const int* begin = inner + m.outerIndexPtr()[col];
+  const int* end = inner + m.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(begin, end, row);
+  if (it == end || *it != row) {
+    throw std::logic_error("IsmpcProblem: entry (" + std::to_string(row) + ", " +
+                           std::to_string(col) + ") missing from the pattern");
+  }
+  return static_cast<int>(it - inner);
+}
+
+// Start of column col in m's value array, checked to hold rows 0..rows−1
+// first (a column every sample's rows enter).
+int FullColumnStart(const SparseMatrix& m, int col, int rows) {
+  const int start = m.outerIndexPtr()[col];
+  for (int r = 0; r < rows; ++r) {
+    if (m.outerIndexPtr()[col + 1] - start <= r || m.innerIndexPtr()[start + r] != r) {
+      throw std::logic_error("IsmpcProblem: column " + std::to_string(col) + " is not full");
+    }
+  }
+  return start;
+}
+
 // (R(θ)ᵀ)_{ab}, axes a, b ∈ {0 (x), 1 (y)}.
 double RotT(double c, double s, int a, int b) {
   if (a == b) return c;
@@ -65,12 +90,13 @@ IsmpcProblem::IsmpcProblem(const IsmpcProblemConfig& config) : config_(config) {
   fx_ref_.resize(F);
   fy_ref_.resize(F);
   q_f_.resize(2 * F);
+  kin_cos_.resize(F);
+  kin_sin_.resize(F);
   dyn_rhs_ = Eigen::VectorXd::Zero(2 * C);
   z_guess_.resize(C);
   if (config_.formulation == Formulation::kOffset) {
-    w_.resize(F, C);
-    b_.resize(F, C);
     h_.resize(2, C);
+    moves_.resize(C);
     bb_.resize(F, F);
     q_effort_.resize(2 * C + 2 * F);
     cb_.resize(F);
@@ -107,7 +133,7 @@ void IsmpcProblem::AddKinematicRows() {
       }
     }
   }
-  p.AddLinearConstraint("kinematic", {blocks_.footstep_x, blocks_.footstep_y},
+  kinematic_ = &p.AddLinearConstraint("kinematic", {blocks_.footstep_x, blocks_.footstep_y},
                         FromPattern(2 * F, 2 * F, t), Eigen::VectorXd::Constant(2 * F, -kInfinity),
                         Eigen::VectorXd::Constant(2 * F, kInfinity));
 }
@@ -155,7 +181,7 @@ void IsmpcProblem::BuildStructure() {
     }
     const model::BlockId zx = sparse ? blocks_.zmp_x : blocks_.zmp_velocity_x;
     const model::BlockId zy = sparse ? blocks_.zmp_y : blocks_.zmp_velocity_y;
-    p.AddLinearConstraint("zmp_box", {zx, zy, blocks_.footstep_x, blocks_.footstep_y},
+    zmp_box_ = &p.AddLinearConstraint("zmp_box", {zx, zy, blocks_.footstep_x, blocks_.footstep_y},
                           FromPattern(2 * C, 2 * C + 2 * F, t),
                           Eigen::VectorXd::Constant(2 * C, -kInfinity),
                           Eigen::VectorXd::Constant(2 * C, kInfinity));
@@ -170,7 +196,7 @@ void IsmpcProblem::BuildStructure() {
       t.emplace_back(0, i, 1.0);
       t.emplace_back(1, C + i, 1.0);
     }
-    p.AddLinearConstraint("stability", {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y},
+    stability_ = &p.AddLinearConstraint("stability", {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y},
                           FromPattern(2, 2 * C, t), Eigen::Vector2d::Zero(),
                           Eigen::Vector2d::Zero());
   }
@@ -187,10 +213,97 @@ void IsmpcProblem::BuildStructure() {
         if (i >= 1) t.emplace_back(r, 2 * C + axis * C + i - 1, -1.0);
       }
     }
-    p.AddLinearConstraint(
+    zmp_dynamics_ = &p.AddLinearConstraint(
         "zmp_dynamics",
         {blocks_.zmp_velocity_x, blocks_.zmp_velocity_y, blocks_.zmp_x, blocks_.zmp_y},
         FromPattern(2 * C, 4 * C, t), dyn_rhs_, dyn_rhs_);
+  }
+  IndexZmpBox();
+}
+
+// zmp_box local columns [z_x | z_y | f_x | f_y] (sparse) or [u_x | u_y | f_x |
+// f_y] (condensed): column l of z/u holds sample l's two rows (sparse) or the
+// rows of samples l..C−1 (condensed); a footstep column holds all 2C rows.
+void IsmpcProblem::IndexZmpBox() {
+  const int C = config_.control_samples, F = config_.max_footsteps;
+  const SparseMatrix& A = zmp_box_->A();
+  box_zx_start_.resize(C);
+  box_zy_start_.resize(C);
+  const int rows_per_column = config_.formulation == Formulation::kSparse ? 2 : 0;
+  for (int l = 0; l < C; ++l) {
+    box_zx_start_[l] = EntryIndex(A, 2 * l, l);
+    box_zy_start_[l] = EntryIndex(A, 2 * l, C + l);
+    const int rows = rows_per_column > 0 ? rows_per_column : 2 * (C - l);
+    if (A.outerIndexPtr()[l + 1] - box_zx_start_[l] != rows ||
+        A.outerIndexPtr()[C + l + 1] - box_zy_start_[l] != rows) {
+      throw std::logic_error("IsmpcProblem: unexpected ZMP column of zmp_box");
+    }
+  }
+  box_fx_start_.resize(F);
+  box_fy_start_.resize(F);
+  double* values = zmp_box_->mutable_values();
+  for (int s = 0; s < F; ++s) {
+    box_fx_start_[s] = FullColumnStart(A, 2 * C + s, 2 * C);
+    box_fy_start_[s] = FullColumnStart(A, 2 * C + F + s, 2 * C);
+    std::fill(values + box_fx_start_[s], values + box_fx_start_[s] + 2 * C, 0.0);
+    std::fill(values + box_fy_start_[s], values + box_fy_start_[s] + 2 * C, 0.0);
+  }
+  box_slot_a_.assign(C, -1);  // nothing written yet
+  box_slot_b_.assign(C, -1);
+  box_cos_ = Eigen::VectorXd::Constant(C, std::nan(""));  // never equal: first Update writes all
+  box_sin_ = box_cos_;
+}
+
+// The offset effort's pattern (BuildOffsetStructure), local columns
+// [v_x | v_y | f_x | f_y]. The diagonal κ(2, …, 2, 1) per axis is constant
+// and written here; the v–f arrow starts at zero.
+void IsmpcProblem::IndexOffsetEffort() {
+  const int C = config_.control_samples, F = config_.max_footsteps, nv = 2 * C;
+  const double d = config_.delta_s, kappa = 2.0 / (d * d);
+  const SparseMatrix& P = offset_effort_->P();
+  double* values = offset_effort_->mutable_hessian_values();
+  vv_xx_.resize(C);
+  vv_xy_.resize(C);
+  vv_yx_.resize(C);
+  vv_yy_.resize(C);
+  for (int k = 0; k < C; ++k) {
+    const double diagonal = kappa * (k + 1 < C ? 2.0 : 1.0);
+    values[EntryIndex(P, k, k)] = diagonal;
+    values[EntryIndex(P, C + k, C + k)] = diagonal;
+    if (k + 1 == C) continue;
+    vv_xx_[k] = EntryIndex(P, k, k + 1);
+    vv_xy_[k] = EntryIndex(P, k, C + k + 1);
+    vv_yx_[k] = EntryIndex(P, k + 1, C + k);
+    vv_yy_[k] = EntryIndex(P, C + k, C + k + 1);
+  }
+  pf_x_start_.resize(F);
+  pf_y_start_.resize(F);
+  for (int s = 0; s < F; ++s) {
+    pf_x_start_[s] = FullColumnStart(P, nv + s, nv);
+    pf_y_start_[s] = FullColumnStart(P, nv + F + s, nv);
+    std::fill(values + pf_x_start_[s], values + pf_x_start_[s] + nv, 0.0);
+    std::fill(values + pf_y_start_[s], values + pf_y_start_[s] + nv, 0.0);
+    for (int j = 0; j <= s; ++j) {  // same-axis footstep rows follow the offsets
+      if (EntryIndex(P, nv + j, nv + s) != pf_x_start_[s] + nv + j ||
+          EntryIndex(P, nv + F + j, nv + F + s) != pf_y_start_[s] + nv + j) {
+        throw std::logic_error("IsmpcProblem: unexpected footstep block of the offset effort");
+      }
+    }
+  }
+  arrow_slots_.assign(kMaxArrowSlots * C, -1);
+  arrow_count_.assign(C, 0);
+  // The stability rows, as UpdateOffsetTerms writes them: rows (0, 1) of
+  // every offset column, then row 0 of f_x, row 1 of f_y.
+  const SparseMatrix& S = stability_->A();
+  for (int col = 0; col < nv; ++col) {
+    if (EntryIndex(S, 0, col) != 2 * col || EntryIndex(S, 1, col) != 2 * col + 1) {
+      throw std::logic_error("IsmpcProblem: unexpected stability rows");
+    }
+  }
+  for (int s = 0; s < F; ++s) {
+    if (EntryIndex(S, 0, nv + s) != 2 * nv + s || EntryIndex(S, 1, nv + F + s) != 2 * nv + F + s) {
+      throw std::logic_error("IsmpcProblem: unexpected stability rows");
+    }
   }
 }
 
@@ -252,9 +365,10 @@ void IsmpcProblem::BuildOffsetStructure() {
       t.emplace_back(0, fx + s, 1.0);
       t.emplace_back(1, fy + s, 1.0);
     }
-    p.AddLinearConstraint("stability", vf, FromPattern(2, n, t), Eigen::Vector2d::Zero(),
-                          Eigen::Vector2d::Zero());
+    stability_ = &p.AddLinearConstraint("stability", vf, FromPattern(2, n, t),
+                                        Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
   }
+  IndexOffsetEffort();
 }
 
 void IsmpcProblem::Update(const IsmpcTick& tick) {
@@ -274,15 +388,17 @@ void IsmpcProblem::Update(const IsmpcTick& tick) {
   }
   UpdateZmpBox(tick);
 
+  // Stability: one entry per column, c_i on u_x,i then on u_y,i.
   const int C = config_.control_samples;
-  model::LinearConstraint& st = problem_.linear_constraint("stability");
   const Eigen::VectorXd& c = tick.stability->coefficients();
-  WriteValues(st, [&](int /*row*/, int col) { return c[col % C]; });
-  st.mutable_lower() = tick.stability->rhs();
-  st.mutable_upper() = tick.stability->rhs();
+  double* st = stability_->mutable_values();
+  std::copy(c.data(), c.data() + C, st);
+  std::copy(c.data(), c.data() + C, st + C);
+  stability_->mutable_lower() = tick.stability->rhs();
+  stability_->mutable_upper() = tick.stability->rhs();
 
   if (config_.formulation == Formulation::kSparse) {
-    model::LinearConstraint& dyn = problem_.linear_constraint("zmp_dynamics");
+    model::LinearConstraint& dyn = *zmp_dynamics_;
     dyn.mutable_lower()[0] = dyn.mutable_upper()[0] = tick.zmp.x();
     dyn.mutable_lower()[C] = dyn.mutable_upper()[C] = tick.zmp.y();
   }
@@ -294,8 +410,13 @@ void IsmpcProblem::UpdateSamples(const IsmpcTick& tick) {
   for (int k = 0; k < config_.control_samples; ++k) {
     const SampleSupport& s = layout.sample(k + 1);
     const bool single = s.foot_b == s.foot_a;
-    cos_[k] = std::cos(s.yaw_rad);
-    sin_[k] = std::sin(s.yaw_rad);
+    if (k > 0 && s.yaw_rad == layout.sample(k).yaw_rad) {  // most samples: no trigonometry
+      cos_[k] = cos_[k - 1];
+      sin_[k] = sin_[k - 1];
+    } else {
+      cos_[k] = std::cos(s.yaw_rad);
+      sin_[k] = std::sin(s.yaw_rad);
+    }
     slot_a_[k] = layout.slot(s.foot_a);
     slot_b_[k] = single ? -1 : layout.slot(s.foot_b);
     wa_[k] = single ? s.weight_a + s.weight_b : s.weight_a;
@@ -315,32 +436,55 @@ Eigen::Vector2d IsmpcProblem::BoxCentre(int k, const double* fx, const double* f
   return c;
 }
 
+// Rows 2k, 2k+1 (sample k + 1, box frame x', y'):
+//   R(θ_k)ᵀ (p_z − w_a f_a − w_b f_b) within the bounds,
+// so the ZMP columns get (cos, −sin) on x and (sin, cos) on y (times δ,
+// condensed, in every column l ≤ k) and a slot's columns the same times −w.
+// Only the slots of sample k are nonzero; the ones written last tick are
+// zeroed first.
 void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
-  const int C = config_.control_samples, F = config_.max_footsteps;
+  const int C = config_.control_samples;
   const HorizonLayout& layout = *tick.layout;
   const bool sparse = config_.formulation == Formulation::kSparse;
   const double d = config_.delta_s;
-  model::LinearConstraint& box = problem_.linear_constraint("zmp_box");
-  WriteValues(box, [&](int row, int col) {
-    const int k = row / 2;
-    const bool xr = (row % 2) == 0;  // x' row of the foot frame
+  model::LinearConstraint& box = *zmp_box_;
+  double* values = box.mutable_values();
+  for (int k = 0; k < C; ++k) {
     const double ca = cos_[k], sa = sin_[k];
-    if (col < 2 * C) {
-      const double scale = sparse ? 1.0 : d;
-      const bool x_col = col < C;
-      if (x_col) return scale * (xr ? ca : -sa);
-      return scale * (xr ? sa : ca);
+    if (sparse) {
+      values[box_zx_start_[k]] = ca;
+      values[box_zx_start_[k] + 1] = -sa;
+      values[box_zy_start_[k]] = sa;
+      values[box_zy_start_[k] + 1] = ca;
+    } else if (ca != box_cos_[k] || sa != box_sin_[k]) {  // rows of sample k in columns l ≤ k
+      for (int l = 0; l <= k; ++l) {
+        const int ox = box_zx_start_[l] + 2 * (k - l), oy = box_zy_start_[l] + 2 * (k - l);
+        values[ox] = d * ca;
+        values[ox + 1] = d * -sa;
+        values[oy] = d * sa;
+        values[oy + 1] = d * ca;
+      }
+      box_cos_[k] = ca;
+      box_sin_[k] = sa;
     }
-    const int fcol = col - 2 * C;
-    const bool x_col = fcol < F;
-    const int slot = x_col ? fcol : fcol - F;
-    double w = 0.0;
-    if (slot_a_[k] == slot) w += wa_[k];
-    if (slot_b_[k] == slot) w += wb_[k];
-    if (w == 0.0) return 0.0;
-    if (x_col) return -w * (xr ? ca : -sa);
-    return -w * (xr ? sa : ca);
-  });
+    for (const int old : {box_slot_a_[k], box_slot_b_[k]}) {
+      if (old < 0) continue;
+      values[box_fx_start_[old] + 2 * k] = values[box_fx_start_[old] + 2 * k + 1] = 0.0;
+      values[box_fy_start_[old] + 2 * k] = values[box_fy_start_[old] + 2 * k + 1] = 0.0;
+    }
+    for (const int slot : {slot_a_[k], slot_b_[k]}) {
+      if (slot < 0) continue;
+      const double w = SlotWeight(slot, k);
+      const int ox = box_fx_start_[slot] + 2 * k, oy = box_fy_start_[slot] + 2 * k;
+      if (w == 0.0) continue;  // zeroed above or never written
+      values[ox] = -w * ca;
+      values[ox + 1] = -w * -sa;
+      values[oy] = -w * sa;
+      values[oy + 1] = -w * ca;
+    }
+    box_slot_a_[k] = slot_a_[k];
+    box_slot_b_[k] = slot_b_[k];
+  }
   for (int k = 0; k < C; ++k) {
     const double hx = layout.sample(k + 1).half_extent.x();
     const double hy = layout.sample(k + 1).half_extent.y();
@@ -364,44 +508,88 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
 //   b_k = w_k − w_{k−1},  h_k = d_k − d_{k−1}   (R_{−1} v_{−1} = 0, w_{−1} = 0).
 // Σ_k ‖u_k‖² = (1/δ²) Σ_k ‖J_k x + h_k‖² gives P = κ Σ J_kᵀJ_k, q = κ Σ J_kᵀh_k,
 // constant κ/2 Σ ‖h_k‖², κ = 2/δ².
+// b_k[s] is nonzero only for the (at most four) slots of samples k − 1 and
+// k, so the sums over k visit those; the v–v diagonal is constant
+// (IndexOffsetEffort) and the v_k–f entries are written only for the slots
+// of samples k − 1..k + 1 (zero elsewhere), after zeroing last tick's.
 void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
   const int C = config_.control_samples, F = config_.max_footsteps, nv = 2 * C;
   const double d = config_.delta_s, kappa = 2.0 / (d * d);
+  const Eigen::VectorXd& c = tick.stability->coefficients();
   for (int k = 0; k < C; ++k) {
-    for (int s = 0; s < F; ++s) {
-      w_(s, k) = (slot_a_[k] == s ? wa_[k] : 0.0) + (slot_b_[k] == s ? wb_[k] : 0.0);
-      b_(s, k) = w_(s, k) - (k > 0 ? w_(s, k - 1) : 0.0);
-    }
     h_.col(k) = data_centre_.col(k) - (k > 0 ? Eigen::Vector2d(data_centre_.col(k - 1)) : tick.zmp);
   }
+  // Σ_k b_k b_kᵀ, Σ_k b_k h_kᵀ (effort, f part of q) and Σ_k c_k b_k
+  // (stability), over the samples whose box centre moves (b_k ≠ 0).
   bb_.setZero();
+  cb_.setZero();
+  q_effort_.tail(2 * F).setZero();
   for (int k = 0; k < C; ++k) {
-    for (int s = 0; s < F; ++s) {
-      if (b_(s, k) == 0.0) continue;
-      for (int j = 0; j < F; ++j) bb_(s, j) += b_(s, k) * b_(j, k);
+    moves_[k] = k == 0 || slot_a_[k] != slot_a_[k - 1] || slot_b_[k] != slot_b_[k - 1] ||
+                wa_[k] != wa_[k - 1] || wb_[k] != wb_[k - 1];
+    if (!moves_[k]) continue;  // w_k = w_{k−1}: b_k = 0
+    int slots[4], count = 0;
+    for (const int s : {slot_a_[k], slot_b_[k], k > 0 ? slot_a_[k - 1] : -1,
+                        k > 0 ? slot_b_[k - 1] : -1}) {
+      if (s >= 0 && std::find(slots, slots + count, s) == slots + count) slots[count++] = s;
+    }
+    double b[4];
+    for (int i = 0; i < count; ++i) b[i] = SlotWeightStep(slots[i], k);
+    for (int i = 0; i < count; ++i) {
+      if (b[i] == 0.0) continue;
+      for (int j = 0; j < count; ++j) bb_(slots[i], slots[j]) += b[i] * b[j];
+      q_effort_[nv + slots[i]] += b[i] * h_(0, k);
+      q_effort_[nv + F + slots[i]] += b[i] * h_(1, k);
+      cb_[slots[i]] += c[k] * b[i];
     }
   }
 
   model::QuadraticCost& effort = *offset_effort_;
-  WriteCsc(effort.P(), effort.mutable_hessian_values(), [&](int row, int col) {
-    if (col < nv) {  // v–v: the diagonal or consecutive samples
-      const int ar = row / C, kr = row % C, ac = col / C, kc = col % C;
-      if (kr == kc) return ar == ac ? kappa * (kr + 1 < C ? 2.0 : 1.0) : 0.0;
-      const int k = std::min(kr, kc);
-      const int a = kr == k ? ar : ac;  // axis of v_k
-      const int b = kr == k ? ac : ar;  // axis of v_{k+1}
-      // −(R_kᵀ R_{k+1})_{ab}
-      return -kappa * (RotT(cos_[k], sin_[k], a, 0) * RotT(cos_[k + 1], sin_[k + 1], b, 0) +
-                       RotT(cos_[k], sin_[k], a, 1) * RotT(cos_[k + 1], sin_[k + 1], b, 1));
+  double* P = effort.mutable_hessian_values();
+  for (int k = 0; k + 1 < C; ++k) {  // −(R_kᵀ R_{k+1})_{ab}, a: axis of v_k, b: of v_{k+1}
+    const double c0 = cos_[k], s0 = sin_[k], c1 = cos_[k + 1], s1 = sin_[k + 1];
+    auto coupling = [&](int a, int b) {
+      return -kappa * (RotT(c0, s0, a, 0) * RotT(c1, s1, b, 0) +
+                       RotT(c0, s0, a, 1) * RotT(c1, s1, b, 1));
+    };
+    P[vv_xx_[k]] = coupling(0, 0);
+    P[vv_xy_[k]] = coupling(0, 1);
+    P[vv_yx_[k]] = coupling(1, 0);
+    P[vv_yy_[k]] = coupling(1, 1);
+  }
+  // v_k–f_s: κ R_kᵀ (b_k[s] − b_{k+1}[s]).
+  for (int k = 0; k < C; ++k) {
+    int* written = &arrow_slots_[kMaxArrowSlots * k];
+    for (int i = 0; i < arrow_count_[k]; ++i) {
+      const int s = written[i];
+      P[pf_x_start_[s] + k] = P[pf_x_start_[s] + C + k] = 0.0;
+      P[pf_y_start_[s] + k] = P[pf_y_start_[s] + C + k] = 0.0;
     }
-    if (row < nv) {  // v_k–f_s: R_kᵀ (b_k[s] − b_{k+1}[s])
-      const int a = row / C, k = row % C;
-      const int b = (col - nv) / F, s = (col - nv) % F;
-      const double db = b_(s, k) - (k + 1 < C ? b_(s, k + 1) : 0.0);
-      return kappa * RotT(cos_[k], sin_[k], a, b) * db;
+    int count = 0;
+    const bool moving = moves_[k] || (k + 1 < C && moves_[k + 1]);  // else db = 0
+    for (int j = std::max(0, k - 1); moving && j <= std::min(C - 1, k + 1); ++j) {
+      for (const int s : {slot_a_[j], slot_b_[j]}) {
+        if (s >= 0 && std::find(written, written + count, s) == written + count) {
+          written[count++] = s;
+        }
+      }
     }
-    return kappa * bb_((row - nv) % F, (col - nv) % F);  // f–f, same axis
-  });
+    arrow_count_[k] = count;
+    for (int i = 0; i < count; ++i) {
+      const int s = written[i];
+      const double db = SlotWeightStep(s, k) - (k + 1 < C ? SlotWeightStep(s, k + 1) : 0.0);
+      if (db == 0.0) continue;
+      P[pf_x_start_[s] + k] = kappa * RotT(cos_[k], sin_[k], 0, 0) * db;
+      P[pf_x_start_[s] + C + k] = kappa * RotT(cos_[k], sin_[k], 1, 0) * db;
+      P[pf_y_start_[s] + k] = kappa * RotT(cos_[k], sin_[k], 0, 1) * db;
+      P[pf_y_start_[s] + C + k] = kappa * RotT(cos_[k], sin_[k], 1, 1) * db;
+    }
+  }
+  for (int s = 0; s < F; ++s) {  // f–f, same axis: upper triangle j ≤ s
+    for (int j = 0; j <= s; ++j) {
+      P[pf_x_start_[s] + nv + j] = P[pf_y_start_[s] + nv + j] = kappa * bb_(j, s);
+    }
+  }
   double constant = 0.0;
   for (int k = 0; k < C; ++k) {
     const Eigen::Vector2d dh =
@@ -412,15 +600,7 @@ void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
     }
     constant += 0.5 * kappa * h_.col(k).squaredNorm();
   }
-  for (int s = 0; s < F; ++s) {
-    double qx = 0.0, qy = 0.0;
-    for (int k = 0; k < C; ++k) {
-      qx += b_(s, k) * h_(0, k);
-      qy += b_(s, k) * h_(1, k);
-    }
-    q_effort_[nv + s] = kappa * qx;
-    q_effort_[nv + F + s] = kappa * qy;
-  }
+  q_effort_.tail(2 * F) *= kappa;
   effort.SetLinear(q_effort_, constant);
 
   // The ZMP box: bounds of the offsets.
@@ -434,24 +614,23 @@ void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
   problem_.SetVariableBounds(blocks_.zmp_offset_x, zmp_lo_.head(C), zmp_hi_.head(C));
   problem_.SetVariableBounds(blocks_.zmp_offset_y, zmp_lo_.tail(C), zmp_hi_.tail(C));
 
-  // Stability, times δ: Σ_k c_k δu_k = δ rhs.
-  const Eigen::VectorXd& c = tick.stability->coefficients();
-  for (int s = 0; s < F; ++s) {
-    double acc = 0.0;
-    for (int k = 0; k < C; ++k) acc += c[k] * b_(s, k);
-    cb_[s] = acc;
+  // Stability, times δ: Σ_k c_k δu_k = δ rhs. Pattern: rows (0, 1) of each
+  // offset column, then row 0 of the f_x columns, row 1 of the f_y columns.
+  double* st = stability_->mutable_values();
+  for (int a = 0; a < 2; ++a) {
+    for (int j = 0; j < C; ++j) {
+      // v_j enters δu_j with R_j and δu_{j+1} with −R_j.
+      const double dc = c[j] - (j + 1 < C ? c[j + 1] : 0.0);
+      st[2 * (a * C + j)] = dc * RotT(cos_[j], sin_[j], a, 0);
+      st[2 * (a * C + j) + 1] = dc * RotT(cos_[j], sin_[j], a, 1);
+    }
   }
-  model::LinearConstraint& st = problem_.linear_constraint("stability");
-  WriteValues(st, [&](int row, int col) {
-    if (col >= nv) return cb_[(col - nv) % F];
-    const int a = col / C, j = col % C;
-    // v_j enters δu_j with R_j and δu_{j+1} with −R_j.
-    return (c[j] - (j + 1 < C ? c[j + 1] : 0.0)) * RotT(cos_[j], sin_[j], a, row);
-  });
+  for (int s = 0; s < F; ++s) st[2 * nv + s] = st[2 * nv + F + s] = cb_[s];
   for (int r = 0; r < 2; ++r) {
     double known = 0.0;
     for (int k = 0; k < C; ++k) known += c[k] * h_(r, k);
-    st.mutable_lower()[r] = st.mutable_upper()[r] = d * tick.stability->rhs()[r] - known;
+    stability_->mutable_lower()[r] = stability_->mutable_upper()[r] =
+        d * tick.stability->rhs()[r] - known;
   }
 }
 
@@ -461,16 +640,18 @@ void IsmpcProblem::UpdateKinematic(const IsmpcTick& tick) {
   const walk::FootstepPlan& plan = *tick.plan;
   const int first = layout.first_adaptable(), used = layout.num_adaptable();
   const walk::RobotParams& robot = config_.robot;
-  model::LinearConstraint& kin = problem_.linear_constraint("kinematic");
+  model::LinearConstraint& kin = *kinematic_;
   // Rotation of the previous foot of slot s (data: the plan's yaw).
-  auto prev_yaw = [&](int s) {
+  for (int s = 0; s < F; ++s) {
     const int j = first + s - 1;
-    return j < plan.size() ? plan.steps[j].yaw_rad : 0.0;
-  };
+    const double th = j < plan.size() ? plan.steps[j].yaw_rad : 0.0;
+    kin_cos_[s] = std::cos(th);
+    kin_sin_[s] = std::sin(th);
+  }
   WriteValues(kin, [&](int row, int col) {
     const int s = row / 2;
     const bool xr = (row % 2) == 0;
-    const double th = prev_yaw(s), ca = std::cos(th), sa = std::sin(th);
+    const double ca = kin_cos_[s], sa = kin_sin_[s];
     const bool x_col = col < F;
     const int slot = x_col ? col : col - F;
     const double sign = slot == s ? 1.0 : -1.0;  // p_f^j − p_f^{j−1}
@@ -484,7 +665,7 @@ void IsmpcProblem::UpdateKinematic(const IsmpcTick& tick) {
       continue;
     }
     const int j = first + s;
-    const double th = prev_yaw(s), ca = std::cos(th), sa = std::sin(th);
+    const double ca = kin_cos_[s], sa = kin_sin_[s];
     const double ell = plan.steps[j].foot == walk::Foot::kLeft ? robot.ell_m : -robot.ell_m;
     // Offset (0, ±ℓ) plus, for slot 0, the data previous foot R(θ)ᵀ p_{j−1}.
     double ox = 0.0, oy = ell;

@@ -52,6 +52,7 @@
 #define STEPLAB_ISMPC_ISMPC_PROBLEM_H_
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "ismpc/horizon.h"
 #include "ismpc/ismpc_settings.h"
@@ -93,7 +94,10 @@ class IsmpcProblem {
   // Throws std::invalid_argument on bad sizes.
   explicit IsmpcProblem(const IsmpcProblemConfig& config);
 
-  // Writes the tick's values (coefficients, bounds, linear terms). No allocation.
+  // Writes the tick's values (coefficients, bounds, linear terms). No
+  // allocation. It writes in place only the entries that can have changed
+  // since its last call, so the values of its terms are its own: a user may
+  // change bounds of the blocks, not the coefficients of these terms.
   void Update(const IsmpcTick& tick);
 
   model::Problem& problem() { return problem_; }
@@ -124,9 +128,21 @@ class IsmpcProblem {
   void BuildOffsetStructure();
   void AddFootstepCost();
   void AddKinematicRows();
+  // Index tables of the entries Update writes, in the terms' CSC value
+  // arrays (built once with the structure; ticks write values in place).
+  void IndexZmpBox();
+  void IndexOffsetEffort();
   // Centre c_i of the box of sample i = k + 1 (last Update) with footstep
   // slot s at (fx[s], fy[s]).
   Eigen::Vector2d BoxCentre(int k, const double* fx, const double* fy) const;
+  // Weight of slot s in the box centre of sample k + 1, w_k[s], and its
+  // difference b_k[s] = w_k[s] − w_{k−1}[s] (w_{−1} = 0).
+  double SlotWeight(int s, int k) const {
+    return (slot_a_[k] == s ? wa_[k] : 0.0) + (slot_b_[k] == s ? wb_[k] : 0.0);
+  }
+  double SlotWeightStep(int s, int k) const {
+    return SlotWeight(s, k) - (k > 0 ? SlotWeight(s, k - 1) : 0.0);
+  }
   void UpdateSamples(const IsmpcTick& tick);
   void UpdateZmpBox(const IsmpcTick& tick);
   void UpdateOffsetTerms(const IsmpcTick& tick);
@@ -142,19 +158,44 @@ class IsmpcProblem {
   Eigen::Matrix2Xd data_centre_;
   // Bound buffers (no allocation per tick).
   Eigen::VectorXd zmp_lo_, zmp_hi_, kin_lo_, kin_hi_, f_lo_, f_hi_, fx_ref_, fy_ref_, q_f_;
+  Eigen::VectorXd kin_cos_, kin_sin_;  // rotation of the previous foot of each slot
   Eigen::VectorXd dyn_rhs_, z_guess_;
-  // Offset formulation, per tick: slot weights of the box centres w (F × C),
-  // their differences b_k = w_k − w_{k−1} (F × C), the data part of the ZMP
-  // differences h_k = d_k − d_{k−1} with d_{−1} = x_z^k (2 × C), Σ_k b_k b_kᵀ
-  // (F × F), the effort's linear term (2C + 2F) and the initial offsets.
-  // Σ_k c_k b_k (stability coefficients c, F).
-  Eigen::MatrixXd w_, b_, h_, bb_;
+  // Offset formulation, per tick: the data part of the ZMP differences
+  // h_k = d_k − d_{k−1} with d_{−1} = x_z^k (2 × C), Σ_k b_k b_kᵀ (F × F),
+  // the effort's linear term (2C + 2F), Σ_k c_k b_k (stability coefficients,
+  // F) and the initial offsets.
+  Eigen::MatrixXd h_, bb_;
   Eigen::VectorXd q_effort_, cb_, v_guess_x_, v_guess_y_;
   bool updated_ = false;  // Update() has run
   // Terms whose names exceed the short-string buffer (a lookup by name would
-  // allocate); the problem owns them, their addresses are stable.
+  // allocate); the problem owns them, their addresses are stable. The
+  // others are held by pointer too: no lookup per tick.
   model::QuadraticCost* footstep_cost_ = nullptr;
   model::QuadraticCost* offset_effort_ = nullptr;  // offset only
+  model::LinearConstraint* zmp_box_ = nullptr;     // condensed, sparse
+  model::LinearConstraint* kinematic_ = nullptr;
+  model::LinearConstraint* stability_ = nullptr;
+  model::LinearConstraint* zmp_dynamics_ = nullptr;  // sparse only
+
+  // Values are written in place, only where they can change: Update owns the
+  // values of its terms (a hook must not write them) and remembers what it
+  // wrote last.
+  //  * zmp_box (condensed, sparse): column starts of the ZMP (velocity)
+  //    columns and of the footstep columns (all 2C rows each); the slots
+  //    written at each sample last tick (zeroed before the new ones);
+  //    condensed: the rotation last written per sample (its O(C²) entries
+  //    are rewritten only where it changed).
+  std::vector<int> box_zx_start_, box_zy_start_, box_fx_start_, box_fy_start_;
+  std::vector<int> box_slot_a_, box_slot_b_;
+  Eigen::VectorXd box_cos_, box_sin_;
+  //  * offset effort: positions of the v–v couplings of samples k, k + 1
+  //    (xx, xy, yx, yy), the footstep columns (all 2C offset rows first,
+  //    then the same-axis footstep rows), and per sample the slots whose
+  //    v–f entries were written last tick (at most kMaxArrowSlots).
+  static constexpr int kMaxArrowSlots = 6;
+  std::vector<int> vv_xx_, vv_xy_, vv_yx_, vv_yy_, pf_x_start_, pf_y_start_;
+  std::vector<int> arrow_slots_, arrow_count_;
+  std::vector<char> moves_;  // the box centre of sample k + 1 moves (w_k ≠ w_{k−1})
 };
 
 }  // namespace steplab::ismpc
