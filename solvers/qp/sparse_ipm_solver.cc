@@ -377,6 +377,7 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
     }
     if (eliminated_[i]) elim_free_rows_[num_elim_free_++] = i;
     w_elim_[i] = 0;
+    res_[n + i] = 0.0;  // SolveKkt's refinement leaves free rows out
     for (Eigen::VectorXd* v : {&y_, &sl_, &zl_, &su_, &zu_, &dy_, &dsl_, &dzl_, &dsu_, &dzu_,
                                &rl_, &ru_, &w_, &rcl_, &rcu_})
       (*v)[i] = 0.0;
@@ -448,11 +449,12 @@ void SparseIpmSolver::Scale(const model::QpData& qp) {
   };
   if (settings_.scaling_iterations > 0) pass(false);
   for (int it = 0; it < settings_.scaling_iterations; ++it) {
-    for (int j = 0; j < n; ++j) fc[j] = 1.0 / std::sqrt(ClipNorm(std::max(cp[j], ca[j])));
-    for (int c = 0; c < num_con_; ++c) {  // free rows have no entries in Ac_: E = 1
-      const int i = con_rows_[c];
-      fr[i] = 1.0 / std::sqrt(ClipNorm(rn[i]));
-    }
+    // 1/√ClipNorm, in packets (square root and division are exact-rounded
+    // either way); a free row has no entries in Ac_: factor 1, E = 1.
+    for (int j = 0; j < n; ++j) fc[j] = ClipNorm(std::max(cp[j], ca[j]));
+    for (int i = 0; i < m; ++i) fr[i] = ClipNorm(rn[i]);
+    col_norm_.array() = col_norm_.array().sqrt().inverse();
+    row_norm_.array() = row_norm_.array().sqrt().inverse();
     pass(true);
     D_.array() *= col_norm_.array();
     for (int c = 0; c < num_con_; ++c) E_[con_rows_[c]] *= fr[con_rows_[c]];
@@ -538,12 +540,10 @@ void SparseIpmSolver::FillKkt(double reg, bool magnitudes) {
     K_val_[Kac_pos_[t]] += v(Ac_val_[c]) * row_on_[Ac_idx_[c]];
   }
   for (int j = 0; j < n_; ++j) K_val_[K_diag_[j]] += reg;
-  for (int i = 0; i < m_; ++i) {
-    if (type_[i] == kFree && eliminated_[i]) continue;  // W̃ = 0 (Scale)
-    if (!eliminated_[i]) {
-      K_val_[K_diag_[n_ + i]] += magnitudes ? 1.0 : kdiag_true_[i] - RowRegularisation(reg, i);
-      continue;
-    }
+  for (const int i : kept_rows_)
+    K_val_[K_diag_[n_ + i]] += magnitudes ? 1.0 : kdiag_true_[i] - RowRegularisation(reg, i);
+  for (int e = 0; e < num_elim_; ++e) {  // eliminated free rows: W̃ = 0 (Scale)
+    const int i = elim_rows_[e];
     // W̃ = 1 / (W⁻¹ + δ); the pairs a_p a_q of the row into the (1,1) block.
     const double w =
         magnitudes ? row_on_[i] : row_on_[i] / (RowRegularisation(reg, i) - kdiag_true_[i]);
@@ -609,16 +609,19 @@ void SparseIpmSolver::SolveReduced(const double* rhs, double* sol) {
 }
 
 void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
-  const int N = n_ + m_;
   SolveReduced(rhs, sol);
   if (!refine) return;
   // Residual norm with row n + i divided by max(1, |K_ii|): rows of inactive
-  // constraints (huge s/z) must not hide the error in the other rows.
+  // constraints (huge s/z) must not hide the error in the other rows. Free
+  // rows are left out: their right-hand side, solution and residual stay 0
+  // (Scale zeroes the residual; their rows of K are decoupled).
+  const int* con = con_rows_.data();
   double* weight = wref_.data();
-  for (int i = 0; i < m_; ++i) weight[i] = 1.0 / std::max(1.0, -kdiag_true_[i]);
+  for (int c = 0; c < num_con_; ++c) weight[con[c]] = 1.0 / std::max(1.0, -kdiag_true_[con[c]]);
   double rhs_norm = 0;
   for (int j = 0; j < n_; ++j) rhs_norm = std::max(rhs_norm, std::abs(rhs[j]));
-  for (int i = 0; i < m_; ++i) rhs_norm = std::max(rhs_norm, std::abs(rhs[n_ + i]) * weight[i]);
+  for (int c = 0; c < num_con_; ++c)
+    rhs_norm = std::max(rhs_norm, std::abs(rhs[n_ + con[c]]) * weight[con[c]]);
   double last = std::numeric_limits<double>::infinity();
   for (int it = 0; it < settings_.refinement_iterations; ++it) {
     // kv = K_true sol.
@@ -636,8 +639,8 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
       res_[j] = rhs[j] - (kv_[j] + res_[j]);
       norm = std::max(norm, std::abs(res_[j]));
     }
-    for (int i = 0; i < m_; ++i) {
-      const int k = n_ + i;
+    for (int c = 0; c < num_con_; ++c) {
+      const int i = con[c], k = n_ + i;
       res_[k] = rhs[k] - (tmp_m_[i] + kdiag_true_[i] * sol[k]);
       norm = std::max(norm, std::abs(res_[k]) * weight[i]);
     }
@@ -646,7 +649,8 @@ void SparseIpmSolver::SolveKkt(const double* rhs, double* sol, bool refine) {
     if (norm <= tol * rhs_norm + 1e-15 || norm >= 0.9 * last) break;
     last = norm;
     SolveReduced(res_.data(), corr_.data());
-    for (int k = 0; k < N; ++k) sol[k] += corr_[k];
+    for (int j = 0; j < n_; ++j) sol[j] += corr_[j];
+    for (int c = 0; c < num_con_; ++c) sol[n_ + con[c]] += corr_[n_ + con[c]];
   }
 }
 
