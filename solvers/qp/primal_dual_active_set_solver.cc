@@ -184,6 +184,48 @@ void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
   aty_.setZero(n);
   y_full_.setZero(m);
   ax_.setZero(m);
+  // Adjacency for UpdateKkt: per variable its off-diagonal P entries (as
+  // row or column), per general row its A entries; columns of the entries.
+  P_col_.assign(P_inner_.size(), 0);
+  var_P_ptr_.assign(n + 1, 0);
+  for (int j = 0; j < n; ++j)
+    for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) {
+      P_col_[p] = j;
+      if (P_inner_[p] == j) continue;
+      ++var_P_ptr_[j + 1];
+      ++var_P_ptr_[P_inner_[p] + 1];
+    }
+  for (int j = 0; j < n; ++j) var_P_ptr_[j + 1] += var_P_ptr_[j];
+  var_P_.assign(var_P_ptr_[n], 0);
+  {
+    std::vector<int> next(var_P_ptr_.begin(), var_P_ptr_.end() - 1);
+    for (int j = 0; j < n; ++j)
+      for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) {
+        if (P_inner_[p] == j) continue;
+        var_P_[next[j]++] = p;
+        var_P_[next[P_inner_[p]]++] = p;
+      }
+  }
+  A_col_.assign(A_inner_.size(), 0);
+  gen_ptr_.assign(mg + 1, 0);
+  for (int j = 0; j < n; ++j)
+    for (int e = A_outer_[j]; e < A_outer_[j + 1]; ++e) {
+      A_col_[e] = j;
+      if (general_of_row_[A_inner_[e]] >= 0) ++gen_ptr_[general_of_row_[A_inner_[e]] + 1];
+    }
+  for (int k = 0; k < mg; ++k) gen_ptr_[k + 1] += gen_ptr_[k];
+  gen_e_.assign(gen_ptr_[mg], 0);
+  {
+    std::vector<int> next(gen_ptr_.begin(), gen_ptr_.end() - 1);
+    for (int e = 0; e < static_cast<int>(A_inner_.size()); ++e) {
+      const int k = general_of_row_[A_inner_[e]];
+      if (k >= 0) gen_e_[next[k]++] = e;
+    }
+  }
+  acc_.setZero(n);
+  racc_.setZero(mg);
+  changed_vars_.assign(n, 0);
+  changed_rows_.assign(mg, 0);
   P_diag_.assign(n, -1);
   for (int j = 0; j < n; ++j)
     for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p)
@@ -326,7 +368,10 @@ void PrimalDualActiveSetSolver::InitialSides(const model::QpData& qp) {
   }
 }
 
-// K's values and the right-hand side for the current sides.
+// K's values and the right-hand side for the current sides, in full (the
+// first iteration of a Solve). acc_ = −q − Σ_{fixed j} P_{·j} x_j (for every
+// variable) and racc_ = Σ_{fixed j} A_{k j} x_j (every general row) are kept
+// for UpdateKkt.
 void PrimalDualActiveSetSolver::FillKkt(const model::QpData& qp) {
   const double* pv = qp.P.valuePtr();
   const double* av = qp.A.valuePtr();
@@ -335,31 +380,30 @@ void PrimalDualActiveSetSolver::FillKkt(const model::QpData& qp) {
   for (int j = 0; j < n; ++j) {
     const signed char s = var_side_[j];
     xfix_[j] = s == 0 ? 0.0 : (s < 0 ? lb_[j] : ub_[j]);
-    rhs_[j] = s == 0 ? -qp.q[j] : xfix_[j];
+    acc_[j] = -qp.q[j];
   }
   // P: masked where a fixed variable is involved; its products with the
-  // fixed values move to the right-hand side of the free variables.
+  // fixed values move to the right-hand side.
   for (int j = 0; j < n; ++j) {
     const bool j_free = var_side_[j] == 0;
     for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) {
       const int i = P_inner_[p];
+      if (i == j) continue;
       const bool i_free = var_side_[i] == 0;
       if (i_free && j_free) {
         K_val_[K_of_P_[p]] = pv[p];
-      } else if (i != j) {
-        if (i_free) rhs_[i] -= pv[p] * xfix_[j];
-        if (j_free) rhs_[j] -= pv[p] * xfix_[i];
+      } else {
+        acc_[i] -= pv[p] * xfix_[j];
+        acc_[j] -= pv[p] * xfix_[i];
       }
     }
-    if (!j_free) K_val_[K_diag_[j]] = 1.0;
+    K_val_[K_diag_[j]] = j_free ? (P_diag_[j] >= 0 ? pv[P_diag_[j]] : 0.0) : 1.0;
   }
-  // General rows: active ones keep their entries on the free variables,
-  // with right-hand side bound − A_{k,fixed} x_fixed; inactive ones are −y = 0.
+  // General rows: active ones keep their entries on the free variables;
+  // inactive ones are −y = 0.
   for (int k = 0; k < mg_; ++k) {
-    const int i = row_of_general_[k];
-    const signed char s = row_side_[k];
-    rhs_[n + k] = s == 0 ? 0.0 : (s < 0 ? qp.l[i] : qp.u[i]);
-    K_val_[K_diag_[n + k]] = s == 0 ? -1.0 : 0.0;
+    racc_[k] = 0.0;
+    K_val_[K_diag_[n + k]] = row_side_[k] == 0 ? -1.0 : 0.0;
   }
   for (int j = 0; j < n; ++j) {
     const bool j_free = var_side_[j] == 0;
@@ -367,13 +411,66 @@ void PrimalDualActiveSetSolver::FillKkt(const model::QpData& qp) {
       const int pos = K_of_A_[e];
       if (pos < 0) continue;
       const int k = general_of_row_[A_inner_[e]];
-      if (row_side_[k] == 0) continue;
-      if (j_free)
-        K_val_[pos] = av[e];
-      else
-        rhs_[n + k] -= av[e] * xfix_[j];
+      if (j_free) {
+        if (row_side_[k] != 0) K_val_[pos] = av[e];
+      } else {
+        racc_[k] += av[e] * xfix_[j];
+      }
     }
   }
+  FillRhs(qp);
+}
+
+void PrimalDualActiveSetSolver::FillRhs(const model::QpData& qp) {
+  const int n = n_;
+  for (int j = 0; j < n; ++j) rhs_[j] = var_side_[j] == 0 ? acc_[j] : xfix_[j];
+  for (int k = 0; k < mg_; ++k) {
+    const int i = row_of_general_[k];
+    const signed char s = row_side_[k];
+    rhs_[n + k] = s == 0 ? 0.0 : (s < 0 ? qp.l[i] : qp.u[i]) - racc_[k];
+  }
+}
+
+// The same after UpdateSides, touching only the entries of the variables
+// and rows whose sides changed (their P and A entries, from the adjacency
+// lists of Setup): O(changes × degree) instead of O(nnz(P) + nnz(A)).
+void PrimalDualActiveSetSolver::UpdateKkt(const model::QpData& qp) {
+  const double* pv = qp.P.valuePtr();
+  const double* av = qp.A.valuePtr();
+  const int n = n_;
+  for (int c = 0; c < num_changed_vars_; ++c) {
+    const int j = changed_vars_[c];
+    const signed char s = var_side_[j];
+    const double x_old = xfix_[j];
+    const double x_new = s == 0 ? 0.0 : (s < 0 ? lb_[j] : ub_[j]);
+    xfix_[j] = x_new;
+    const double dx = x_new - x_old;
+    const bool j_free = s == 0;
+    for (int t = var_P_ptr_[j]; t < var_P_ptr_[j + 1]; ++t) {
+      const int p = var_P_[t];
+      const int i = P_inner_[p] == j ? P_col_[p] : P_inner_[p];  // the other variable
+      K_val_[K_of_P_[p]] = j_free && var_side_[i] == 0 ? pv[p] : 0.0;
+      acc_[i] -= pv[p] * dx;
+    }
+    K_val_[K_diag_[j]] = j_free ? (P_diag_[j] >= 0 ? pv[P_diag_[j]] : 0.0) : 1.0;
+    for (int e = A_outer_[j]; e < A_outer_[j + 1]; ++e) {
+      const int pos = K_of_A_[e];
+      if (pos < 0) continue;
+      const int k = general_of_row_[A_inner_[e]];
+      K_val_[pos] = j_free && row_side_[k] != 0 ? av[e] : 0.0;
+      racc_[k] += av[e] * dx;
+    }
+  }
+  for (int c = 0; c < num_changed_rows_; ++c) {
+    const int k = changed_rows_[c];
+    const bool active = row_side_[k] != 0;
+    for (int t = gen_ptr_[k]; t < gen_ptr_[k + 1]; ++t) {
+      const int e = gen_e_[t];
+      K_val_[K_of_A_[e]] = active && var_side_[A_col_[e]] == 0 ? av[e] : 0.0;
+    }
+    K_val_[K_diag_[n + k]] = active ? 0.0 : -1.0;
+  }
+  FillRhs(qp);
 }
 
 // One numeric factorisation of the masked K (its nonzeros only) and a solve,
@@ -437,6 +534,7 @@ bool PrimalDualActiveSetSolver::UpdateSides(const model::QpData& qp) {
   const double tol = 1e-2 * settings_.eps_abs;
   bool changed = false;
   changes_ = 0;
+  num_changed_vars_ = num_changed_rows_ = 0;
   for (int j = 0; j < n_; ++j) {
     const signed char s = var_side_[j];
     if (s == 2) continue;
@@ -447,6 +545,7 @@ bool PrimalDualActiveSetSolver::UpdateSides(const model::QpData& qp) {
       var_side_[j] = t;
       changed = true;
       ++changes_;
+      changed_vars_[num_changed_vars_++] = j;
     }
   }
   for (int k = 0; k < mg_; ++k) {
@@ -461,6 +560,7 @@ bool PrimalDualActiveSetSolver::UpdateSides(const model::QpData& qp) {
       row_side_[k] = t;
       changed = true;
       ++changes_;
+      changed_rows_[num_changed_rows_++] = k;
     }
   }
   return changed;
@@ -620,7 +720,10 @@ SolveStatus PrimalDualActiveSetSolver::Solve(const model::QpData& qp, QpResult* 
   bool converged = false;
   for (int it = 0; it < settings_.max_iter; ++it) {
     history_[it] = SidesHash();
-    FillKkt(qp);
+    if (it == 0)
+      FillKkt(qp);
+    else
+      UpdateKkt(qp);
     if (!SolveKkt()) {
       failure = kFallbackNonFinite;
       break;

@@ -35,9 +35,10 @@
 // follow from stationarity, z = −(Px + q + A_gᵀy_g) on the fixed variables.
 //
 // Convexity. P + ρI (ρ = 1e-7 · max(1e-8, max |P_jj|)) is factorised as the
-// sparse solver does, on the first Solve and (check_convexity = 2, the
-// default) whenever P's values change; a non-positive pivot rejects the
-// problem (kInvalidProblem, "not positive semidefinite").
+// sparse solver does, on the first Solve after Setup (check_convexity = 1,
+// the default: a P whose values later turn non-convex is NOT detected) or
+// whenever P's values change (check_convexity = 2); a non-positive pivot
+// rejects the problem (kInvalidProblem, "not positive semidefinite").
 //
 // Guaranteed answer. PDAS can cycle when P is not an M-matrix, and a guess
 // may give a singular system (dependent rows, an LP). After max_iter
@@ -83,10 +84,12 @@ struct PdasSettings {
   // the wrong sign or below pivot_tolerance in magnitude becomes ±pivot_delta.
   double pivot_tolerance = 1e-12;
   double pivot_delta = 1e-8;
-  // LDLᵀ of P + ρI: 2 = on every Solve whose P values differ from the last
-  // ones found convex, 1 = on the first Solve after Setup only (later value
-  // changes are trusted), 0 = never.
-  int check_convexity = 2;
+  // LDLᵀ of P + ρI: 1 = on the first Solve after Setup (the structure's
+  // first factorisation; later value changes are trusted), 2 = on every
+  // Solve whose P values differ from the last ones found convex, 0 = never.
+  // 2 costs ~100 µs per IS-MPC tick at C = 160 (P's values change every
+  // tick), more than PDAS itself; the interior-point fallback checks anyway.
+  int check_convexity = 1;
   int refinement_iterations = 5;  // against the unregularised system (when pivots were replaced)
   int verbose = 0;                // 1: one line per iteration on stdout
 };
@@ -131,6 +134,8 @@ class PrimalDualActiveSetSolver {
   bool MergeBounds(const model::QpData& qp);
   void InitialSides(const model::QpData& qp);
   void FillKkt(const model::QpData& qp);
+  void UpdateKkt(const model::QpData& qp);
+  void FillRhs(const model::QpData& qp);
   bool SolveKkt();
   void Multipliers(const model::QpData& qp);
   bool UpdateSides(const model::QpData& qp);  // returns whether anything changed
@@ -174,6 +179,13 @@ class PrimalDualActiveSetSolver {
   Eigen::VectorXd x_, yg_, z_, px_, aty_, agx_;  // agx_: A_g x
   Eigen::VectorXd y_full_, ax_, aty_r_;  // result duals (m) and residual products
   std::vector<int> P_diag_;              // index of P_jj in P's values (−1: none)
+  // UpdateKkt: off-diagonal P entries per variable, A entries per general
+  // row, the column of each entry; −q − P x_fixed and A_g x_fixed; the
+  // variables and rows whose sides the last UpdateSides changed.
+  std::vector<int> var_P_ptr_, var_P_, P_col_, gen_ptr_, gen_e_, A_col_;
+  Eigen::VectorXd acc_, racc_;
+  std::vector<int> changed_vars_, changed_rows_;
+  int num_changed_vars_ = 0, num_changed_rows_ = 0;
   std::vector<std::uint64_t> history_;          // hashes of the guesses of this Solve
 
   // Convexity check: P + ρI, and the P values last checked.

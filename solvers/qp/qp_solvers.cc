@@ -303,8 +303,9 @@ const model::OptionTable& PdasSolverOptions() {
            "iterative-refinement steps against the unregularised KKT system (only when "
            "pivots were replaced)"});
     t.Add({"check_convexity", OptionType::kInt, d.check_convexity, 0, 2, {},
-           "reject a non-convex P (LDL' of P + rho*I): 2 = whenever P's values change, "
-           "1 = on the first solve of a structure only, 0 = never"});
+           "reject a non-convex P (LDL' of P + rho*I): 1 = on the first solve of a structure "
+           "only (later value changes are not checked), 2 = whenever P's values change, "
+           "0 = never"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {},
            "1 = one line per iteration; 2 = also the fallback's iterations"});
     return t;

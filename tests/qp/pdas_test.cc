@@ -160,6 +160,32 @@ TEST(Pdas, RejectsAChangedPatternAndNaN) {
   EXPECT_EQ(solver.Solve(qp, &r), SolveStatus::kInvalidProblem);
 }
 
+// check_convexity: 1 (default) checks the first Solve of a structure only,
+// 2 every Solve whose P changed.
+TEST(Pdas, ConvexityCheckedOnTheFirstSolveOrOnEveryChange) {
+  const model::QpData bad = testing::NonConvexQp();
+  model::QpData good = bad;
+  good.P.coeffRef(1, 1) = 1.0;
+  for (int check : {1, 2}) {
+    PdasSettings s;
+    s.check_convexity = check;
+    PrimalDualActiveSetSolver solver(s);
+    solver.Setup(bad);
+    QpResult r;
+    EXPECT_EQ(solver.Solve(bad, &r), SolveStatus::kInvalidProblem) << check;
+    EXPECT_NE(r.message.find("not positive semidefinite"), std::string::npos);
+    PrimalDualActiveSetSolver later(s);
+    later.Setup(good);
+    ASSERT_EQ(later.Solve(good, &r), SolveStatus::kSolved) << check;
+    const SolveStatus again = later.Solve(bad, &r);
+    if (check == 2) {
+      EXPECT_EQ(again, SolveStatus::kInvalidProblem);
+    } else {
+      EXPECT_NE(again, SolveStatus::kInvalidProblem);  // trusted: documented
+    }
+  }
+}
+
 // Through the layer: Solution::backend says when the fallback answered,
 // PdasFallbacks counts it.
 TEST(PdasAdapter, BackendNamesTheFallback) {
