@@ -200,7 +200,7 @@ def by_name(benchmarks):
 TAILS = ["truncated", "periodic", "anticipative"]
 FORMS = ["condensed", "sparse", "offset"]
 VARIANTS = [("sparse", "cold"), ("dense", "warm"), ("dense", "cold"),
-            ("ipopt", "warm"), ("ipopt", "cold")]
+            ("pdas", "warm"), ("pdas", "cold"), ("ipopt", "warm"), ("ipopt", "cold")]
 NATIVE = [v for v in VARIANTS if v[0] != "ipopt"]
 
 
@@ -274,6 +274,8 @@ def ismpc_section(benchmarks, context):
                         cell = wall_cpu(b)
                         if b.get("failures", 0):
                             cell += " **%d failed**" % b["failures"]
+                        if b.get("fallbacks", 0):
+                            cell += " (%d fallbacks)" % b["fallbacks"]
                         cells.append(cell)
                 out.append("| %d | %s | %d × %d | %s | %s |" % (
                     c, form, ref.get("n", 0), ref.get("m", 0), wall_cpu(upd, "update"),
@@ -309,7 +311,7 @@ def ismpc_section(benchmarks, context):
         out.append("")
     # Observations computed from the table.
     notes = []
-    for solver in ("dense", "ipopt"):
+    for solver in ("dense", "pdas", "ipopt"):
         pairs = []
         for (tail, c, form, s, m, subset), w in idx.items():
             if s != solver or m != "warm" or subset:
@@ -345,15 +347,17 @@ def ismpc_section(benchmarks, context):
                "failed solves. A difference far above the solvers' tolerances would mean the "
                "replay no longer rebuilds the controller's QP.\n"
                % context.get("recording_solver", "?"))
-    out.append("| solver | mode | max rel. objective diff | failed solves | mean iterations |")
-    out.append("|---|---|---|---|---|")
+    out.append("| solver | mode | max rel. objective diff | failed solves | fallbacks | "
+               "mean iterations |")
+    out.append("|---|---|---|---|---|---|")
     for s, m in VARIANTS:
         bs = [b for k, b in idx.items() if k[3] == s and k[4] == m and not k[5]]
         if not bs:
             continue
-        out.append("| %s | %s | %.1e | %d / %d | %.1f |" % (
+        out.append("| %s | %s | %.1e | %d / %d | %s | %.1f |" % (
             s, m, max(b.get("max_rel_objective_diff", 0) for b in bs),
             sum(int(b.get("failures", 0)) for b in bs), sum(int(b.get("ticks", 0)) for b in bs),
+            "%d" % sum(int(b.get("fallbacks", 0)) for b in bs) if s == "pdas" else "–",
             sum(b.get("iterations_mean", 0) for b in bs) / len(bs)))
     out.append("")
     return "\n".join(out), idx
@@ -374,8 +378,8 @@ def step_adapter_section(benchmarks, context):
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     ipw = idx.get("step_adapter/ipopt/warm")
     ipc = idx.get("step_adapter/ipopt/cold")
-    for s, m in [("dense", "warm"), ("dense", "cold"), ("sparse", "cold"),
-                 ("ipopt", "warm"), ("ipopt", "cold")]:
+    for s, m in [("dense", "warm"), ("dense", "cold"), ("sparse", "cold"), ("pdas", "warm"),
+                 ("pdas", "cold"), ("ipopt", "warm"), ("ipopt", "cold")]:
         b = idx.get("step_adapter/%s/%s" % (s, m))
         if b is None:
             continue
@@ -528,8 +532,9 @@ HOW_TO_READ = """\
   benchmark then re-solves *the same QPs* with every solver, in tick order, in
   the same process, so the ratios compare like with like.
 * **Warm** = as in the closed loop: the previous tick's `model::Solution` is
-  passed back in (the dense active-set solver starts from its active set; Ipopt
-  with `warm_start = yes` from its primal and dual values) and the IS-MPC
+  passed back in (the dense and pdas active-set solvers start from its active
+  set, shifted by one sample as the controller does; Ipopt with
+  `warm_start = yes` from its primal and dual values) and the IS-MPC
   initial guess is the previous solution shifted by one sample. **Cold** = a
   fresh `Solution`, warm starts off (`warm_start = 0` / `no`) and zero ZMP
   velocities as the initial guess. The sparse interior-point solver has no
@@ -550,6 +555,9 @@ HOW_TO_READ = """\
 * **Objective agreement** checks that every solver solved the QP it was timed
   on: relative objective difference to the recording run, and
   the number of failed solves (a failed solve is still timed and counted).
+* **Fallbacks**: solves that `pdas` handed to the interior-point solver
+  (`Solution::backend` = `pdas(sparse)`), counted in the tables; their time is
+  in the medians.
 
 ## Reproducing
 
@@ -661,7 +669,9 @@ def main():
                "problem (Ceres, Ipopt) — and the whole closed-loop seed scenario per "
                "controller, with Ipopt (the reference back-end) and steplab's own QP solvers "
                "(`sparse`: interior point on SuiteSparse-ordered LDLᵀ; `dense`: Goldfarb–Idnani "
-               "dual active set on Eigen) on the same QPs in the same run.\n")
+               "dual active set on Eigen; `pdas`: primal-dual active set on a sparse KKT "
+               "factorisation, with the interior point as its fallback) on the same QPs in "
+               "the same run.\n")
     doc.append("## Machine\n")
     doc.append(machine_section(args.build_dir, contexts) + "\n")
     doc.append("## Targets\n")

@@ -4,14 +4,15 @@
 // controller is outside it), and the same on the thread's CPU time of the run
 // (which also counts resolving the pushes, a few µs). One benchmark iteration is one run of the
 // scenario from the start. IS-MPC runs with its scenario settings (C = 160,
-// anticipative tail, condensed QP unless the file says otherwise), the DCM
+// anticipative tail, sparse QP unless the file says otherwise), the DCM
 // controller with its own; only the solver changes. Both are built by the
 // `steplab simulate` factories (lib/cli/*_controller_factory.cc).
 //
 // Quick mode (--quick or BENCH_QUICK=1): IS-MPC with the sparse solver on the
-// sparse and offset formulations and the warm-started dense solver on the
-// condensed one; the full mode adds auto (the scenario's formulation), Ipopt
-// and the sparse solver on the condensed QP.
+// sparse and offset formulations, the warm-started dense solver on the
+// condensed one and the warm-started pdas solver on the offset and sparse ones
+// (several runs: it is fast); the full mode adds auto (the scenario's
+// formulation), Ipopt and the sparse solver on the condensed QP.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -106,6 +107,8 @@ int main(int argc, char** argv) {
       {"dcm", "auto", "", n},   {"dcm", "ipopt", "", 1},
       {"ismpc", "sparse", "sparse", 1}, {"ismpc", "sparse", "offset", 1},
       {"ismpc", "dense", "condensed", 1},
+      {"ismpc", "pdas", "offset", n},   {"ismpc", "pdas", "sparse", n},
+      {"dcm", "pdas", "", n},
   };
   if (!quick) {
     cases.push_back({"ismpc", "auto", "", 1});
