@@ -13,17 +13,36 @@ double GridFloor(double t, double d) { return d * std::floor(t / d + 1e-6); }
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-// λ ∈ [0, 1] from the first grid point at or after t_begin to the last one at
-// or before t_end.
-double GridLambda(double t, double t_begin, double t_end, double d) {
-  const double t0 = GridCeil(t_begin, d), t1 = GridFloor(t_end, d);
-  if (t1 <= t0) return t >= t0 - 1e-9 ? 1.0 : 0.0;
-  return std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+// The grid points of a double support that its samples' λ and interior
+// test use, computed once per phase: the first at or after its start, the
+// last at or before its end (the final double support: the end of its ramp
+// over one ordinary double support) and the end of the interior.
+struct PhaseGrid {
+  double first = 0, last = 0, interior_end = 0;
+};
+
+PhaseGrid GridOf(const walk::FootstepPlan& plan, const walk::SupportPhase& phase, double d) {
+  PhaseGrid g;
+  if (!phase.double_support) return g;
+  g.first = GridCeil(phase.t_begin_s, d);
+  if (std::isinf(phase.t_end_s)) {
+    const int n = plan.size();
+    const double f = plan.double_support_fraction;
+    const double dur =
+        n == 2 ? 0.0 : 2.0 * f * (plan.steps[n - 1].t_impact_s - plan.steps[n - 2].t_impact_s);
+    g.last = GridFloor(phase.t_begin_s + dur, d);
+    g.interior_end = phase.t_end_s;
+  } else {
+    g.last = GridFloor(phase.t_end_s, d);
+    g.interior_end = g.last - 1e-9;
+  }
+  return g;
 }
 
-// Strictly between the first and the last grid point of [t_begin, t_end].
-bool GridInterior(double t, double t_begin, double t_end, double d) {
-  return t > GridCeil(t_begin, d) + 1e-9 && t < GridFloor(t_end, d) - 1e-9;
+// λ ∈ [0, 1] from the first grid point of the phase to the last one.
+double GridLambda(double t, const PhaseGrid& g) {
+  if (g.last <= g.first) return t >= g.first - 1e-9 ? 1.0 : 0.0;
+  return std::clamp((t - g.first) / (g.last - g.first), 0.0, 1.0);
 }
 
 // WrapAngle(yaw_b − yaw_a) of the last pair asked for: the samples of one
@@ -43,9 +62,10 @@ class YawDifference {
   double yaw_a_ = std::nan(""), yaw_b_ = std::nan(""), wrapped_ = 0.0;
 };
 
-// SupportAt for t_s in `phase` (walk::PhaseAt at t_s; its lambda is not used).
+// SupportAt for t_s in `phase` (walk::PhaseAt at t_s; its lambda is not
+// used), with the phase's grid points.
 SampleSupport SupportInPhase(const walk::FootstepPlan& plan, const walk::SupportPhase& phase,
-                             double t_s, double delta_s, double d_x_m, double d_y_m,
+                             const PhaseGrid& grid, double t_s, double d_x_m, double d_y_m,
                              YawDifference* yaw_difference) {
   SampleSupport s;
   s.half_extent = {0.5 * d_x_m, 0.5 * d_y_m};
@@ -59,24 +79,20 @@ SampleSupport SupportInPhase(const walk::FootstepPlan& plan, const walk::Support
   s.double_support = true;
   s.foot_a = phase.from;
   s.foot_b = phase.to;
-  const int n = plan.size();
+  // Strictly between the first and the last grid point (final: after the first).
+  s.interior = t_s > grid.first + 1e-9 && t_s < grid.interior_end;
   const bool final_ds = std::isinf(phase.t_end_s);
-  s.interior = final_ds ? t_s > GridCeil(phase.t_begin_s, delta_s) + 1e-9
-                        : GridInterior(t_s, phase.t_begin_s, phase.t_end_s, delta_s);
-  if (final_ds && n == 2) {  // standing on the two initial feet for ever
+  if (final_ds && plan.size() == 2) {  // standing on the two initial feet for ever
     s.weight_a = s.weight_b = 0.5;
   } else if (final_ds) {
-    const double f = plan.double_support_fraction;
-    const double dur = 2.0 * f * (plan.steps[n - 1].t_impact_s - plan.steps[n - 2].t_impact_s);
-    const double lambda = GridLambda(t_s, phase.t_begin_s, phase.t_begin_s + dur, delta_s);
-    s.weight_b = 0.5 * lambda;
+    s.weight_b = 0.5 * GridLambda(t_s, grid);
     s.weight_a = 1.0 - s.weight_b;
   } else if (phase.from == 0) {  // initial double support: midpoint → foot 1
-    const double lambda = GridLambda(t_s, phase.t_begin_s, phase.t_end_s, delta_s);
+    const double lambda = GridLambda(t_s, grid);
     s.weight_a = 0.5 * (1.0 - lambda);
     s.weight_b = 0.5 * (1.0 + lambda);
   } else {
-    const double lambda = GridLambda(t_s, phase.t_begin_s, phase.t_end_s, delta_s);
+    const double lambda = GridLambda(t_s, grid);
     s.weight_a = 1.0 - lambda;
     s.weight_b = lambda;
   }
@@ -90,7 +106,8 @@ SampleSupport SupportInPhase(const walk::FootstepPlan& plan, const walk::Support
 SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta_s,
                         double d_x_m, double d_y_m) {
   YawDifference yaw_difference;
-  return SupportInPhase(plan, walk::PhaseAt(plan, t_s), t_s, delta_s, d_x_m, d_y_m,
+  const walk::SupportPhase phase = walk::PhaseAt(plan, t_s);
+  return SupportInPhase(plan, phase, GridOf(plan, phase, delta_s), t_s, d_x_m, d_y_m,
                         &yaw_difference);
 }
 
@@ -119,11 +136,15 @@ HorizonLayout::HorizonLayout(int control_samples, int preview_samples, int max_a
 void HorizonLayout::Update(const walk::FootstepPlan& plan, double t_k_s) {
   t_k_ = t_k_s;
   walk::SupportPhase phase;
+  PhaseGrid grid;
   YawDifference yaw_difference;
   for (int i = 0; i <= P_; ++i) {
     const double t = t_k_s + i * delta_;
-    if (i == 0 || !(t < phase.t_end_s)) phase = walk::PhaseAt(plan, t);
-    samples_[i] = SupportInPhase(plan, phase, t, delta_, d_zx_, d_zy_, &yaw_difference);
+    if (i == 0 || !(t < phase.t_end_s)) {
+      phase = walk::PhaseAt(plan, t);
+      grid = GridOf(plan, phase, delta_);
+    }
+    samples_[i] = SupportInPhase(plan, phase, grid, t, d_zx_, d_zy_, &yaw_difference);
   }
   last_fixed_ = std::max(samples_[0].foot_a, samples_[0].foot_b);
   // Double supports on two data feet: the largest centred box in their hull

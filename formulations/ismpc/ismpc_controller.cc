@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace steplab::ismpc {
@@ -212,7 +213,13 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
   if (previous_first_adaptable_ >= 0 && solution_.status != model::SolveStatus::kNotSolved) {
     const int slot_shift = layout_.first_adaptable() - previous_first_adaptable_;
     ShiftSolutionBySample(qp_, slot_shift, &solution_);
-    SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
+    // The maps depend only on the structure and the slot shift (0 on most ticks).
+    const std::uint64_t version = qp_.problem().structure_version();
+    if (slot_shift != shift_maps_slot_shift_ || version != shift_maps_version_) {
+      SampleShiftMaps(qp_, slot_shift, &shift_rows_, &shift_columns_);
+      shift_maps_slot_shift_ = slot_shift;
+      shift_maps_version_ = version;
+    }
     solver_->SetWarmStartShift(shift_rows_, shift_columns_);  // a hint; used by the dense solver
   }
   previous_first_adaptable_ = layout_.first_adaptable();

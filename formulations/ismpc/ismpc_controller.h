@@ -17,6 +17,7 @@
 #ifndef STEPLAB_ISMPC_ISMPC_CONTROLLER_H_
 #define STEPLAB_ISMPC_ISMPC_CONTROLLER_H_
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -110,6 +111,9 @@ class IsmpcController : public sim::Controller {
   StepTimingSettings timing_;
   TickHook hook_;
   std::vector<int> shift_rows_, shift_columns_;
+  // The structure version (never 0) and slot shift shift_rows_/shift_columns_ were made for.
+  std::uint64_t shift_maps_version_ = 0;
+  int shift_maps_slot_shift_ = 0;
 
   sim::PlantState state_;
   FeasibilityRegion region_;

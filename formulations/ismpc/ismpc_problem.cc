@@ -518,47 +518,48 @@ void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
   const Eigen::VectorXd& c = tick.stability->coefficients();
   for (int k = 0; k < C; ++k) {
     h_.col(k) = data_centre_.col(k) - (k > 0 ? Eigen::Vector2d(data_centre_.col(k - 1)) : tick.zmp);
-  }
-  // Σ_k b_k b_kᵀ, Σ_k b_k h_kᵀ (effort, f part of q) and Σ_k c_k b_k
-  // (stability), over the samples whose box centre moves (b_k ≠ 0).
-  bb_.setZero();
-  cb_.setZero();
-  q_effort_.tail(2 * F).setZero();
-  for (int k = 0; k < C; ++k) {
     moves_[k] = k == 0 || slot_a_[k] != slot_a_[k - 1] || slot_b_[k] != slot_b_[k - 1] ||
-                wa_[k] != wa_[k - 1] || wb_[k] != wb_[k - 1];
-    if (!moves_[k]) continue;  // w_k = w_{k−1}: b_k = 0
-    int slots[4], count = 0;
-    for (const int s : {slot_a_[k], slot_b_[k], k > 0 ? slot_a_[k - 1] : -1,
-                        k > 0 ? slot_b_[k - 1] : -1}) {
-      if (s >= 0 && std::find(slots, slots + count, s) == slots + count) slots[count++] = s;
-    }
-    double b[4];
-    for (int i = 0; i < count; ++i) b[i] = SlotWeightStep(slots[i], k);
-    for (int i = 0; i < count; ++i) {
-      if (b[i] == 0.0) continue;
-      for (int j = 0; j < count; ++j) bb_(slots[i], slots[j]) += b[i] * b[j];
-      q_effort_[nv + slots[i]] += b[i] * h_(0, k);
-      q_effort_[nv + F + slots[i]] += b[i] * h_(1, k);
-      cb_[slots[i]] += c[k] * b[i];
-    }
+                wa_[k] != wa_[k - 1] || wb_[k] != wb_[k - 1];  // else w_k = w_{k−1}: b_k = 0
   }
-
-  model::QuadraticCost& effort = *offset_effort_;
-  double* P = effort.mutable_hessian_values();
-  for (int k = 0; k + 1 < C; ++k) {  // −(R_kᵀ R_{k+1})_{ab}, a: axis of v_k, b: of v_{k+1}
-    const double c0 = cos_[k], s0 = sin_[k], c1 = cos_[k + 1], s1 = sin_[k + 1];
-    auto coupling = [&](int a, int b) {
-      return -kappa * (RotT(c0, s0, a, 0) * RotT(c1, s1, b, 0) +
-                       RotT(c0, s0, a, 1) * RotT(c1, s1, b, 1));
-    };
-    P[vv_xx_[k]] = coupling(0, 0);
-    P[vv_xy_[k]] = coupling(0, 1);
-    P[vv_yx_[k]] = coupling(1, 0);
-    P[vv_yy_[k]] = coupling(1, 1);
-  }
-  // v_k–f_s: κ R_kᵀ (b_k[s] − b_{k+1}[s]).
+  // One pass over the samples for everything of sample k (every sum runs
+  // over k in increasing order).
+  bb_.setZero();                     // Σ_k b_k b_kᵀ
+  cb_.setZero();                     // Σ_k c_k b_k (stability)
+  q_effort_.tail(2 * F).setZero();   // Σ_k b_k h_kᵀ (f part of q, times κ below)
+  double constant = 0.0, known_x = 0.0, known_y = 0.0;  // κ/2 Σ‖h_k‖², Σ c_k h_k
+  double* P = offset_effort_->mutable_hessian_values();
+  double* st = stability_->mutable_values();
   for (int k = 0; k < C; ++k) {
+    const double ck = cos_[k], sk = sin_[k];
+    if (moves_[k]) {  // the slots of samples k − 1 and k
+      int slots[4], count = 0;
+      for (const int s : {slot_a_[k], slot_b_[k], k > 0 ? slot_a_[k - 1] : -1,
+                          k > 0 ? slot_b_[k - 1] : -1}) {
+        if (s >= 0 && std::find(slots, slots + count, s) == slots + count) slots[count++] = s;
+      }
+      double b[4];
+      for (int i = 0; i < count; ++i) b[i] = SlotWeightStep(slots[i], k);
+      for (int i = 0; i < count; ++i) {
+        if (b[i] == 0.0) continue;
+        for (int j = 0; j < count; ++j) bb_(slots[i], slots[j]) += b[i] * b[j];
+        q_effort_[nv + slots[i]] += b[i] * h_(0, k);
+        q_effort_[nv + F + slots[i]] += b[i] * h_(1, k);
+        cb_[slots[i]] += c[k] * b[i];
+      }
+    }
+    if (k + 1 < C) {  // −(R_kᵀ R_{k+1})_{ab}, a: axis of v_k, b: of v_{k+1}
+      const double c1 = cos_[k + 1], s1 = sin_[k + 1];
+      auto coupling = [&](int a, int b) {
+        return -kappa * (RotT(ck, sk, a, 0) * RotT(c1, s1, b, 0) +
+                         RotT(ck, sk, a, 1) * RotT(c1, s1, b, 1));
+      };
+      P[vv_xx_[k]] = coupling(0, 0);
+      P[vv_xy_[k]] = coupling(0, 1);
+      P[vv_yx_[k]] = coupling(1, 0);
+      P[vv_yy_[k]] = coupling(1, 1);
+    }
+    // v_k–f_s: κ R_kᵀ (b_k[s] − b_{k+1}[s]), for the slots of samples k − 1..k + 1
+    // when b_k or b_{k+1} ≠ 0; last tick's entries zeroed first.
     int* written = &arrow_slots_[kMaxArrowSlots * k];
     for (int i = 0; i < arrow_count_[k]; ++i) {
       const int s = written[i];
@@ -579,59 +580,49 @@ void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
       const int s = written[i];
       const double db = SlotWeightStep(s, k) - (k + 1 < C ? SlotWeightStep(s, k + 1) : 0.0);
       if (db == 0.0) continue;
-      P[pf_x_start_[s] + k] = kappa * RotT(cos_[k], sin_[k], 0, 0) * db;
-      P[pf_x_start_[s] + C + k] = kappa * RotT(cos_[k], sin_[k], 1, 0) * db;
-      P[pf_y_start_[s] + k] = kappa * RotT(cos_[k], sin_[k], 0, 1) * db;
-      P[pf_y_start_[s] + C + k] = kappa * RotT(cos_[k], sin_[k], 1, 1) * db;
+      P[pf_x_start_[s] + k] = kappa * RotT(ck, sk, 0, 0) * db;
+      P[pf_x_start_[s] + C + k] = kappa * RotT(ck, sk, 1, 0) * db;
+      P[pf_y_start_[s] + k] = kappa * RotT(ck, sk, 0, 1) * db;
+      P[pf_y_start_[s] + C + k] = kappa * RotT(ck, sk, 1, 1) * db;
     }
+    // q's offset part and the constant.
+    const Eigen::Vector2d dh =
+        h_.col(k) - (k + 1 < C ? Eigen::Vector2d(h_.col(k + 1)) : Eigen::Vector2d::Zero());
+    for (int a = 0; a < 2; ++a) {
+      q_effort_[a * C + k] = kappa * (RotT(ck, sk, a, 0) * dh.x() + RotT(ck, sk, a, 1) * dh.y());
+    }
+    constant += 0.5 * kappa * h_.col(k).squaredNorm();
+    // The ZMP box: bounds of the offsets.
+    const Eigen::Vector2d& he = tick.layout->sample(k + 1).half_extent;
+    zmp_lo_[k] = -he.x();
+    zmp_hi_[k] = he.x();
+    zmp_lo_[C + k] = -he.y();
+    zmp_hi_[C + k] = he.y();
+    // Stability, times δ: Σ_k c_k δu_k = δ rhs; v_k enters δu_k with R_k and
+    // δu_{k+1} with −R_k. Pattern: rows (0, 1) of each offset column, then
+    // row 0 of the f_x columns, row 1 of the f_y columns.
+    const double dc = c[k] - (k + 1 < C ? c[k + 1] : 0.0);
+    for (int a = 0; a < 2; ++a) {
+      st[2 * (a * C + k)] = dc * RotT(ck, sk, a, 0);
+      st[2 * (a * C + k) + 1] = dc * RotT(ck, sk, a, 1);
+    }
+    known_x += c[k] * h_(0, k);
+    known_y += c[k] * h_(1, k);
   }
   for (int s = 0; s < F; ++s) {  // f–f, same axis: upper triangle j ≤ s
     for (int j = 0; j <= s; ++j) {
       P[pf_x_start_[s] + nv + j] = P[pf_y_start_[s] + nv + j] = kappa * bb_(j, s);
     }
   }
-  double constant = 0.0;
-  for (int k = 0; k < C; ++k) {
-    const Eigen::Vector2d dh =
-        h_.col(k) - (k + 1 < C ? Eigen::Vector2d(h_.col(k + 1)) : Eigen::Vector2d::Zero());
-    for (int a = 0; a < 2; ++a) {
-      q_effort_[a * C + k] =
-          kappa * (RotT(cos_[k], sin_[k], a, 0) * dh.x() + RotT(cos_[k], sin_[k], a, 1) * dh.y());
-    }
-    constant += 0.5 * kappa * h_.col(k).squaredNorm();
-  }
   q_effort_.tail(2 * F) *= kappa;
-  effort.SetLinear(q_effort_, constant);
-
-  // The ZMP box: bounds of the offsets.
-  for (int k = 0; k < C; ++k) {
-    const Eigen::Vector2d& he = tick.layout->sample(k + 1).half_extent;
-    zmp_lo_[k] = -he.x();
-    zmp_hi_[k] = he.x();
-    zmp_lo_[C + k] = -he.y();
-    zmp_hi_[C + k] = he.y();
-  }
+  offset_effort_->SetLinear(q_effort_, constant);
   problem_.SetVariableBounds(blocks_.zmp_offset_x, zmp_lo_.head(C), zmp_hi_.head(C));
   problem_.SetVariableBounds(blocks_.zmp_offset_y, zmp_lo_.tail(C), zmp_hi_.tail(C));
-
-  // Stability, times δ: Σ_k c_k δu_k = δ rhs. Pattern: rows (0, 1) of each
-  // offset column, then row 0 of the f_x columns, row 1 of the f_y columns.
-  double* st = stability_->mutable_values();
-  for (int a = 0; a < 2; ++a) {
-    for (int j = 0; j < C; ++j) {
-      // v_j enters δu_j with R_j and δu_{j+1} with −R_j.
-      const double dc = c[j] - (j + 1 < C ? c[j + 1] : 0.0);
-      st[2 * (a * C + j)] = dc * RotT(cos_[j], sin_[j], a, 0);
-      st[2 * (a * C + j) + 1] = dc * RotT(cos_[j], sin_[j], a, 1);
-    }
-  }
   for (int s = 0; s < F; ++s) st[2 * nv + s] = st[2 * nv + F + s] = cb_[s];
-  for (int r = 0; r < 2; ++r) {
-    double known = 0.0;
-    for (int k = 0; k < C; ++k) known += c[k] * h_(r, k);
-    stability_->mutable_lower()[r] = stability_->mutable_upper()[r] =
-        d * tick.stability->rhs()[r] - known;
-  }
+  stability_->mutable_lower()[0] = stability_->mutable_upper()[0] =
+      d * tick.stability->rhs()[0] - known_x;
+  stability_->mutable_lower()[1] = stability_->mutable_upper()[1] =
+      d * tick.stability->rhs()[1] - known_y;
 }
 
 void IsmpcProblem::UpdateKinematic(const IsmpcTick& tick) {

@@ -11,3 +11,5 @@ steplab_add_test(NAME test_ismpc_offset SOURCES offset_formulation_test.cc DEPS 
 # Its own executable: it replaces the global operator new to count allocations.
 steplab_add_test(NAME test_ismpc_offset_allocations SOURCES offset_allocation_test.cc
   DEPS ${ISMPC_TEST_DEPS})
+steplab_add_test(NAME test_ismpc_incremental SOURCES incremental_update_test.cc
+  DEPS steplab::ismpc steplab::footsteps)
