@@ -134,7 +134,7 @@ class SparseIpmSolver {
   // in P, Kpc_pos_ / Cpc_pos_: position in K / in P + ρ_c I), scaled in
   // place by Scale. Rebuilt only when the nonzeros move (CompactP): a
   // controller's pattern holds many exact zeros (IS-MPC offset formulation:
-  // P's footstep arrow, 810 nonzeros of 6690 entries at C = 100).
+  // P's footstep arrow, 548 nonzeros among 3452 stored entries at C = 100).
   std::vector<int> Pc_ptr_, Pc_idx_, Pc_src_, Kpc_pos_, Cpc_pos_;
   std::vector<double> Pc_val_;
   int num_pc_ = -1;  // nonzeros in the compact copy; −1: not built
