@@ -754,6 +754,9 @@ SolveStatus PrimalDualActiveSetSolver::Solve(const model::QpData& qp, QpResult* 
     WriteResult(qp, result);
     const model::QpResiduals& r = result->residuals;
     const double eps = settings_.eps_abs;
+    if (settings_.verbose > 0)
+      std::printf("pdas: repeated set, residuals primal %.2e dual %.2e gap %.2e\n", r.primal,
+                  r.dual, r.gap);
     if (r.primal <= eps && r.dual <= eps && r.gap <= eps) {
       SidesFromDuals(result->y, 0.0, &final_side_);
       start_ = settings_.warm_start ? kStartLast : kStartCold;

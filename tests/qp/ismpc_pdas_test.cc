@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -41,7 +42,10 @@ class CheckedPdas : public model::Solver {
   model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
     const model::SolveStatus status = pdas_->Solve(problem, solution);
     ++solves;
-    fallbacks += std::strcmp(solution->backend, "pdas(sparse)") == 0;
+    if (std::strcmp(solution->backend, "pdas(sparse)") == 0) {
+      ++fallbacks;
+      ++reasons[solution->solver_status];
+    }
     if (model::IsSuccess(sparse_->Solve(problem, &reference_))) {
       ++compared;
       EXPECT_TRUE(model::IsSuccess(status)) << model::ToString(status) << " "
@@ -53,6 +57,7 @@ class CheckedPdas : public model::Solver {
     return status;
   }
   int solves = 0, compared = 0, fallbacks = 0;
+  std::map<std::string, int> reasons;  // fallbacks by QpResult::detail
   double max_rel_diff = 0;
 
  private:
@@ -90,6 +95,7 @@ TEST_P(IsmpcPdas, MatchesTheSparseSolverAlongTheSeedPush) {
   std::printf("%s/%s: %d solves, %d compared, %d fallbacks, max rel objective diff %.2e\n",
               ismpc::ToString(c.formulation), ismpc::ToString(c.tail), checked->solves,
               checked->compared, checked->fallbacks, checked->max_rel_diff);
+  for (const auto& [reason, count] : checked->reasons) std::printf("  %3d x %s\n", count, reason.c_str());
   EXPECT_GE(checked->compared, 250);
   EXPECT_LE(checked->max_rel_diff, 1e-6);
   if (c.formulation == ismpc::Formulation::kOffset) {
