@@ -251,7 +251,7 @@ void IsmpcProblem::IndexZmpBox() {
   box_slot_a_.assign(C, -1);  // nothing written yet
   box_slot_b_.assign(C, -1);
   box_cos_ = Eigen::VectorXd::Constant(C, std::nan(""));  // never equal: first Update writes all
-  box_sin_ = box_cos_;
+  box_sin_ = box_wa_ = box_wb_ = box_cos_;
 }
 
 // The offset effort's pattern (BuildOffsetStructure), local columns
@@ -292,6 +292,8 @@ void IsmpcProblem::IndexOffsetEffort() {
   }
   arrow_slots_.assign(kMaxArrowSlots * C, -1);
   arrow_count_.assign(C, 0);
+  vv_cos_ = Eigen::VectorXd::Constant(C, std::nan(""));  // never equal: first Update writes all
+  vv_sin_ = vv_cos_;
   // The stability rows, as UpdateOffsetTerms writes them: rows (0, 1) of
   // every offset column, then row 0 of f_x, row 1 of f_y.
   const SparseMatrix& S = stability_->A();
@@ -440,8 +442,9 @@ Eigen::Vector2d IsmpcProblem::BoxCentre(int k, const double* fx, const double* f
 //   R(θ_k)ᵀ (p_z − w_a f_a − w_b f_b) within the bounds,
 // so the ZMP columns get (cos, −sin) on x and (sin, cos) on y (times δ,
 // condensed, in every column l ≤ k) and a slot's columns the same times −w.
-// Only the slots of sample k are nonzero; the ones written last tick are
-// zeroed first.
+// Only the slots of sample k are nonzero; the ones written last are zeroed
+// first. A sample whose rotation, slots and weights are the ones last
+// written (most of them from tick to tick) is skipped.
 void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
   const int C = config_.control_samples;
   const HorizonLayout& layout = *tick.layout;
@@ -451,12 +454,17 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
   double* values = box.mutable_values();
   for (int k = 0; k < C; ++k) {
     const double ca = cos_[k], sa = sin_[k];
-    if (sparse) {
+    const bool same_rotation = ca == box_cos_[k] && sa == box_sin_[k];
+    const bool same_slots = slot_a_[k] == box_slot_a_[k] && slot_b_[k] == box_slot_b_[k] &&
+                            wa_[k] == box_wa_[k] && wb_[k] == box_wb_[k];
+    if (same_rotation && same_slots) continue;  // sample k's entries are as written
+    if (same_rotation) {
+    } else if (sparse) {
       values[box_zx_start_[k]] = ca;
       values[box_zx_start_[k] + 1] = -sa;
       values[box_zy_start_[k]] = sa;
       values[box_zy_start_[k] + 1] = ca;
-    } else if (ca != box_cos_[k] || sa != box_sin_[k]) {  // rows of sample k in columns l ≤ k
+    } else {  // rows of sample k in columns l ≤ k
       for (int l = 0; l <= k; ++l) {
         const int ox = box_zx_start_[l] + 2 * (k - l), oy = box_zy_start_[l] + 2 * (k - l);
         values[ox] = d * ca;
@@ -464,8 +472,6 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
         values[oy] = d * sa;
         values[oy + 1] = d * ca;
       }
-      box_cos_[k] = ca;
-      box_sin_[k] = sa;
     }
     for (const int old : {box_slot_a_[k], box_slot_b_[k]}) {
       if (old < 0) continue;
@@ -482,8 +488,12 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
       values[oy] = -w * sa;
       values[oy + 1] = -w * ca;
     }
+    box_cos_[k] = ca;
+    box_sin_[k] = sa;
     box_slot_a_[k] = slot_a_[k];
     box_slot_b_[k] = slot_b_[k];
+    box_wa_[k] = wa_[k];
+    box_wb_[k] = wb_[k];
   }
   for (int k = 0; k < C; ++k) {
     const double hx = layout.sample(k + 1).half_extent.x();
@@ -547,7 +557,13 @@ void IsmpcProblem::UpdateOffsetTerms(const IsmpcTick& tick) {
         cb_[slots[i]] += c[k] * b[i];
       }
     }
-    if (k + 1 < C) {  // −(R_kᵀ R_{k+1})_{ab}, a: axis of v_k, b: of v_{k+1}
+    // −(R_kᵀ R_{k+1})_{ab}, a: axis of v_k, b: of v_{k+1}; rewritten only
+    // where a rotation changed since it was last written.
+    const bool same_pair = k + 1 < C && ck == vv_cos_[k] && sk == vv_sin_[k] &&
+                           cos_[k + 1] == vv_cos_[k + 1] && sin_[k + 1] == vv_sin_[k + 1];
+    vv_cos_[k] = ck;  // pair k − 1 has read it
+    vv_sin_[k] = sk;
+    if (k + 1 < C && !same_pair) {
       const double c1 = cos_[k + 1], s1 = sin_[k + 1];
       auto coupling = [&](int a, int b) {
         return -kappa * (RotT(ck, sk, a, 0) * RotT(c1, s1, b, 0) +

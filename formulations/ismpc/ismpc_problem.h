@@ -181,19 +181,21 @@ class IsmpcProblem {
   // values of its terms (a hook must not write them) and remembers what it
   // wrote last.
   //  * zmp_box (condensed, sparse): column starts of the ZMP (velocity)
-  //    columns and of the footstep columns (all 2C rows each); the slots
-  //    written at each sample last tick (zeroed before the new ones);
-  //    condensed: the rotation last written per sample (its O(C²) entries
-  //    are rewritten only where it changed).
+  //    columns and of the footstep columns (all 2C rows each); per sample
+  //    the rotation, slots and weights last written (the slots' entries are
+  //    zeroed before new ones; condensed: a sample's O(C) entries are
+  //    rewritten only when its rotation changed).
   std::vector<int> box_zx_start_, box_zy_start_, box_fx_start_, box_fy_start_;
   std::vector<int> box_slot_a_, box_slot_b_;
-  Eigen::VectorXd box_cos_, box_sin_;
+  Eigen::VectorXd box_cos_, box_sin_, box_wa_, box_wb_;
   //  * offset effort: positions of the v–v couplings of samples k, k + 1
   //    (xx, xy, yx, yy), the footstep columns (all 2C offset rows first,
   //    then the same-axis footstep rows), and per sample the slots whose
   //    v–f entries were written last tick (at most kMaxArrowSlots).
+  //    The rotations the v–v couplings were last written with.
   static constexpr int kMaxArrowSlots = 6;
   std::vector<int> vv_xx_, vv_xy_, vv_yx_, vv_yy_, pf_x_start_, pf_y_start_;
+  Eigen::VectorXd vv_cos_, vv_sin_;
   std::vector<int> arrow_slots_, arrow_count_;
   std::vector<char> moves_;  // the box centre of sample k + 1 moves (w_k ≠ w_{k−1})
 };
