@@ -156,51 +156,27 @@ bool QpAdapter<SparseIpmSolver>::SetWarmStartShift(const std::vector<int>&,
   return false;
 }
 
-// The kept factorisation follows the shift (DenseActiveSetSolver::
-// SetWarmStartShift); nothing to follow before the first solve of a structure.
-template <>
-bool QpAdapter<DenseActiveSetSolver>::SetWarmStartShift(const std::vector<int>& row_from,
-                                                        const std::vector<int>& column_from) {
+// The active-set solvers (dense, pdas). The kept factorisation (dense) or
+// the final active set (pdas) follows the shift (SetWarmStartShift of the
+// core); nothing to follow before the first solve of a structure.
+template <typename Core>
+bool QpAdapter<Core>::SetWarmStartShift(const std::vector<int>& row_from,
+                                        const std::vector<int>& column_from) {
   if (!core_.is_setup()) return false;
   core_.SetWarmStartShift(row_from, column_from);
   return true;
 }
 
-// The dense solver starts from the active set of the duals it is given, when
-// sized for this problem and warm_start is on; otherwise from its own last
-// one. Duals equal to the ones it returned last name that same set: it is
-// kept (with its order and factorisation) and followed parametrically to
-// the new data. Other duals (e.g. the last ones shifted by a sample, as
-// IsmpcController passes them) are reached from the kept set by structural
-// drops and appends; with SetWarmStartShift the kept set first follows the
-// shift.
-template <>
-void QpAdapter<DenseActiveSetSolver>::WarmStart(const model::Solution* solution, int rows, int n) {
-  if (!core_.settings().warm_start) return;
-  if (solution->y_rows.size() != rows || solution->y_bounds.size() != n) return;
-  if (solution->status == model::SolveStatus::kNotSolved) return;
-  if (result_.y.size() == rows + n && solution->y_rows == result_.y.head(rows) &&
-      solution->y_bounds == result_.y.tail(n))
-    return;
-  y_warm_.head(rows) = solution->y_rows;
-  y_warm_.tail(n) = solution->y_bounds;
-  core_.SetWarmStartFromDuals(y_warm_);
-}
-
-// PDAS: the sides of the given duals (the shifted ones of a controller), or
-// -- when they are the ones it returned last -- its own final sides, which
-// SetWarmStartShift may have shifted.
-template <>
-bool QpAdapter<PrimalDualActiveSetSolver>::SetWarmStartShift(const std::vector<int>& row_from,
-                                                             const std::vector<int>& column_from) {
-  if (!core_.is_setup()) return false;
-  core_.SetWarmStartShift(row_from, column_from);
-  return true;
-}
-
-template <>
-void QpAdapter<PrimalDualActiveSetSolver>::WarmStart(const model::Solution* solution, int rows,
-                                                     int n) {
+// The active-set solvers start from the active set of the duals they are
+// given, when sized for this problem and warm_start is on; otherwise from
+// their own last one. Duals equal to the ones returned last name that same
+// set: it is kept (dense: with its order and factorisation, followed
+// parametrically to the new data). Other duals (e.g. the last ones shifted
+// by a sample, as IsmpcController passes them) are reached from the kept
+// set by structural drops and appends (dense) or taken as the first guess
+// (pdas); with SetWarmStartShift the kept set first follows the shift.
+template <typename Core>
+void QpAdapter<Core>::WarmStart(const model::Solution* solution, int rows, int n) {
   if (!core_.settings().warm_start) return;
   if (solution->y_rows.size() != rows || solution->y_bounds.size() != n) return;
   if (solution->status == model::SolveStatus::kNotSolved) return;
