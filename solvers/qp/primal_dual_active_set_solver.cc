@@ -22,7 +22,7 @@ double Seconds(Clock::time_point since) {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The static detail strings (QpResult::detail never allocates).
-constexpr const char* kConverged = "pdas: active set repeated, residuals within eps_abs";
+constexpr const char* kConverged = "pdas: active set repeated; residuals within eps_abs";
 constexpr const char* kFallbackIter =
     "pdas: max_iter reached; solved by the sparse interior-point fallback";
 constexpr const char* kFallbackCycle =
