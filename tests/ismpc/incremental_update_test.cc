@@ -53,16 +53,6 @@ void SetTick(SeedTick* t, const walk::FootstepPlan& base, int tick) {
   t->At(t_k, zmp, zmp + Eigen::Vector2d(0.03 * std::sin(0.05 * tick), 0.01));
 }
 
-IsmpcProblemConfig ConfigFor(const SeedTick& t, Formulation f) {
-  IsmpcProblemConfig c;
-  c.control_samples = t.C;
-  c.max_footsteps = t.layout.max_adaptable();
-  c.delta_s = t.delta;
-  c.formulation = f;
-  c.robot = t.robot;
-  return c;
-}
-
 // Exact equality of two value arrays (−0 equals +0).
 bool Same(const double* a, const double* b, long n) {
   for (long i = 0; i < n; ++i)
@@ -100,12 +90,12 @@ TEST(IsmpcIncrementalUpdate, KeptProblemEqualsAFreshOneEveryTick) {
     for (int variant = 0; variant < 3; ++variant) {
       SeedTick t(TailKind::kAnticipative, 1.0, 3.2);
       const walk::FootstepPlan base = Variant(t.plan, variant);
-      IsmpcProblem kept(ConfigFor(t, f));
+      IsmpcProblem kept(t.Config(f));
       for (const int tick : TickOrder()) {
         SetTick(&t, base, tick);
         const IsmpcTick data = t.Tick();
         kept.Update(data);
-        IsmpcProblem fresh(ConfigFor(t, f));
+        IsmpcProblem fresh(t.Config(f));
         fresh.Update(data);
         ExpectSameQp(kept.problem(), fresh.problem(),
                      std::string(ToString(f)) + " plan " + std::to_string(variant) + " tick " +

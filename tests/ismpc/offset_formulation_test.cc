@@ -28,16 +28,6 @@ using testing::SeedTick;
 constexpr Formulation kAll[] = {Formulation::kCondensed, Formulation::kSparse,
                                 Formulation::kOffset};
 
-IsmpcProblemConfig ConfigFor(const SeedTick& t, Formulation f) {
-  IsmpcProblemConfig c;
-  c.control_samples = t.C;
-  c.max_footsteps = t.layout.max_adaptable();
-  c.delta_s = t.delta;
-  c.formulation = f;
-  c.robot = t.robot;
-  return c;
-}
-
 // The plan rotated by psi about the origin (positions and yaws).
 walk::FootstepPlan Rotated(walk::FootstepPlan plan, double psi) {
   const Eigen::Rotation2Dd R(psi);
@@ -125,7 +115,7 @@ double LoweredObjective(model::Problem& p, const Eigen::VectorXd& x) {
 }
 
 Minimiser Solve(const SeedTick& t, Formulation f, const Pins* pins = nullptr) {
-  IsmpcProblem qp(ConfigFor(t, f));
+  IsmpcProblem qp(t.Config(f));
   const IsmpcTick tick = t.Tick();
   qp.Update(tick);
   if (pins) {
@@ -254,7 +244,7 @@ TEST(IsmpcOffset, SameMinimiserWithPinnedFootsteps) {
 TEST(IsmpcOffset, StructureIsBoundsPlusFewRowsAndFixed) {
   SeedTick t(TailKind::kAnticipative, 1.0, 3.2);
   t.plan = Turning(Rotated(t.plan, 0.3), 0.05);
-  IsmpcProblem qp(ConfigFor(t, Formulation::kOffset));
+  IsmpcProblem qp(t.Config(Formulation::kOffset));
   const int C = t.C, F = t.layout.max_adaptable(), n = 2 * C + 2 * F;
   At(&t, 0.05, {0.01, 0.0});
   qp.Update(t.Tick());
@@ -307,7 +297,7 @@ TEST(IsmpcOffset, ZmpVelocitiesAndObjectiveAtAPoint) {
   double objective = 0;
   Eigen::Vector2d stability_residual = Eigen::Vector2d::Zero();
   for (Formulation f : kAll) {
-    IsmpcProblem qp(ConfigFor(t, f));
+    IsmpcProblem qp(t.Config(f));
     const IsmpcTick tick = t.Tick();
     qp.Update(tick);
     qp.SetInitialGuess(tick, ux, uy);
@@ -349,7 +339,7 @@ TEST(IsmpcOffset, ZmpVelocitiesAndObjectiveAtAPoint) {
 TEST(IsmpcOffset, OffsetBeforeUpdateIsAnError) {
   SeedTick t(TailKind::kAnticipative, 1.0, 3.2);
   At(&t, 0.5, {0.0, 0.0});
-  IsmpcProblem qp(ConfigFor(t, Formulation::kOffset));
+  IsmpcProblem qp(t.Config(Formulation::kOffset));
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(t.C);
   EXPECT_THROW(qp.SetInitialGuess(t.Tick(), u, u), std::logic_error);
 }

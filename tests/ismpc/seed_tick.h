@@ -60,6 +60,16 @@ struct SeedTick {
     t.zmp = zmp;
     return t;
   }
+  // The problem for this tick's sizes in formulation f.
+  IsmpcProblemConfig Config(Formulation f) const {
+    IsmpcProblemConfig c;
+    c.control_samples = C;
+    c.max_footsteps = layout.max_adaptable();
+    c.delta_s = delta;
+    c.formulation = f;
+    c.robot = robot;
+    return c;
+  }
 };
 
 }  // namespace steplab::ismpc::testing
