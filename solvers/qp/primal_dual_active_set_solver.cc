@@ -35,27 +35,6 @@ constexpr const char* kFallbackResiduals =
     "pdas: residuals above eps_abs at the repeated set; solved by the sparse interior-point "
     "fallback";
 
-// out = P x, P symmetric given by its upper triangle, diag[j] the index of
-// P_jj (−1: none): the column sum accumulates in a register, without the
-// branch of the generic kernel (SymmetricUpperProduct).
-void UpperProduct(const int* outer, const int* inner, const int* diag, const double* values,
-                  int n, const double* x, double* out) {
-  for (int j = 0; j < n; ++j) out[j] = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const int begin = outer[j], end = outer[j + 1];
-    if (begin == end) continue;
-    const double xj = x[j];
-    double s = 0.0;
-    for (int k = begin; k < end; ++k) {
-      const int i = inner[k];
-      out[i] += values[k] * xj;
-      s += values[k] * x[i];
-    }
-    if (diag[j] >= 0) s -= values[diag[j]] * xj;  // the diagonal was added twice
-    out[j] += s;
-  }
-}
-
 }  // namespace
 
 void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
@@ -184,28 +163,16 @@ void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
   aty_.setZero(n);
   y_full_.setZero(m);
   ax_.setZero(m);
-  // Adjacency for UpdateKkt: per variable its off-diagonal P entries (as
-  // row or column), per general row its A entries; columns of the entries.
+  // The nonzero off-diagonal entries of P (CompactP, per Solve): their
+  // indices and, per variable, the ones it is in (as row or column).
   P_col_.assign(P_inner_.size(), 0);
-  var_P_ptr_.assign(n + 1, 0);
   for (int j = 0; j < n; ++j)
-    for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) {
-      P_col_[p] = j;
-      if (P_inner_[p] == j) continue;
-      ++var_P_ptr_[j + 1];
-      ++var_P_ptr_[P_inner_[p] + 1];
-    }
-  for (int j = 0; j < n; ++j) var_P_ptr_[j + 1] += var_P_ptr_[j];
-  var_P_.assign(var_P_ptr_[n], 0);
-  {
-    std::vector<int> next(var_P_ptr_.begin(), var_P_ptr_.end() - 1);
-    for (int j = 0; j < n; ++j)
-      for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) {
-        if (P_inner_[p] == j) continue;
-        var_P_[next[j]++] = p;
-        var_P_[next[P_inner_[p]]++] = p;
-      }
-  }
+    for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) P_col_[p] = j;
+  pc_src_.assign(P_inner_.size(), 0);
+  var_P_ptr_.assign(n + 1, 0);
+  var_P_.assign(2 * P_inner_.size(), 0);
+  var_P_next_.assign(n, 0);
+  num_pc_ = 0;
   A_col_.assign(A_inner_.size(), 0);
   gen_ptr_.assign(mg + 1, 0);
   for (int j = 0; j < n; ++j)
@@ -368,6 +335,32 @@ void PrimalDualActiveSetSolver::InitialSides(const model::QpData& qp) {
   }
 }
 
+// The nonzero off-diagonal entries of this Solve's P (a pattern shared by
+// many QPs holds many exact zeros: 548 nonzeros of 3452 entries in the
+// IS-MPC offset formulation at C = 100), listed once per Solve so that the
+// iterations visit only them.
+void PrimalDualActiveSetSolver::CompactP(const model::QpData& qp) {
+  const double* pv = qp.P.valuePtr();
+  const int n = n_;
+  const int nnz = static_cast<int>(P_inner_.size());
+  std::fill(var_P_ptr_.begin(), var_P_ptr_.end(), 0);
+  int count = 0;
+  for (int p = 0; p < nnz; ++p) {
+    if (pv[p] == 0.0 || P_inner_[p] == P_col_[p]) continue;
+    pc_src_[count++] = p;
+    ++var_P_ptr_[P_inner_[p] + 1];
+    ++var_P_ptr_[P_col_[p] + 1];
+  }
+  num_pc_ = count;
+  for (int j = 0; j < n; ++j) var_P_ptr_[j + 1] += var_P_ptr_[j];
+  std::copy(var_P_ptr_.begin(), var_P_ptr_.end() - 1, var_P_next_.begin());
+  for (int t = 0; t < count; ++t) {
+    const int p = pc_src_[t];
+    var_P_[var_P_next_[P_inner_[p]]++] = p;
+    var_P_[var_P_next_[P_col_[p]]++] = p;
+  }
+}
+
 // K's values and the right-hand side for the current sides, in full (the
 // first iteration of a Solve). acc_ = −q − Σ_{fixed j} P_{·j} x_j (for every
 // variable) and racc_ = Σ_{fixed j} A_{k j} x_j (every general row) are kept
@@ -384,21 +377,19 @@ void PrimalDualActiveSetSolver::FillKkt(const model::QpData& qp) {
   }
   // P: masked where a fixed variable is involved; its products with the
   // fixed values move to the right-hand side.
-  for (int j = 0; j < n; ++j) {
-    const bool j_free = var_side_[j] == 0;
-    for (int p = P_outer_[j]; p < P_outer_[j + 1]; ++p) {
-      const int i = P_inner_[p];
-      if (i == j) continue;
-      const bool i_free = var_side_[i] == 0;
-      if (i_free && j_free) {
-        K_val_[K_of_P_[p]] = pv[p];
-      } else {
-        acc_[i] -= pv[p] * xfix_[j];
-        acc_[j] -= pv[p] * xfix_[i];
-      }
+  for (int t = 0; t < num_pc_; ++t) {
+    const int p = pc_src_[t];
+    const int i = P_inner_[p], j = P_col_[p];
+    if (var_side_[i] == 0 && var_side_[j] == 0) {
+      K_val_[K_of_P_[p]] = pv[p];
+    } else {
+      acc_[i] -= pv[p] * xfix_[j];
+      acc_[j] -= pv[p] * xfix_[i];
     }
-    K_val_[K_diag_[j]] = j_free ? (P_diag_[j] >= 0 ? pv[P_diag_[j]] : 0.0) : 1.0;
   }
+  for (int j = 0; j < n; ++j)
+    K_val_[K_diag_[j]] =
+        var_side_[j] == 0 ? (P_diag_[j] >= 0 ? pv[P_diag_[j]] : 0.0) : 1.0;
   // General rows: active ones keep their entries on the free variables;
   // inactive ones are −y = 0.
   for (int k = 0; k < mg_; ++k) {
@@ -510,7 +501,16 @@ void PrimalDualActiveSetSolver::Multipliers(const model::QpData& qp) {
   const int n = n_;
   for (int j = 0; j < n; ++j) x_[j] = var_side_[j] == 0 ? sol_[j] : xfix_[j];
   for (int k = 0; k < mg_; ++k) yg_[k] = row_side_[k] == 0 ? 0.0 : sol_[n + k];
-  UpperProduct(P_outer_.data(), P_inner_.data(), P_diag_.data(), qp.P.valuePtr(), n, x_.data(), px_.data());
+  {  // P x over the diagonal and the nonzero off-diagonal entries (CompactP)
+    const double* pv = qp.P.valuePtr();
+    for (int j = 0; j < n; ++j) px_[j] = P_diag_[j] >= 0 ? pv[P_diag_[j]] * x_[j] : 0.0;
+    for (int t = 0; t < num_pc_; ++t) {
+      const int p = pc_src_[t];
+      const int i = P_inner_[p], j = P_col_[p];
+      px_[i] += pv[p] * x_[j];
+      px_[j] += pv[p] * x_[i];
+    }
+  }
   const double* av = qp.A.valuePtr();
   agx_.setZero();
   for (int j = 0; j < n; ++j) {
@@ -713,6 +713,7 @@ SolveStatus PrimalDualActiveSetSolver::Solve(const model::QpData& qp, QpResult* 
     return finish(s, kFallbackBounds);
   }
   InitialSides(qp);
+  CompactP(qp);
   if (static_cast<int>(history_.size()) < settings_.max_iter + 1)
     history_.assign(settings_.max_iter + 1, 0);  // only after a settings change
 

@@ -133,6 +133,7 @@ class PrimalDualActiveSetSolver {
   bool CheckConvexity(const model::QpData& qp, QpResult* result);
   bool MergeBounds(const model::QpData& qp);
   void InitialSides(const model::QpData& qp);
+  void CompactP(const model::QpData& qp);
   void FillKkt(const model::QpData& qp);
   void UpdateKkt(const model::QpData& qp);
   void FillRhs(const model::QpData& qp);
@@ -179,10 +180,12 @@ class PrimalDualActiveSetSolver {
   Eigen::VectorXd x_, yg_, z_, px_, aty_, agx_;  // agx_: A_g x
   Eigen::VectorXd y_full_, ax_, aty_r_;  // result duals (m) and residual products
   std::vector<int> P_diag_;              // index of P_jj in P's values (−1: none)
-  // UpdateKkt: off-diagonal P entries per variable, A entries per general
-  // row, the column of each entry; −q − P x_fixed and A_g x_fixed; the
-  // variables and rows whose sides the last UpdateSides changed.
-  std::vector<int> var_P_ptr_, var_P_, P_col_, gen_ptr_, gen_e_, A_col_;
+  // CompactP (per Solve): the nonzero off-diagonal entries of P (indices),
+  // and per variable the ones it is in. UpdateKkt: A entries per general
+  // row, the column of each entry of P and A; −q − P x_fixed and A_g
+  // x_fixed; the variables and rows whose sides the last UpdateSides changed.
+  std::vector<int> pc_src_, var_P_ptr_, var_P_, var_P_next_, P_col_, gen_ptr_, gen_e_, A_col_;
+  int num_pc_ = 0;
   Eigen::VectorXd acc_, racc_;
   std::vector<int> changed_vars_, changed_rows_;
   int num_changed_vars_ = 0, num_changed_rows_ = 0;
