@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -138,6 +139,7 @@ void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
   C_diag_.assign(K_diag_.begin(), K_diag_.begin() + n);
   C_val_.assign(C_idx_.size(), 0.0);
   if (n > 0) psd_.Analyze(n, C_ptr_, C_idx_);
+  psd_sign_.assign(n, 1);
   P_checked_.assign(P_inner_.size(), 0.0);
   P_checked_valid_ = false;
 
@@ -239,6 +241,16 @@ bool PrimalDualActiveSetSolver::CheckConvexity(const model::QpData& qp, QpResult
   std::fill(C_val_.begin(), C_val_.end(), 0.0);
   for (std::size_t k = 0; k < nnz; ++k) C_val_[C_of_P_[k]] += pv[k];
   for (int j = 0; j < n_; ++j) C_val_[C_diag_[j]] += rho;
+  // First over the nonzeros only (as SparseIpmSolver::CheckConvexity: P's
+  // stored zeros cost nothing; pivots d <= 0 count as replaced); a failure
+  // is confirmed, and located, by the factorisation of the whole pattern.
+  psd_.AnalyzeNonzeros(C_val_.data());
+  if (psd_.FactorSigned(C_val_.data(), psd_sign_.data(), std::numeric_limits<double>::denorm_min(),
+                        -1.0) == 0) {
+    std::copy(pv, pv + nnz, P_checked_.begin());
+    P_checked_valid_ = true;
+    return true;
+  }
   bool ok = psd_.Factor(C_val_.data());
   int bad = -1;
   for (int j = 0; ok && j < n_; ++j)

@@ -87,8 +87,9 @@ struct PdasSettings {
   // LDLᵀ of P + ρI: 1 = on the first Solve after Setup (the structure's
   // first factorisation; later value changes are trusted), 2 = on every
   // Solve whose P values differ from the last ones found convex, 0 = never.
-  // 2 costs ~100 µs per IS-MPC tick at C = 160 (P's values change every
-  // tick), more than PDAS itself; the interior-point fallback checks anyway.
+  // 2 costs ~35 µs (C = 100) to ~60 µs (C = 160) per IS-MPC tick (P's
+  // values change every tick: ~30 % of a warm solve); the interior-point
+  // fallback checks anyway.
   int check_convexity = 1;
   int refinement_iterations = 5;  // against the unregularised system (when pivots were replaced)
   int verbose = 0;                // 1: one line per iteration on stdout
@@ -196,6 +197,7 @@ class PrimalDualActiveSetSolver {
   std::vector<double> C_val_, P_checked_;
   bool P_checked_valid_ = false;
   SparseLdl psd_;
+  std::vector<signed char> psd_sign_;  // +1 per variable (FactorSigned)
 
   // Fallback (set up on its first use for this structure).
   std::unique_ptr<SparseIpmSolver> fallback_;
