@@ -6,9 +6,17 @@
 // included. It is fixed when the term is created; later value updates must
 // keep it (UpdateCoefficients checks, and throws std::invalid_argument if
 // not). Writing into mutable_values() changes values in place, in CSC order.
+//
+// Change tracking: every value setter and mutable accessor marks what it can
+// change (coefficients, or bounds), and Problem::LowerToQp copies only the
+// marked parts of a term into the lowered QP. So write through a pointer or
+// reference from a mutable accessor only until the next LowerToQp (or
+// solve): one kept across solves writes unnoticed; call MarkValuesChanged /
+// MarkBoundsChanged after writing through it, or ask the accessor again.
 #ifndef STEPLAB_MODEL_LINEAR_CONSTRAINT_H_
 #define STEPLAB_MODEL_LINEAR_CONSTRAINT_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,20 +47,52 @@ class LinearConstraint {
   // pattern or a non-finite value. Does not allocate.
   void UpdateCoefficients(const SparseMatrix& A);
   // Direct access to the nonzero values in CSC order (A().nonZeros() of them).
-  double* mutable_values() { return A_.valuePtr(); }
+  // Marks all of them changed (see change tracking above).
+  double* mutable_values() {
+    MarkValuesChanged();
+    return A_.valuePtr();
+  }
+  // The same array, marking only entries [first, last) changed: for an update
+  // that rewrites a few entries of a large term (call once per written range;
+  // writing outside the marked ranges is a bug the lowered QP would not see).
+  // Throws std::invalid_argument unless 0 ≤ first ≤ last ≤ A().nonZeros().
+  double* mutable_values(int first, int last) {
+    MarkValuesChanged(first, last);
+    return A_.valuePtr();
+  }
+  void MarkValuesChanged() { values_changed_all_ = true; }
+  void MarkValuesChanged(int first, int last);
   // New bounds (sizes must match rows(); l ≤ u; ±inf allowed; NaN rejected).
   // Takes any contiguous vector (VectorXd, Vector2d, a segment, a Map)
   // without a temporary copy, so that a tick's update does not allocate.
   void SetBounds(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper);
-  Eigen::VectorXd& mutable_lower() { return lower_; }
-  Eigen::VectorXd& mutable_upper() { return upper_; }
+  // Mark the bounds changed (see change tracking above); no checks.
+  Eigen::VectorXd& mutable_lower() {
+    bounds_changed_ = true;
+    return lower_;
+  }
+  Eigen::VectorXd& mutable_upper() {
+    bounds_changed_ = true;
+    return upper_;
+  }
+  void MarkBoundsChanged() { bounds_changed_ = true; }
+
+  // Entries per bit of the changed-range mask (MarkValuesChanged(first, last)).
+  static constexpr int kChunk = 16;
 
  private:
+  friend class Problem;  // reads and clears the change marks in LowerToQp
   std::string name_;
   std::vector<BlockId> blocks_;
   std::vector<int> block_columns_;
   SparseMatrix A_;
   Eigen::VectorXd lower_, upper_;
+  // Changed since the last LowerToQp: all values, chunks of kChunk values
+  // (bit c of word c / 64: entries [c·kChunk, (c+1)·kChunk)), the bounds.
+  bool values_changed_all_ = true;
+  bool values_changed_some_ = false;
+  std::vector<std::uint64_t> changed_chunks_;
+  bool bounds_changed_ = true;
 };
 
 }  // namespace steplab::model

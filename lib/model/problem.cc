@@ -101,6 +101,7 @@ void Problem::SetVariableBounds(BlockId id, const Eigen::Ref<const Eigen::Vector
   internal::CheckBounds(lower, upper, b.size, {"variable block", b.name});
   b.lower = lower;
   b.upper = upper;
+  qp_variable_bounds_changed_ = true;
 }
 
 void Problem::SetInitialValues(BlockId id, const Eigen::Ref<const Eigen::VectorXd>& initial) {
@@ -343,55 +344,143 @@ void Problem::BuildQpStructure() {
         p_entries.push_back({std::min(gi, gj), std::max(gi, gj), src++});
       }
   }
-  Uniquify(std::move(p_entries), src, &rows, &cols, &qp_P_map_);
+  std::vector<int> p_map;
+  Uniquify(std::move(p_entries), src, &rows, &cols, &p_map);
   qp_.P = CscFromEntries(n, n, rows, cols);
+  // Split each cost's nonzeros into those with a lowered entry of their own
+  // (refreshed by a copy) and those summed with other costs' (re-summed).
+  std::vector<int> sources_of_slot(rows.size(), 0);
+  for (int slot : p_map) ++sources_of_slot[slot];
+  std::vector<int> shared_index(rows.size(), -1);
+  qp_P_shared_slot_.clear();
+  for (size_t slot = 0; slot < rows.size(); ++slot)
+    if (sources_of_slot[slot] > 1) {
+      shared_index[slot] = static_cast<int>(qp_P_shared_slot_.size());
+      qp_P_shared_slot_.push_back(static_cast<int>(slot));
+    }
+  qp_P_shared_begin_.assign(qp_P_shared_slot_.size() + 1, 0);
+  for (int slot : p_map)
+    if (shared_index[slot] >= 0) ++qp_P_shared_begin_[shared_index[slot] + 1];
+  for (size_t s = 0; s < qp_P_shared_slot_.size(); ++s)
+    qp_P_shared_begin_[s + 1] += qp_P_shared_begin_[s];
+  qp_P_shared_cost_.assign(qp_P_shared_begin_.back(), 0);
+  qp_P_shared_k_.assign(qp_P_shared_begin_.back(), 0);
+  std::vector<int> fill(qp_P_shared_begin_.begin(), qp_P_shared_begin_.end() - 1);
+  qp_P_costs_.assign(costs_.size(), CostLowering{});
+  src = 0;
+  for (size_t i = 0; i < costs_.size(); ++i) {  // sources in cost order: the sum order
+    CostLowering& lowering = qp_P_costs_[i];
+    for (int k = 0; k < costs_[i]->P().nonZeros(); ++k) {
+      const int slot = p_map[src++];
+      if (shared_index[slot] < 0) {
+        lowering.own_k.push_back(k);
+        lowering.own_slot.push_back(slot);
+      } else {
+        const int at = fill[shared_index[slot]]++;
+        qp_P_shared_cost_[at] = static_cast<int>(i);
+        qp_P_shared_k_[at] = k;
+        lowering.shares = true;
+      }
+    }
+  }
   qp_.q.setZero(n);
   qp_.l.setZero(L + n);
   qp_.u.setZero(L + n);
   qp_version_ = structure_version_;
 }
 
-void Problem::RefreshQpValues() {
+// Copies what the terms marked changed (everything when `all`) and clears
+// the marks. Every lowered value is computed as a full lowering computes it:
+// a P entry of one cost as 0 + v (so −0 becomes +0, as a zero-filled sum
+// would give), a shared one as ((0 + v_1) + v_2) + … in cost order, q and r
+// as the sums over all costs in cost order.
+void Problem::RefreshQpValues(bool all) {
   const int n = num_variables_;
   const int L = static_cast<int>(qp_.l.size()) - n;
   int src = 0, row0 = 0;
   double* av = qp_.A.valuePtr();
   for (const auto& c : linear_) {
-    const double* v = c->A().valuePtr();
-    const int nnz = static_cast<int>(c->A().nonZeros());
-    for (int k = 0; k < nnz; ++k) av[qp_A_map_[src++]] = v[k];
-    qp_.l.segment(row0, c->rows()) = c->lower();
-    qp_.u.segment(row0, c->rows()) = c->upper();
-    row0 += c->rows();
-  }
-  for (const auto& b : blocks_) {
-    qp_.l.segment(L + b.offset, b.size) = b.lower;
-    qp_.u.segment(L + b.offset, b.size) = b.upper;
-  }
-  std::fill(qp_.P.valuePtr(), qp_.P.valuePtr() + qp_.P.nonZeros(), 0.0);
-  qp_.q.setZero();
-  qp_.r = 0.0;
-  src = 0;
-  double* pv = qp_.P.valuePtr();
-  for (const auto& c : costs_) {
-    const double* v = c->P().valuePtr();
-    const int nnz = static_cast<int>(c->P().nonZeros());
-    for (int k = 0; k < nnz; ++k) pv[qp_P_map_[src++]] += v[k];
-    int local = 0;
-    for (BlockId b : c->blocks()) {
-      qp_.q.segment(blocks_[b].offset, blocks_[b].size) += c->q().segment(local, blocks_[b].size);
-      local += blocks_[b].size;
+    LinearConstraint& t = *c;
+    const double* v = t.A_.valuePtr();
+    const int nnz = static_cast<int>(t.A_.nonZeros());
+    const int* map = qp_A_map_.data() + src;
+    if (all || t.values_changed_all_) {
+      for (int k = 0; k < nnz; ++k) av[map[k]] = v[k];
+    } else if (t.values_changed_some_) {
+      for (size_t w = 0; w < t.changed_chunks_.size(); ++w) {
+        for (std::uint64_t bits = t.changed_chunks_[w]; bits != 0; bits &= bits - 1) {
+          const int chunk = static_cast<int>(w) * 64 + __builtin_ctzll(bits);
+          const int end = std::min(nnz, (chunk + 1) * LinearConstraint::kChunk);
+          for (int k = chunk * LinearConstraint::kChunk; k < end; ++k) av[map[k]] = v[k];
+        }
+      }
     }
-    qp_.r += c->c();
+    if (t.values_changed_some_) std::fill(t.changed_chunks_.begin(), t.changed_chunks_.end(), 0);
+    t.values_changed_all_ = t.values_changed_some_ = false;
+    if (all || t.bounds_changed_) {
+      qp_.l.segment(row0, t.rows()) = t.lower_;
+      qp_.u.segment(row0, t.rows()) = t.upper_;
+      t.bounds_changed_ = false;
+    }
+    src += nnz;
+    row0 += t.rows();
   }
+  if (all || qp_variable_bounds_changed_) {
+    for (const auto& b : blocks_) {
+      qp_.l.segment(L + b.offset, b.size) = b.lower;
+      qp_.u.segment(L + b.offset, b.size) = b.upper;
+    }
+    qp_variable_bounds_changed_ = false;
+  }
+
+  double* pv = qp_.P.valuePtr();
+  bool shared_changed = false, linear_changed = all;
+  for (size_t i = 0; i < costs_.size(); ++i) {
+    const QuadraticCost& c = *costs_[i];
+    linear_changed = linear_changed || c.linear_changed_;
+    if (!all && !c.hessian_changed_) continue;
+    const CostLowering& lowering = qp_P_costs_[i];
+    const double* v = c.P_.valuePtr();
+    const int own = static_cast<int>(lowering.own_k.size());
+    for (int e = 0; e < own; ++e) pv[lowering.own_slot[e]] = 0.0 + v[lowering.own_k[e]];
+    shared_changed = shared_changed || lowering.shares;
+  }
+  if (shared_changed) {
+    for (size_t s = 0; s < qp_P_shared_slot_.size(); ++s) {
+      const int begin = qp_P_shared_begin_[s], end = qp_P_shared_begin_[s + 1];
+      bool changed = all;
+      for (int e = begin; e < end && !changed; ++e)
+        changed = costs_[qp_P_shared_cost_[e]]->hessian_changed_;
+      if (!changed) continue;
+      double sum = 0.0;
+      for (int e = begin; e < end; ++e)
+        sum += costs_[qp_P_shared_cost_[e]]->P_.valuePtr()[qp_P_shared_k_[e]];
+      pv[qp_P_shared_slot_[s]] = sum;
+    }
+  }
+  if (linear_changed) {
+    qp_.q.setZero();
+    qp_.r = 0.0;
+    for (const auto& c : costs_) {
+      int local = 0;
+      for (BlockId b : c->blocks()) {
+        qp_.q.segment(blocks_[b].offset, blocks_[b].size) +=
+            c->q().segment(local, blocks_[b].size);
+        local += blocks_[b].size;
+      }
+      qp_.r += c->c();
+    }
+  }
+  for (const auto& c : costs_) c->hessian_changed_ = c->linear_changed_ = false;
 }
 
 const QpData& Problem::LowerToQp() {
   if (type() == ProblemType::kNLP)
     throw std::logic_error("LowerToQp: the problem has nonlinear terms (it is an NLP)");
   if (num_variables_ == 0) throw std::logic_error("LowerToQp: the problem has no variables");
-  if (qp_version_ != structure_version_) BuildQpStructure();
-  RefreshQpValues();
+  const bool rebuilt = qp_version_ != structure_version_;
+  if (rebuilt) BuildQpStructure();
+  RefreshQpValues(rebuilt);
   return qp_;
 }
 

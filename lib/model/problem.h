@@ -98,6 +98,11 @@ class Problem {
   std::uint64_t structure_version() const { return structure_version_; }
 
   // ---- the QP view (type() is kLP or kQP; throws std::logic_error else) --
+  // After the first call for a structure, copies into the lowered QP only
+  // what the terms marked changed since the last call (see "change tracking"
+  // in linear_constraint.h): a term whose values are untouched costs nothing.
+  // The result equals a full lowering bit for bit (summed P entries are
+  // re-summed in term order whenever one of their terms changed).
   const QpData& LowerToQp();
 
   // ---- the NLP view (any type) -----------------------------------------
@@ -124,7 +129,7 @@ class Problem {
   void CheckBlocks(const std::vector<BlockId>& blocks,
                    std::vector<int>* block_columns, int* local_size) const;
   void BuildQpStructure();
-  void RefreshQpValues();
+  void RefreshQpValues(bool all);
   void BuildNlpLayout();
   void GatherLocal(const double* x, const std::vector<BlockId>& blocks,
                    Eigen::VectorXd* x_local) const;
@@ -140,7 +145,18 @@ class Problem {
   // Lowered QP and the maps from term values to its value arrays.
   QpData qp_;
   std::uint64_t qp_version_ = ~std::uint64_t{0};
-  std::vector<int> qp_A_map_, qp_P_map_;  // term nonzero -> lowered nonzero
+  std::vector<int> qp_A_map_;  // term nonzero -> lowered nonzero (one-to-one)
+  // P: a lowered entry only one cost nonzero maps to is a copy of it; one
+  // several map to (costs overlapping on a block) is their sum in cost order.
+  struct CostLowering {
+    std::vector<int> own_k, own_slot;  // the cost's nonzeros with a slot of their own
+    bool shares = false;               // some nonzero sums into a shared slot
+  };
+  std::vector<CostLowering> qp_P_costs_;
+  std::vector<int> qp_P_shared_slot_;   // shared lowered entries
+  std::vector<int> qp_P_shared_begin_;  // their sources: [begin[s], begin[s + 1])
+  std::vector<int> qp_P_shared_cost_, qp_P_shared_k_;  // cost index, nonzero
+  bool qp_variable_bounds_changed_ = true;  // SetVariableBounds since LowerToQp
 
   std::unique_ptr<NlpLayout> nlp_;
 };

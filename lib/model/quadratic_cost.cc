@@ -38,6 +38,7 @@ void QuadraticCost::UpdateHessian(const SparseMatrix& P_upper) {
   internal::CheckSamePattern(P_, P_upper, what, "P");
   internal::CheckFiniteValues(P_upper, what, "P");
   std::copy(P_upper.valuePtr(), P_upper.valuePtr() + P_upper.nonZeros(), P_.valuePtr());
+  hessian_changed_ = true;
 }
 
 void QuadraticCost::SetLinear(const Eigen::Ref<const Eigen::VectorXd>& q, double c) {
@@ -49,6 +50,7 @@ void QuadraticCost::SetLinear(const Eigen::Ref<const Eigen::VectorXd>& q, double
   if (!std::isfinite(c)) throw std::invalid_argument(what.str() + ": constant is not finite");
   q_ = q;
   c_ = c;
+  linear_changed_ = true;
 }
 
 }  // namespace steplab::model

@@ -5,6 +5,11 @@
 // the pattern is structural and fixed at creation; values may change.
 // P must be positive semidefinite for the problem to be a convex QP; the QP
 // back-ends check that and reject a non-convex P.
+//
+// Change tracking as in linear_constraint.h: the setters and mutable
+// accessors mark P's values or q, c changed, and Problem::LowerToQp copies
+// only marked parts. Write through a kept pointer only until the next
+// LowerToQp, or call MarkHessianChanged / MarkLinearChanged after writing.
 #ifndef STEPLAB_MODEL_QUADRATIC_COST_H_
 #define STEPLAB_MODEL_QUADRATIC_COST_H_
 
@@ -34,19 +39,34 @@ class QuadraticCost {
 
   // Same pattern, new values; throws std::invalid_argument otherwise.
   void UpdateHessian(const SparseMatrix& P_upper);
-  double* mutable_hessian_values() { return P_.valuePtr(); }
+  double* mutable_hessian_values() {
+    hessian_changed_ = true;
+    return P_.valuePtr();
+  }
   // q: any contiguous vector, no temporary copy (see LinearConstraint::SetBounds).
   void SetLinear(const Eigen::Ref<const Eigen::VectorXd>& q, double c = 0.0);
-  Eigen::VectorXd& mutable_linear() { return q_; }
-  void set_constant(double c) { c_ = c; }
+  Eigen::VectorXd& mutable_linear() {
+    linear_changed_ = true;
+    return q_;
+  }
+  void set_constant(double c) {
+    c_ = c;
+    linear_changed_ = true;
+  }
+  void MarkHessianChanged() { hessian_changed_ = true; }
+  void MarkLinearChanged() { linear_changed_ = true; }
 
  private:
+  friend class Problem;  // reads and clears the change marks in LowerToQp
   std::string name_;
   std::vector<BlockId> blocks_;
   std::vector<int> block_columns_;
   SparseMatrix P_;
   Eigen::VectorXd q_;
   double c_ = 0.0;
+  // Changed since the last LowerToQp: P's values; q or c.
+  bool hessian_changed_ = true;
+  bool linear_changed_ = true;
 };
 
 }  // namespace steplab::model

@@ -106,6 +106,21 @@ TEST(Allocations, SecondLoweringAndValueUpdatesAllocateNothing) {
             0);
   EXPECT_EQ(f.p.LowerToQp().u[5], 1);  // the update did happen
   EXPECT_EQ(f.p.LowerToQp().A.coeff(0, 3), 5);
+  // The other change marks: ranged values, bounds and costs marked by hand.
+  EXPECT_EQ(AllocationsIn([&] {
+              l1.mutable_values(1, 3)[1] = 6;  // (1, c1)
+              l1.MarkValuesChanged(0, 1);
+              l1.MarkBoundsChanged();
+              l1.mutable_lower()[0] = -5;
+              c1.MarkHessianChanged();
+              c1.MarkLinearChanged();
+              c1.mutable_linear()[0] = 0.5;
+              c1.set_constant(2.0);
+              f.p.LowerToQp();
+            }),
+            0);
+  EXPECT_EQ(f.p.LowerToQp().A.coeff(1, 4), 6);
+  EXPECT_EQ(f.p.LowerToQp().l[0], -5);
 }
 
 TEST(Allocations, NlpViewEvaluationsAllocateNothingAfterTheFirst) {
