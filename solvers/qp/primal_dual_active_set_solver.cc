@@ -224,14 +224,18 @@ bool PrimalDualActiveSetSolver::PatternMatches(const model::QpData& qp) const {
 }
 
 // As SparseIpmSolver::CheckConvexity (on the unscaled P), skipped while P's
-// values are those last found convex.
-bool PrimalDualActiveSetSolver::CheckConvexity(const model::QpData& qp, QpResult* result) {
+// values are those last found convex; with check_convexity = 1 and not
+// `forced` (by a KKT factorisation's inertia), skipped once any P of this
+// structure was.
+bool PrimalDualActiveSetSolver::CheckConvexity(const model::QpData& qp, QpResult* result,
+                                               bool forced) {
   const double* pv = qp.P.valuePtr();
   const std::size_t nnz = P_inner_.size();
   if (nnz == 0) return true;
   if (settings_.check_convexity == 0) return true;
   if (P_checked_valid_ &&
-      (settings_.check_convexity == 1 || std::equal(P_checked_.begin(), P_checked_.end(), pv)))
+      ((settings_.check_convexity == 1 && !forced) ||
+       std::equal(P_checked_.begin(), P_checked_.end(), pv)))
     return true;
   double diag_max = 1e-300;
   for (int j = 0; j < n_; ++j)
@@ -484,6 +488,14 @@ bool PrimalDualActiveSetSolver::SolveKkt() {
                                          settings_.pivot_tolerance, settings_.pivot_delta);
   last_replaced_ = replaced;
   if (replaced < 0) return false;
+  // Sylvester: the masked K (fixed variables +1, inactive rows −1) has n
+  // positive and mg negative pivots iff P_FF is positive definite on the
+  // null space of the active rows A_F (of full rank). The factor is that
+  // of K + E with E ≥ 0 at replaced variable pivots and E ≤ 0 at replaced
+  // row pivots, so a negative direction of P_FF there shows as a variable
+  // pivot of the wrong sign, beyond roundoff (not merely tiny: semidefinite
+  // P_FF), unless dependent active rows (replaced row pivots) absorb it.
+  inertia_wrong_ = kkt_.wrong_sign_pivots(+1) > 0;
   sol_ = rhs_;
   kkt_.Solve(sol_.data());
   if (replaced > 0) {
@@ -714,7 +726,7 @@ SolveStatus PrimalDualActiveSetSolver::Solve(const model::QpData& qp, QpResult* 
     result->y.setZero();
     return finish(SolveStatus::kInvalidProblem, "invalid values");
   }
-  if (!CheckConvexity(qp, result)) {
+  if (!CheckConvexity(qp, result, /*forced=*/false)) {
     result->x.setZero();
     result->y.setZero();
     return finish(result->status, result->detail);
@@ -742,11 +754,17 @@ SolveStatus PrimalDualActiveSetSolver::Solve(const model::QpData& qp, QpResult* 
       break;
     }
     ++result->iterations;
+    if (inertia_wrong_ && settings_.check_convexity != 0 &&
+        !CheckConvexity(qp, result, /*forced=*/true)) {
+      result->x.setZero();
+      result->y.setZero();
+      return finish(result->status, result->detail);
+    }
     Multipliers(qp);
     const bool changed = UpdateSides(qp);
     if (settings_.verbose > 0)
-      std::printf("pdas it %2d: %d side changes, %d pivots replaced\n", it, changes_,
-                  last_replaced_);
+      std::printf("pdas it %2d: %d side changes, %d pivots replaced (%d variable ones negative)\n",
+                  it, changes_, last_replaced_, kkt_.wrong_sign_pivots(+1));
     if (!changed) {
       converged = true;
       break;

@@ -35,10 +35,20 @@
 // follow from stationarity, z = −(Px + q + A_gᵀy_g) on the fixed variables.
 //
 // Convexity. P + ρI (ρ = 1e-7 · max(1e-8, max |P_jj|)) is factorised as the
-// sparse solver does, on the first Solve after Setup (check_convexity = 1,
-// the default: a P whose values later turn non-convex is NOT detected) or
-// whenever P's values change (check_convexity = 2); a non-positive pivot
-// rejects the problem (kInvalidProblem, "not positive semidefinite").
+// sparse solver does; a non-positive pivot rejects the problem
+// (kInvalidProblem, "not positive semidefinite"). check_convexity = 1 (the
+// default) does so on the first Solve after Setup and whenever a KKT
+// factorisation's inertia says P is not convex where PDAS looks: with the
+// signed factorisation (+ variables, − rows) a variable pivot of the wrong
+// sign beyond roundoff (SparseLdl::wrong_sign_pivots, not merely a tiny
+// replaced one: semidefinite P_FF, dependent rows) means P_FF is not
+// positive semidefinite on the null space of the active rows (Sylvester),
+// so the full check runs (at most once per Solve: P is fixed within one).
+// Not seen by 1: a negative direction inside the variables fixed at every
+// guess of a Solve (masked out of each factorisation), or one absorbed by
+// replaced row pivots (active rows dependent on the free variables);
+// check_convexity = 2 checks every Solve whose P values changed (~35–60
+// µs per IS-MPC tick), 0 never.
 //
 // Guaranteed answer. PDAS can cycle when P is not an M-matrix, and a guess
 // may give a singular system (dependent rows, an LP). After max_iter
@@ -84,12 +94,13 @@ struct PdasSettings {
   // the wrong sign or below pivot_tolerance in magnitude becomes ±pivot_delta.
   double pivot_tolerance = 1e-12;
   double pivot_delta = 1e-8;
-  // LDLᵀ of P + ρI: 1 = on the first Solve after Setup (the structure's
-  // first factorisation; later value changes are trusted), 2 = on every
-  // Solve whose P values differ from the last ones found convex, 0 = never.
-  // 2 costs ~35 µs (C = 100) to ~60 µs (C = 160) per IS-MPC tick (P's
-  // values change every tick: ~30 % of a warm solve); the interior-point
-  // fallback checks anyway.
+  // LDLᵀ of P + ρI: 1 = on the first Solve after Setup and whenever a KKT
+  // factorisation has a variable pivot of the wrong sign (P not convex on
+  // the free subspace; see "Convexity" above for what it misses; free when
+  // P is convex), 2 = on every Solve whose P values differ from the last
+  // ones found convex, 0 = never. 2 costs ~35 µs (C = 100) to ~60 µs
+  // (C = 160) per IS-MPC tick (P's values change every tick: ~30 % of a
+  // warm solve); the interior-point fallback checks anyway.
   int check_convexity = 1;
   int refinement_iterations = 5;  // against the unregularised system (when pivots were replaced)
   int verbose = 0;                // 1: one line per iteration on stdout
@@ -131,7 +142,7 @@ class PrimalDualActiveSetSolver {
   enum Start : unsigned char { kStartCold, kStartLast, kStartGiven };
 
   bool PatternMatches(const model::QpData& qp) const;
-  bool CheckConvexity(const model::QpData& qp, QpResult* result);
+  bool CheckConvexity(const model::QpData& qp, QpResult* result, bool forced);
   bool MergeBounds(const model::QpData& qp);
   void InitialSides(const model::QpData& qp);
   void CompactP(const model::QpData& qp);
@@ -175,6 +186,7 @@ class PrimalDualActiveSetSolver {
   std::vector<signed char> final_side_, start_side_, shift_tmp_;
   Start start_ = kStartCold;
   int changes_ = 0, last_replaced_ = 0;  // of the last iteration (verbose log)
+  bool inertia_wrong_ = false;  // last KKT factorisation: a variable pivot < 0 (SolveKkt)
 
   // Iterate: KKT solution (x, y_g), rhs, refinement work, products.
   Eigen::VectorXd rhs_, sol_, res_, corr_;

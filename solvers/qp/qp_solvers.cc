@@ -280,8 +280,9 @@ const model::OptionTable& PdasSolverOptions() {
            "pivots were replaced)"});
     t.Add({"check_convexity", OptionType::kInt, d.check_convexity, 0, 2, {},
            "reject a non-convex P (LDL' of P + rho*I): 1 = on the first solve of a structure "
-           "only (later value changes are not checked), 2 = whenever P's values change, "
-           "0 = never"});
+           "and whenever a KKT factorisation has a negative variable pivot (P not convex on "
+           "the free subspace; a negative direction inside the fixed variables is not seen), "
+           "2 = whenever P's values change, 0 = never"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {},
            "1 = one line per iteration; 2 = also the fallback's iterations"});
     return t;

@@ -23,6 +23,11 @@ constexpr long kSymbolicAllowance = 1L << 21;
 // The second ordering is tried when at least this share of the entries is
 // expected to be zero.
 constexpr double kMinZeroShare = 0.1;
+// A pivot of the wrong sign counts as such (wrong_sign_pivots) beyond this
+// share of the magnitude of the terms it is computed from, |a_kk| +
+// Σ|l_ki y_i|: its roundoff is ~N·1e-16 of that, so a pivot of the other
+// sign beyond it is the matrix's inertia, not cancellation.
+constexpr double kWrongSignTolerance = 1e-9;
 
 void AmdOrder(int N, const std::vector<int>& col_ptr, const std::vector<int>& row_idx,
               std::vector<int>* perm) {
@@ -191,53 +196,68 @@ int SparseLdl::RowPattern(int k) {
   return top;
 }
 
-// The nonzero entries of C per column, the elimination tree and column
-// offsets of L for them (within the whole pattern's, under the same
-// ordering), then each row's pattern in that tree.
+// The nonzero entries of C per column, the elimination tree of them and
+// each row's pattern in that tree, in one up-looking pass (the walk of
+// ldl_symbolic that finds the tree is the reach RowPattern lists, so both
+// come from the same walk). Column offsets are the whole pattern's
+// (Lp_full_): the factor of a sub-pattern fits column by column in the
+// whole pattern's under the same ordering. Values are read through origin_
+// (a gather over the pattern instead of a scatter into Cx_ and a reread).
 void SparseLdl::AnalyzeNonzeros(const double* values) {
   const int N = N_;
-  const int nnz = static_cast<int>(map_.size());
-  for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
-  if (have_rows_ && SameNonzeros()) return;  // as the last call: trees and patterns hold
-  int count = 0;
+  if (have_rows_ && SameNonzeros(values)) return;  // as the last call: tree and patterns hold
+  int* __restrict parent = Parent_.data();
+  int* __restrict flag = Flag_.data();
+  int* __restrict stack = Pattern_.data();
+  int* __restrict ri = Ri_.get();
+  const int* __restrict ci = Ci_.data();
+  const int* __restrict origin = origin_.data();
+  int count = 0, rows = 0;
   for (int k = 0; k < N; ++k) {
     Np_[k] = count;
+    Rp_[k] = rows;
+    parent[k] = -1;
+    flag[k] = k;
+    int top = N;
     for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
-      if (Cx_[p] == 0.0) continue;
-      Ni_[count] = Ci_[p];
-      Ns_[count++] = origin_[p];
+      const int s = origin[p];
+      if (values[s] == 0.0) continue;
+      int i = ci[p];
+      Ni_[count] = i;
+      Ns_[count++] = s;
+      int len = 0;
+      for (; flag[i] != k; i = parent[i]) {
+        if (parent[i] == -1) parent[i] = k;
+        stack[len++] = i;
+        flag[i] = k;
+      }
+      while (len > 0) stack[--top] = stack[--len];
     }
+    for (; top < N; ++top) ri[rows++] = stack[top];
   }
   Np_[N] = count;
-  if (N > 0)
-    ldl_symbolic(N, Np_.data(), Ni_.data(), Lp_.data(), Parent_.data(), Lnz_.data(), Flag_.data(),
-                 nullptr, nullptr);
-  count = 0;
-  for (int k = 0; k < N; ++k) {
-    Rp_[k] = count;
-    for (int top = RowPattern(k); top < N; ++top) Ri_[count++] = Pattern_[top];
-  }
-  Rp_[N] = count;
+  Rp_[N] = rows;
   have_rows_ = true;
 }
 
-// Whether the nonzeros of Cx_ are those of the last AnalyzeNonzeros.
-bool SparseLdl::SameNonzeros() const {
+// Whether the nonzeros of `values` are those of the last AnalyzeNonzeros.
+bool SparseLdl::SameNonzeros(const double* values) const {
   int count = 0;
+  const int end = Np_[N_];
   for (int k = 0; k < N_; ++k) {
     if (Np_[k] != count) return false;
     for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
-      if (Cx_[p] == 0.0) continue;
-      if (count >= Np_[N_] || Ns_[count] != origin_[p]) return false;
+      const int s = origin_[p];
+      if (values[s] == 0.0) continue;
+      if (count >= end || Ns_[count] != s) return false;
       ++count;
     }
   }
-  return count == Np_[N_];
+  return count == end;
 }
 
 bool SparseLdl::Factor(const double* values) {
   if (have_rows_) {  // back to the whole pattern's tree
-    std::copy(Lp_full_.begin(), Lp_full_.end(), Lp_.begin());
     std::copy(Parent_full_.begin(), Parent_full_.end(), Parent_.begin());
     have_rows_ = false;
   }
@@ -269,6 +289,7 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
   }
   for (int j = 0; j < N; ++j) sign_perm_[pinv_[j]] = sign[j];
   int replaced = 0;
+  for (int side = 0; side < 2; ++side) replaced_[side] = wrong_sign_[side] = 0;
   double* __restrict Y = Y_.data();
   double* __restrict Lx = Lx_.get();
   double* __restrict D = D_.data();
@@ -289,6 +310,7 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
     }
     Lnz[k] = 0;
     double dk = Y[k];
+    double magnitude = std::abs(dk);  // of the terms dk is computed from (roundoff scale)
     Y[k] = 0.0;
     for (const int* it = first; it != last; ++it) {
       const int i = *it;
@@ -298,12 +320,16 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
       for (int p = p1; p < p2; ++p) Y[Li[p]] -= Lx[p] * yi;
       const double lki = yi / D[i];
       dk -= lki * yi;
+      magnitude += std::abs(lki * yi);
       Li[p2] = k;
       Lx[p2] = lki;
       ++Lnz[i];
     }
     if (!std::isfinite(dk)) return -1;
     if (sign_perm_[k] * dk < eps) {
+      const int side = sign_perm_[k] > 0 ? 0 : 1;
+      ++replaced_[side];
+      if (sign_perm_[k] * dk < -kWrongSignTolerance * magnitude) ++wrong_sign_[side];
       dk = sign_perm_[k] * delta;
       ++replaced;
     }

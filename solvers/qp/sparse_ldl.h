@@ -42,10 +42,22 @@ class SparseLdl {
   // pivots replaced, or −1 on a non-finite pivot.
   int FactorSigned(const double* values, const signed char* sign, double eps, double delta);
 
+  // Of the last FactorSigned, per expected sign (+1, −1): the pivots
+  // replaced, and those among them of the other sign beyond roundoff
+  // (sign·d < −1e-9 × (|a_kk| + Σ_i |l_ki y_i|), the terms d is computed
+  // from), as opposed to tiny ones. Without replacements the pivot signs
+  // are the inertia (Sylvester); a wrong-sign pivot on the + side of a
+  // KKT matrix [H Aᵀ; A −D] means H is indefinite on a subspace.
+  int replaced_pivots(int sign) const { return replaced_[sign > 0 ? 0 : 1]; }
+  int wrong_sign_pivots(int sign) const { return wrong_sign_[sign > 0 ? 0 : 1]; }
+
   // Row patterns of L for the matrices whose nonzeros lie where `values`
   // (as for Factor) is nonzero, and the permuted matrix reduced to those
   // entries: FactorSigned then skips the elimination-tree walks and reads
-  // only those entries of its `values`. Valid until the next Analyze or
+  // only those entries of its `values`. One up-looking pass over the
+  // pattern (elimination tree and row patterns from the same walks; column
+  // offsets are the whole pattern's); nothing when the nonzeros are the
+  // last call's. Valid until the next Analyze or
   // Factor; a matrix with a nonzero outside them must not be factorised by
   // FactorSigned (its other entries are ignored).
   void AnalyzeNonzeros(const double* values);
@@ -63,7 +75,7 @@ class SparseLdl {
 
  private:
   int RowPattern(int k);
-  bool SameNonzeros() const;
+  bool SameNonzeros(const double* values) const;
 
   int N_ = 0;
   std::vector<int> perm_, pinv_;          // AMD ordering and its inverse
@@ -83,6 +95,7 @@ class SparseLdl {
   // AnalyzeNonzeros: the nonzero entries of C per column (row, value index).
   std::vector<int> Np_, Ni_, Ns_;
   bool have_rows_ = false;
+  int replaced_[2] = {0, 0}, wrong_sign_[2] = {0, 0};  // last FactorSigned: + side, − side
 };
 
 }  // namespace steplab::qp

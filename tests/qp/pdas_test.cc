@@ -160,28 +160,91 @@ TEST(Pdas, RejectsAChangedPatternAndNaN) {
   EXPECT_EQ(solver.Solve(qp, &r), SolveStatus::kInvalidProblem);
 }
 
-// check_convexity: 1 (default) checks the first Solve of a structure only,
-// 2 every Solve whose P changed.
+// check_convexity: 1 (default) checks the first Solve of a structure and,
+// later, P whenever a KKT factorisation has a variable pivot of the wrong
+// sign; 2 every Solve whose P changed. NonConvexQp's negative direction
+// (x1) is free at the start of the second Solve: both reject it.
 TEST(Pdas, ConvexityCheckedOnTheFirstSolveOrOnEveryChange) {
   const model::QpData bad = testing::NonConvexQp();
   model::QpData good = bad;
   good.P.coeffRef(1, 1) = 1.0;
-  for (int check : {1, 2}) {
+  for (int check : {0, 1, 2}) {
     PdasSettings s;
     s.check_convexity = check;
     PrimalDualActiveSetSolver solver(s);
     solver.Setup(bad);
     QpResult r;
-    EXPECT_EQ(solver.Solve(bad, &r), SolveStatus::kInvalidProblem) << check;
+    const SolveStatus first = solver.Solve(bad, &r);
+    if (check == 0) {
+      EXPECT_NE(first, SolveStatus::kInvalidProblem);  // never checked: documented
+      continue;
+    }
+    EXPECT_EQ(first, SolveStatus::kInvalidProblem) << check;
     EXPECT_NE(r.message.find("not positive semidefinite"), std::string::npos);
     PrimalDualActiveSetSolver later(s);
     later.Setup(good);
     ASSERT_EQ(later.Solve(good, &r), SolveStatus::kSolved) << check;
-    const SolveStatus again = later.Solve(bad, &r);
+    EXPECT_EQ(later.Solve(bad, &r), SolveStatus::kInvalidProblem) << check;
+    EXPECT_STREQ(r.detail, "non-convex P");
+    ASSERT_EQ(later.Solve(good, &r), SolveStatus::kSolved) << check;  // convex again
+  }
+}
+
+// A QP sequence whose P turns indefinite on a later Solve only on the null
+// space of an active general row: P = [1 c; c 1] with the equality
+// x0 + x1 = 0 (null space (1, −1): curvature 1 − c; x = (t, −t) with
+// t = −0.2 / (1 − c) inside the bounds for c ≤ 0.98). Warm-started with both
+// variables free, the KKT factorisation of the first iteration has a
+// negative variable pivot; the full check then rejects the QP
+// (check_convexity = 1, the default). Had the last solution been at the
+// bounds (c = 0.99: both variables fixed), the negative direction would lie
+// inside the fixed variables and go unseen (next test).
+TEST(Pdas, IndefiniteOnTheNullSpaceOfTheActiveRowsIsRejectedLater) {
+  auto qp_with = [](double c) {
+    model::QpData qp;
+    qp.P = testing::Sparse(2, 2, {{0, 0, 1}, {0, 1, c}, {1, 1, 1}});
+    qp.q = Eigen::Vector2d(0.3, -0.1);
+    qp.A = testing::Sparse(3, 2, {{0, 0, 1}, {0, 1, 1}, {1, 0, 1}, {2, 1, 1}});
+    qp.l = Eigen::Vector3d(0, -10, -10);
+    qp.u = Eigen::Vector3d(0, 10, 10);
+    return qp;
+  };
+  PrimalDualActiveSetSolver solver;
+  solver.Setup(qp_with(0.5));
+  QpResult r;
+  for (double c : {0.5, 0.9, 0.95}) ASSERT_EQ(solver.Solve(qp_with(c), &r), SolveStatus::kSolved) << c;
+  EXPECT_EQ(solver.Solve(qp_with(2.0), &r), SolveStatus::kInvalidProblem);
+  EXPECT_STREQ(r.detail, "non-convex P");
+  EXPECT_EQ(solver.fallbacks(), 0);
+  EXPECT_EQ(solver.Solve(qp_with(0.5), &r), SolveStatus::kSolved);
+}
+
+// What check_convexity = 1 does not see: a negative direction entirely
+// inside variables that are fixed at every guess (here x1 with lb = ub) is
+// masked out of every KKT factorisation, so only the first Solve's check
+// or check_convexity = 2 (every change of P) finds it.
+TEST(Pdas, NegativeCurvatureOnFixedVariablesNeedsCheckTwo) {
+  auto qp_with = [](double p11) {
+    model::QpData qp;
+    qp.P = testing::Sparse(2, 2, {{0, 0, 1}, {1, 1, p11}});
+    qp.q = Eigen::Vector2d(0.3, -0.1);
+    qp.A = testing::Sparse(2, 2, {{0, 0, 1}, {1, 1, 1}});
+    qp.l = Eigen::Vector2d(-1, 0.5);
+    qp.u = Eigen::Vector2d(1, 0.5);  // x1 fixed
+    return qp;
+  };
+  for (int check : {1, 2}) {
+    PdasSettings s;
+    s.check_convexity = check;
+    PrimalDualActiveSetSolver solver(s);
+    solver.Setup(qp_with(1.0));
+    QpResult r;
+    ASSERT_EQ(solver.Solve(qp_with(1.0), &r), SolveStatus::kSolved);
+    const SolveStatus later = solver.Solve(qp_with(-1.0), &r);
     if (check == 2) {
-      EXPECT_EQ(again, SolveStatus::kInvalidProblem);
+      EXPECT_EQ(later, SolveStatus::kInvalidProblem);
     } else {
-      EXPECT_NE(again, SolveStatus::kInvalidProblem);  // trusted: documented
+      EXPECT_EQ(later, SolveStatus::kSolved);  // not detected: documented
     }
   }
 }
