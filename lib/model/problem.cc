@@ -291,6 +291,20 @@ void Uniquify(std::vector<Entry> entries, int num_sources, std::vector<int>* row
   }
 }
 
+// Adds term nonzero k, going to lowered nonzero `slot`, to the last run if
+// it continues it, else as a new run.
+template <typename Run>
+void AppendToRuns(int k, int slot, std::vector<Run>* runs) {
+  if (!runs->empty()) {
+    Run& last = runs->back();
+    if (last.k + last.length == k && last.slot + last.length == slot) {
+      ++last.length;
+      return;
+    }
+  }
+  runs->push_back({k, slot, 1});
+}
+
 // Builds a CSC matrix (values zero) from unique, column-sorted entries.
 SparseMatrix CscFromEntries(int rows, int cols, const std::vector<int>& r,
                             const std::vector<int>& c) {
@@ -327,6 +341,13 @@ void Problem::BuildQpStructure() {
   for (int i = 0; i < n; ++i) a_entries.push_back({L + i, i, -1});
   std::vector<int> rows, cols;
   Uniquify(std::move(a_entries), a_sources, &rows, &cols, &qp_A_map_);
+  qp_A_runs_.clear();
+  qp_A_runs_begin_.assign(1, 0);
+  src = 0;
+  for (const auto& c : linear_) {
+    for (int k = 0; k < c->A().nonZeros(); ++k) AppendToRuns(k, qp_A_map_[src++], &qp_A_runs_);
+    qp_A_runs_begin_.push_back(static_cast<int>(qp_A_runs_.size()));
+  }
   qp_.A = CscFromEntries(L + n, n, rows, cols);
   // Identity rows: value 1, never changes.
   for (int j = 0; j < n; ++j)
@@ -373,8 +394,7 @@ void Problem::BuildQpStructure() {
     for (int k = 0; k < costs_[i]->P().nonZeros(); ++k) {
       const int slot = p_map[src++];
       if (shared_index[slot] < 0) {
-        lowering.own_k.push_back(k);
-        lowering.own_slot.push_back(slot);
+        AppendToRuns(k, slot, &lowering.own);
       } else {
         const int at = fill[shared_index[slot]]++;
         qp_P_shared_cost_[at] = static_cast<int>(i);
@@ -399,13 +419,16 @@ void Problem::RefreshQpValues(bool all) {
   const int L = static_cast<int>(qp_.l.size()) - n;
   int src = 0, row0 = 0;
   double* av = qp_.A.valuePtr();
-  for (const auto& c : linear_) {
-    LinearConstraint& t = *c;
+  for (size_t i = 0; i < linear_.size(); ++i) {
+    LinearConstraint& t = *linear_[i];
     const double* v = t.A_.valuePtr();
     const int nnz = static_cast<int>(t.A_.nonZeros());
     const int* map = qp_A_map_.data() + src;
     if (all || t.values_changed_all_) {
-      for (int k = 0; k < nnz; ++k) av[map[k]] = v[k];
+      for (int r = qp_A_runs_begin_[i]; r < qp_A_runs_begin_[i + 1]; ++r) {
+        const Run& run = qp_A_runs_[r];
+        std::copy(v + run.k, v + run.k + run.length, av + run.slot);
+      }
     } else if (t.values_changed_some_) {
       for (size_t w = 0; w < t.changed_chunks_.size(); ++w) {
         for (std::uint64_t bits = t.changed_chunks_[w]; bits != 0; bits &= bits - 1) {
@@ -441,8 +464,11 @@ void Problem::RefreshQpValues(bool all) {
     if (!all && !c.hessian_changed_) continue;
     const CostLowering& lowering = qp_P_costs_[i];
     const double* v = c.P_.valuePtr();
-    const int own = static_cast<int>(lowering.own_k.size());
-    for (int e = 0; e < own; ++e) pv[lowering.own_slot[e]] = 0.0 + v[lowering.own_k[e]];
+    for (const Run& run : lowering.own) {
+      const double* from = v + run.k;
+      double* to = pv + run.slot;
+      for (int e = 0; e < run.length; ++e) to[e] = 0.0 + from[e];
+    }
     shared_changed = shared_changed || lowering.shares;
   }
   if (shared_changed) {

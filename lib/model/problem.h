@@ -145,12 +145,20 @@ class Problem {
   // Lowered QP and the maps from term values to its value arrays.
   QpData qp_;
   std::uint64_t qp_version_ = ~std::uint64_t{0};
+  // Consecutive term nonzeros [k, k + length) going to consecutive lowered
+  // ones from `slot` on: copied as blocks (a term's column is one run of a
+  // lowered column when its blocks are listed in offset order).
+  struct Run {
+    int k, slot, length;
+  };
   std::vector<int> qp_A_map_;  // term nonzero -> lowered nonzero (one-to-one)
+  std::vector<Run> qp_A_runs_;
+  std::vector<int> qp_A_runs_begin_;  // constraint i: runs [begin[i], begin[i + 1])
   // P: a lowered entry only one cost nonzero maps to is a copy of it; one
   // several map to (costs overlapping on a block) is their sum in cost order.
   struct CostLowering {
-    std::vector<int> own_k, own_slot;  // the cost's nonzeros with a slot of their own
-    bool shares = false;               // some nonzero sums into a shared slot
+    std::vector<Run> own;  // the cost's nonzeros with a lowered entry of their own
+    bool shares = false;   // some nonzero sums into a shared lowered entry
   };
   std::vector<CostLowering> qp_P_costs_;
   std::vector<int> qp_P_shared_slot_;   // shared lowered entries
