@@ -480,12 +480,12 @@ void PrimalDualActiveSetSolver::UpdateKkt(const model::QpData& qp) {
   FillRhs(qp);
 }
 
-// One numeric factorisation of the masked K (its nonzeros only) and a solve,
+// One factorisation of the masked K (its nonzeros only: each guess has its
+// own, so their elimination tree is grown during the factorisation) and a solve,
 // refined against the unregularised K when pivots were replaced.
 bool PrimalDualActiveSetSolver::SolveKkt() {
-  kkt_.AnalyzeNonzeros(K_val_.data());
-  const int replaced = kkt_.FactorSigned(K_val_.data(), K_sign_.data(),
-                                         settings_.pivot_tolerance, settings_.pivot_delta);
+  const int replaced = kkt_.FactorSignedNonzeros(K_val_.data(), K_sign_.data(),
+                                                 settings_.pivot_tolerance, settings_.pivot_delta);
   last_replaced_ = replaced;
   if (replaced < 0) return false;
   // Sylvester: the masked K (fixed variables +1, inactive rows −1) has n

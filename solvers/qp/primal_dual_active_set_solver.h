@@ -27,10 +27,11 @@
 // are masked to the identity (x_j = its bound, P_{:,j} x_j moved to the
 // right-hand side), an inactive general row is masked to −1 on the diagonal
 // (its multiplier is 0), an active one keeps its entries. SparseLdl then
-// factorises only the nonzeros of the masked matrix (AnalyzeNonzeros:
-// elimination tree of the nonzeros, no allocation), with signed dynamic
-// regularisation (+ for variables, − for rows; dependent active rows or a
-// semidefinite P_FF give a tiny pivot that is replaced) and iterative
+// factorises only the nonzeros of the masked matrix (FactorSignedNonzeros:
+// their elimination tree grown during the factorisation, one pass, no
+// allocation), with signed dynamic regularisation (+ for variables, − for
+// rows; dependent active rows or a semidefinite P_FF give a tiny pivot that
+// is replaced) and iterative
 // refinement against the unregularised masked system. Bound multipliers
 // follow from stationarity, z = −(Px + q + A_gᵀy_g) on the fixed variables.
 //

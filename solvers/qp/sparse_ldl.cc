@@ -176,10 +176,12 @@ void SparseLdl::Analyze(int N, const std::vector<int>& col_ptr, const std::vecto
   Ni_.assign(nnz, 0);
   Ns_.assign(nnz, 0);
   have_rows_ = false;
+  tree_of_nonzeros_ = false;
 }
 
 // Row k's pattern (the reach of the nonzeros of C(0:k−1, k) in the tree)
-// into Pattern_[top, N) in topological order; returns top.
+// into Pattern_[top, N) in topological order; returns top. The tree is
+// Parent_ (the whole pattern's or AnalyzeNonzeros').
 int SparseLdl::RowPattern(int k) {
   int top = N_;
   Flag_[k] = k;
@@ -238,6 +240,34 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
   Np_[N] = count;
   Rp_[N] = rows;
   have_rows_ = true;
+  tree_of_nonzeros_ = true;
+}
+
+// Row k's pattern among the nonzeros of `values`, growing their elimination
+// tree (Parent_) as AnalyzeNonzeros does, with C(:, k)'s nonzeros added
+// into Y_; returns top as RowPattern.
+int SparseLdl::NonzeroRowPattern(int k, const double* values) {
+  int* __restrict parent = Parent_.data();
+  int* __restrict flag = Flag_.data();
+  int* __restrict stack = Pattern_.data();
+  double* __restrict Y = Y_.data();
+  int top = N_;
+  parent[k] = -1;
+  flag[k] = k;
+  for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
+    const double v = values[origin_[p]];
+    if (v == 0.0) continue;
+    int i = Ci_[p];
+    Y[i] += v;
+    int len = 0;
+    for (; flag[i] != k; i = parent[i]) {
+      if (parent[i] == -1) parent[i] = k;
+      stack[len++] = i;
+      flag[i] = k;
+    }
+    while (len > 0) stack[--top] = stack[--len];
+  }
+  return top;
 }
 
 // Whether the nonzeros of `values` are those of the last AnalyzeNonzeros.
@@ -257,9 +287,9 @@ bool SparseLdl::SameNonzeros(const double* values) const {
 }
 
 bool SparseLdl::Factor(const double* values) {
-  if (have_rows_) {  // back to the whole pattern's tree
+  if (tree_of_nonzeros_) {  // back to the whole pattern's tree
     std::copy(Parent_full_.begin(), Parent_full_.end(), Parent_.begin());
-    have_rows_ = false;
+    have_rows_ = tree_of_nonzeros_ = false;
   }
   const int nnz = static_cast<int>(map_.size());
   for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
@@ -282,8 +312,24 @@ bool SparseLdl::Factor(const double* values) {
 // counts the entries column j really holds (at most Lp_[j+1] − Lp_[j]).
 int SparseLdl::FactorSigned(const double* values, const signed char* sign, double eps,
                             double delta) {
+  if (tree_of_nonzeros_ && !have_rows_) {  // FactorSignedNonzeros' tree: back to the whole one
+    std::copy(Parent_full_.begin(), Parent_full_.end(), Parent_.begin());
+    tree_of_nonzeros_ = false;
+  }
+  return FactorSignedRows(values, sign, eps, delta, /*nonzero_tree=*/false);
+}
+
+int SparseLdl::FactorSignedNonzeros(const double* values, const signed char* sign, double eps,
+                                    double delta) {
+  have_rows_ = false;  // the stored rows are overwritten by the tree of these nonzeros
+  tree_of_nonzeros_ = true;
+  return FactorSignedRows(values, sign, eps, delta, /*nonzero_tree=*/true);
+}
+
+int SparseLdl::FactorSignedRows(const double* values, const signed char* sign, double eps,
+                                double delta, bool nonzero_tree) {
   const int N = N_;
-  if (!have_rows_) {
+  if (!have_rows_ && !nonzero_tree) {
     const int nnz = static_cast<int>(map_.size());
     for (int k = 0; k < nnz; ++k) Cx_[map_[k]] = values[k];
   }
@@ -300,7 +346,9 @@ int SparseLdl::FactorSigned(const double* values, const signed char* sign, doubl
     // Row k's pattern and column k: stored (AnalyzeNonzeros) or from the tree.
     const int* first = Pattern_.data() + N;
     const int* last = first;
-    if (have_rows_) {
+    if (nonzero_tree) {
+      first = Pattern_.data() + NonzeroRowPattern(k, values);
+    } else if (have_rows_) {
       first = Ri_.get() + Rp_[k];
       last = Ri_.get() + Rp_[k + 1];
       for (int p = Np_[k]; p < Np_[k + 1]; ++p) Y[Ni_[p]] += values[Ns_[p]];

@@ -42,7 +42,15 @@ class SparseLdl {
   // pivots replaced, or −1 on a non-finite pivot.
   int FactorSigned(const double* values, const signed char* sign, double eps, double delta);
 
-  // Of the last FactorSigned, per expected sign (+1, −1): the pivots
+  // AnalyzeNonzeros(values) and FactorSigned(values, …) in one up-looking
+  // pass (each row's pattern is found, and the elimination tree of the
+  // nonzeros grown, just before the row is factorised): for a matrix
+  // factorised once per pattern of nonzeros (the masked KKT systems of the
+  // active-set solver). Invalidates AnalyzeNonzeros' patterns.
+  int FactorSignedNonzeros(const double* values, const signed char* sign, double eps,
+                           double delta);
+
+  // Of the last FactorSigned(Nonzeros), per expected sign (+1, −1): the pivots
   // replaced, and those among them of the other sign beyond roundoff
   // (sign·d < −1e-9 × (|a_kk| + Σ_i |l_ki y_i|), the terms d is computed
   // from), as opposed to tiny ones. Without replacements the pivot signs
@@ -75,6 +83,9 @@ class SparseLdl {
 
  private:
   int RowPattern(int k);
+  int NonzeroRowPattern(int k, const double* values);
+  int FactorSignedRows(const double* values, const signed char* sign, double eps, double delta,
+                       bool nonzero_tree);
   bool SameNonzeros(const double* values) const;
 
   int N_ = 0;
@@ -94,7 +105,8 @@ class SparseLdl {
   std::vector<int> origin_;   // C index -> value index
   // AnalyzeNonzeros: the nonzero entries of C per column (row, value index).
   std::vector<int> Np_, Ni_, Ns_;
-  bool have_rows_ = false;
+  bool have_rows_ = false;         // Rp_/Ri_/Np_ hold AnalyzeNonzeros' patterns
+  bool tree_of_nonzeros_ = false;  // Parent_ is not the whole pattern's
   int replaced_[2] = {0, 0}, wrong_sign_[2] = {0, 0};  // last FactorSigned: + side, − side
 };
 
