@@ -208,9 +208,7 @@ int SparseLdl::RowPattern(int k) {
 void SparseLdl::AnalyzeNonzeros(const double* values) {
   const int N = N_;
   if (have_rows_ && SameNonzeros(values)) return;  // as the last call: tree and patterns hold
-  int* __restrict parent = Parent_.data();
-  int* __restrict flag = Flag_.data();
-  int* __restrict stack = Pattern_.data();
+  const int* __restrict stack = Pattern_.data();
   int* __restrict ri = Ri_.get();
   const int* __restrict ci = Ci_.data();
   const int* __restrict origin = origin_.data();
@@ -218,22 +216,15 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
   for (int k = 0; k < N; ++k) {
     Np_[k] = count;
     Rp_[k] = rows;
-    parent[k] = -1;
-    flag[k] = k;
+    Parent_[k] = -1;
+    Flag_[k] = k;
     int top = N;
     for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
       const int s = origin[p];
       if (values[s] == 0.0) continue;
-      int i = ci[p];
-      Ni_[count] = i;
+      Ni_[count] = ci[p];
       Ns_[count++] = s;
-      int len = 0;
-      for (; flag[i] != k; i = parent[i]) {
-        if (parent[i] == -1) parent[i] = k;
-        stack[len++] = i;
-        flag[i] = k;
-      }
-      while (len > 0) stack[--top] = stack[--len];
+      top = GrowReach(k, ci[p], top);
     }
     for (; top < N; ++top) ri[rows++] = stack[top];
   }
@@ -247,26 +238,33 @@ void SparseLdl::AnalyzeNonzeros(const double* values) {
 // tree (Parent_) as AnalyzeNonzeros does, with C(:, k)'s nonzeros added
 // into Y_; returns top as RowPattern.
 int SparseLdl::NonzeroRowPattern(int k, const double* values) {
-  int* __restrict parent = Parent_.data();
-  int* __restrict flag = Flag_.data();
-  int* __restrict stack = Pattern_.data();
   double* __restrict Y = Y_.data();
   int top = N_;
-  parent[k] = -1;
-  flag[k] = k;
+  Parent_[k] = -1;
+  Flag_[k] = k;
   for (int p = Cp_[k]; p < Cp_[k + 1]; ++p) {
     const double v = values[origin_[p]];
     if (v == 0.0) continue;
-    int i = Ci_[p];
-    Y[i] += v;
-    int len = 0;
-    for (; flag[i] != k; i = parent[i]) {
-      if (parent[i] == -1) parent[i] = k;
-      stack[len++] = i;
-      flag[i] = k;
-    }
-    while (len > 0) stack[--top] = stack[--len];
+    Y[Ci_[p]] += v;
+    top = GrowReach(k, Ci_[p], top);
   }
+  return top;
+}
+
+// The path from i up the tree of the nonzeros being built (Parent_ of the
+// rows before k; a root found gets parent k) to a node row k has reached,
+// pushed below Pattern_[top] in topological order; returns the new top.
+int SparseLdl::GrowReach(int k, int i, int top) {
+  int* __restrict parent = Parent_.data();
+  int* __restrict flag = Flag_.data();
+  int* __restrict stack = Pattern_.data();
+  int len = 0;
+  for (; flag[i] != k; i = parent[i]) {
+    if (parent[i] == -1) parent[i] = k;
+    stack[len++] = i;
+    flag[i] = k;
+  }
+  while (len > 0) stack[--top] = stack[--len];
   return top;
 }
 

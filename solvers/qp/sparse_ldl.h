@@ -84,6 +84,7 @@ class SparseLdl {
  private:
   int RowPattern(int k);
   int NonzeroRowPattern(int k, const double* values);
+  int GrowReach(int k, int i, int top);
   int FactorSignedRows(const double* values, const signed char* sign, double eps, double delta,
                        bool nonzero_tree);
   bool SameNonzeros(const double* values) const;
