@@ -44,14 +44,16 @@ class AutoSolver : public model::Solver {
  private:
   model::Solver& Pick(const model::Problem& problem) {
     const char* name = AutoSolverName(problem);
-    std::unique_ptr<model::Solver>& slot =
-        std::strcmp(name, "dense") == 0 ? dense_ : (std::strcmp(name, "sparse") == 0 ? sparse_ : ipopt_);
+    std::unique_ptr<model::Solver>& slot = std::strcmp(name, "dense") == 0    ? dense_
+                                           : std::strcmp(name, "pdas") == 0   ? pdas_
+                                           : std::strcmp(name, "sparse") == 0 ? sparse_
+                                                                              : ipopt_;
     if (!slot) slot = MakeConcrete(name, options_);
     return *slot;
   }
 
   model::SolverOptions options_;
-  std::unique_ptr<model::Solver> ipopt_, dense_, sparse_;
+  std::unique_ptr<model::Solver> ipopt_, dense_, pdas_, sparse_;
   model::Solver* last_ = nullptr;
 };
 
@@ -62,6 +64,9 @@ const char* AutoSolverName(const model::Problem& problem) {
   if (problem.type() != model::ProblemType::kNLP) {
     const int n = problem.num_variables();
     if (n <= kAutoDenseMaxVariables) return "dense";
+    if (problem.type() == model::ProblemType::kQP &&
+        problem.num_linear_rows() <= kAutoPdasMaxRowsPerVariable * n)
+      return "pdas";
     if (n > kAutoDenseRowsMaxVariables) return "sparse";
     double entries = 0;  // structural nonzeros of the linear rows
     for (int i = 0; i < problem.num_linear_constraints(); ++i)

@@ -6,11 +6,14 @@
 //
 // Names: "ipopt" (solvers/ipopt, any problem); "sparse", "dense" and "pdas"
 // (steplab's own QP solvers, solvers/qp, LP/QP only; present when steplab::qp
-// is built; "auto" never picks "pdas");
-// "auto" picks per problem at Solve time:
-//   LP/QP with n ≤ 60 variables, or n ≤ 1000 with dense linear rows (at
-//   least 20 % of rows × n structural entries: a condensed MPC) -> dense,
-//   other LP/QP -> sparse, NLP -> ipopt
+// is built);
+// "auto" picks per problem at Solve time, in this order:
+//   LP/QP with n ≤ 60 variables -> dense;
+//   QP (not LP) whose linear rows, besides the variable bounds, number at
+//     most 10 % of n (mostly bounds: the IS-MPC offset formulation) -> pdas;
+//   n ≤ 1000 with dense linear rows (at least 20 % of rows × n structural
+//     entries: a condensed MPC) -> dense;
+//   other LP/QP -> sparse; NLP -> ipopt
 // (without the qp solvers, "auto" always uses ipopt). "auto" passes its
 // options to the back-end it picks, which checks them (so options meant for
 // one back-end may be rejected by another; use a concrete name then).
@@ -32,6 +35,11 @@ inline constexpr int kAutoDenseMaxVariables = 60;
 // up to this many variables, with at least this structural density of A.
 inline constexpr int kAutoDenseRowsMaxVariables = 1000;
 inline constexpr double kAutoDenseRowsMinDensity = 0.2;
+// QPs with at most this many linear rows per variable (bounds aside) go to
+// pdas: the primal-dual active-set method pays one sparse factorisation per
+// iteration and few iterations when most constraints are bounds (it falls
+// back to the interior point when it does not converge; docs/qp-solvers.md).
+inline constexpr double kAutoPdasMaxRowsPerVariable = 0.1;
 
 // Throws std::invalid_argument for an unknown name (the message lists the
 // known names) and whatever the back-end throws for bad options.
@@ -41,7 +49,7 @@ std::unique_ptr<model::Solver> MakeSolver(const std::string& name,
 // The known names, "auto" last.
 std::vector<std::string> SolverNames();
 
-// The back-end "auto" uses for `problem` ("dense", "sparse" or "ipopt").
+// The back-end "auto" uses for `problem` ("dense", "pdas", "sparse" or "ipopt").
 const char* AutoSolverName(const model::Problem& problem);
 
 }  // namespace steplab::solvers

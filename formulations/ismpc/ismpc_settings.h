@@ -48,7 +48,9 @@ struct IsmpcSettings {
   // Weight of the footstep deviation in the cost (β, [1/s²]: the effort term
   // is in (m/s)², the footstep term in m²).
   double beta = 1e7;
-  Formulation formulation = Formulation::kSparse;  // same minimiser, far fewer nonzeros
+  // Same minimiser in every formulation; offset (the ZMP box as variable
+  // bounds) is the fastest with pdas, the solver `auto` picks for it.
+  Formulation formulation = Formulation::kOffset;
   Residual residual = Residual::kTruncated;
   // [TIMING]: shorten the current step when x_u leaves the feasibility
   // region or comes within timing_margin_m of its bounds.

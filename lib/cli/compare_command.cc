@@ -428,7 +428,7 @@ void AddCompareCommand(CLI::App& app) {
                   "Scenario files (default: the seed's three, examples/scenarios/seed_*.yaml)");
   cmd->add_option("--out", o->out_dir, "Output directory (default: results)");
   cmd->add_option("--solver", o->solver,
-                  "QP solver for both controllers: ipopt|sparse|dense|auto (default: auto)");
+                  "QP solver for both controllers: ipopt|sparse|dense|pdas|auto (default: auto)");
   cmd->add_option("--controllers", o->controllers, "Controllers to run (default: dcm ismpc)")
       ->check(CLI::IsMember({"dcm", "ismpc"}));
   cmd->add_option("--tails", o->tails,
@@ -478,7 +478,7 @@ void AddCapabilityCommand(CLI::App& app) {
   cmd->add_option("--direction", o->direction,
                   "Push direction: x, y, or an angle in degrees from +x (counter-clockwise)")
       ->required();
-  cmd->add_option("--solver", o->solver, "QP solver: ipopt|sparse|dense|auto (default: auto)");
+  cmd->add_option("--solver", o->solver, "QP solver: ipopt|sparse|dense|pdas|auto (default: auto)");
   cmd->add_option("--formulation", o->formulation, "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md)")
       ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
   cmd->add_option("--max-force", o->max_force_n, "Largest force tried [N] (default: 400)");

@@ -1,4 +1,4 @@
-// steplab solve-qp FILE.mat|DIR --solver sparse|dense|ipopt [--json FILE]
+// steplab solve-qp FILE.mat|DIR --solver sparse|dense|pdas|ipopt [--json FILE]
 //                  [--time-limit S] [--eps E]
 // Solves QPs in the Maros–Meszaros MAT layout (solvers/qp/mat_io.h) and prints
 // per problem the status, iterations, primal and dual residuals, duality gap
@@ -20,6 +20,7 @@
 #include "model/problem.h"
 #include "model/qp_data.h"
 #include "qp/dense_active_set_solver.h"
+#include "qp/primal_dual_active_set_solver.h"
 #include "qp/mat_io.h"
 #include "qp/qp_problem.h"
 #include "qp/sparse_ipm_solver.h"
@@ -38,6 +39,7 @@ struct Row {
   double objective = 0, time_s = 0;
   bool solved = false;
   std::string rejected;  // non-empty: the problem itself is bad input (why)
+  bool fell_back = false;  // pdas: answered by its interior-point fallback
 };
 
 double Since(std::chrono::steady_clock::time_point t) {
@@ -54,9 +56,17 @@ Row SolveOne(const std::string& file, const model::QpData& qp, const std::string
   Eigen::VectorXd x, y;
   model::SolveStatus status = model::SolveStatus::kNotSolved;
   try {
-    if (solver == "sparse" || solver == "dense") {
+    if (solver == "sparse" || solver == "dense" || solver == "pdas") {
       qp::QpResult r;
-      if (solver == "sparse") {
+      if (solver == "pdas") {
+        qp::PdasSettings s;
+        s.eps_abs = eps;
+        s.time_limit_s = time_limit_s;
+        qp::PrimalDualActiveSetSolver pdas(s);
+        pdas.Setup(qp);
+        pdas.Solve(qp, &r);
+        row.fell_back = pdas.fell_back();
+      } else if (solver == "sparse") {
         qp::SparseIpmSettings s;
         s.eps_abs = eps;
         s.time_limit_s = time_limit_s;
@@ -120,8 +130,10 @@ void AddSolveQpCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "solve-qp", "Solve QPs in the Maros-Meszaros MAT layout and report residuals");
   cmd->add_option("path", args->path, "a .mat file or a directory of them")->required();
-  cmd->add_option("--solver", args->solver, "sparse | dense | ipopt")
-      ->check(CLI::IsMember({"sparse", "dense", "ipopt"}));
+  cmd->add_option("--solver", args->solver,
+                  "sparse (interior point) | dense (Goldfarb-Idnani) | pdas (primal-dual active "
+                  "set, interior-point fallback) | ipopt (default: sparse)")
+      ->check(CLI::IsMember({"sparse", "dense", "pdas", "ipopt"}));
   cmd->add_option("--json", args->json, "also write the results as JSON to this file");
   cmd->add_option("--time-limit", args->time_limit_s, "per-problem time limit in s (0 = none)")
       ->check(CLI::NonNegativeNumber);
@@ -194,6 +206,7 @@ void AddSolveQpCommand(CLI::App& app) {
                             {"objective", r.objective}, {"time_s", r.time_s},
                             {"solved", r.solved}};
         if (!r.rejected.empty()) p["rejected"] = r.rejected;
+        if (args->solver == "pdas") p["fell_back"] = r.fell_back;
         j["problems"].push_back(p);
       }
       j["total"] = {{"problems", rows.size()}, {"solved", solved}, {"time_s", total_s}};

@@ -84,14 +84,15 @@ TEST(Registry, AutoPicksByProblemTypeAndSize) {
   large.AddQuadraticCost("c", {xl}, Identity(kAutoDenseMaxVariables + 1),
                          Eigen::VectorXd::Ones(kAutoDenseMaxVariables + 1));
   EXPECT_STREQ(AutoSolverName(small), have_qp ? "dense" : "ipopt");
-  EXPECT_STREQ(AutoSolverName(large), have_qp ? "sparse" : "ipopt");
+  // Only bounds (here none) besides the cost: pdas.
+  EXPECT_STREQ(AutoSolverName(large), have_qp ? "pdas" : "ipopt");
   // Dense rows (a condensed MPC): dense up to kAutoDenseRowsMaxVariables.
   const int nd = 200;
   for (double density : {0.1, 0.3}) {
     model::Problem p;
     const auto x = p.AddVariables("x", nd);
     p.AddQuadraticCost("c", {x}, Identity(nd), Eigen::VectorXd::Ones(nd));
-    const int rows = 10, per_row = static_cast<int>(density * nd);
+    const int rows = 30, per_row = static_cast<int>(density * nd);  // > 10 % of n: not pdas
     std::vector<Eigen::Triplet<double>> t;
     for (int r = 0; r < rows; ++r)
       for (int j = 0; j < per_row; ++j) t.emplace_back(r, (r + j) % nd, 1.0);
@@ -101,6 +102,24 @@ TEST(Registry, AutoPicksByProblemTypeAndSize) {
                           Eigen::VectorXd::Constant(rows, 1));
     EXPECT_STREQ(AutoSolverName(p), !have_qp ? "ipopt" : density > 0.2 ? "dense" : "sparse")
         << density;
+  }
+  // Mostly bounds: pdas up to 10 % of n linear rows, an LP never.
+  for (int rows : {20, 21}) {
+    for (bool lp : {false, true}) {
+      model::Problem p;
+      const auto x = p.AddVariables("x", nd);
+      p.AddQuadraticCost("c", {x}, lp ? model::SparseMatrix(nd, nd) : Identity(nd),
+                         Eigen::VectorXd::Ones(nd));
+      p.SetVariableBounds(x, Eigen::VectorXd::Constant(nd, -1), Eigen::VectorXd::Constant(nd, 1));
+      std::vector<Eigen::Triplet<double>> t;
+      for (int r = 0; r < rows; ++r) t.emplace_back(r, r, 1.0), t.emplace_back(r, r + 1, 1.0);
+      model::SparseMatrix A(rows, nd);
+      A.setFromTriplets(t.begin(), t.end());
+      p.AddLinearConstraint("rows", {x}, A, Eigen::VectorXd::Constant(rows, -1),
+                            Eigen::VectorXd::Constant(rows, 1));
+      EXPECT_STREQ(AutoSolverName(p), !have_qp ? "ipopt" : (!lp && rows <= 20) ? "pdas" : "sparse")
+          << rows << (lp ? " LP" : " QP");
+    }
   }
 
   class Quartic : public model::NonlinearCost {
