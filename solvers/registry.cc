@@ -31,8 +31,11 @@ class AutoSolver : public model::Solver {
   model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
     model::Solver& backend = Pick(problem);
     last_ = &backend;
+    solution->backend = "";
     const model::SolveStatus status = backend.Solve(problem, solution);
-    solution->backend = backend.name();
+    // A back-end may name more than itself ("pdas(sparse)": its fallback).
+    if (solution->backend == nullptr || *solution->backend == '\0')
+      solution->backend = backend.name();
     return status;
   }
   // To the back-end of the last solve: the shift continues that problem.

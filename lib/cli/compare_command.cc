@@ -43,9 +43,9 @@ struct CompareOptions {
   std::vector<std::string> tails{"truncated", "periodic", "anticipative"};
   std::vector<std::string> plants{"ideal", "physical"};
   std::string solver = "auto";
-  // IS-MPC's formulation: the sparse one (states as variables) is the one
-  // steplab's sparse QP solver handles fastest (docs/benchmarks.md).
-  std::string ismpc_formulation = "sparse";
+  // IS-MPC's formulation: offset (the ZMP box as variable bounds), the
+  // controller's default, which `auto` solves with pdas (docs/benchmarks.md).
+  std::string ismpc_formulation = "offset";
   // IS-MPC tails the capability search covers (each costs ~10 runs).
   std::vector<std::string> capability_tails{"anticipative"};
   bool capability = true;               // also the recoverable-push table
@@ -437,7 +437,7 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--plants", o->plants, "Plant modes (default: ideal physical)")
       ->check(CLI::IsMember({"ideal", "physical"}));
   cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
-                  "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md; default: sparse)")
+                  "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md; default: offset)")
       ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
   cmd->add_option("--capability-tails", o->capability_tails,
                   "IS-MPC tails of the recoverable-push search (default: anticipative, the seed's)")

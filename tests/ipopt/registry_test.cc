@@ -140,6 +140,27 @@ TEST(Registry, AutoPicksByProblemTypeAndSize) {
   EXPECT_NEAR(s.x[0], 1.0, 1e-2);
   EXPECT_TRUE(model::IsSuccess(solver->Solve(large, &s)));
   EXPECT_NEAR(s.x[0], -1.0, 1e-6);
+  if (have_qp) EXPECT_STREQ(s.backend, "pdas");
+}
+
+// "auto" keeps the back-end's own name of what answered: pdas names its
+// interior-point fallback (here: certifying an infeasible QP).
+TEST(Registry, AutoReportsThePdasFallback) {
+  if (SolverNames().size() <= 2) GTEST_SKIP() << "built without the qp solvers";
+  const int n = kAutoDenseMaxVariables + 1;
+  model::Problem p;
+  const auto x = p.AddVariables("x", n);
+  p.AddQuadraticCost("c", {x}, Identity(n), Eigen::VectorXd::Zero(n));
+  p.SetVariableBounds(x, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n));
+  model::SparseMatrix sum(1, n);
+  for (int j = 0; j < n; ++j) sum.insert(0, j) = 1.0;
+  p.AddLinearConstraint("sum", {x}, sum, Eigen::VectorXd::Constant(1, 2.0 * n),
+                        Eigen::VectorXd::Constant(1, 1e20));
+  ASSERT_STREQ(AutoSolverName(p), "pdas");
+  auto solver = MakeSolver("auto");
+  model::Solution s;
+  EXPECT_EQ(solver->Solve(p, &s), model::SolveStatus::kPrimalInfeasible);
+  EXPECT_STREQ(s.backend, "pdas(sparse)");
 }
 
 }  // namespace
