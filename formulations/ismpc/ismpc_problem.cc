@@ -451,7 +451,7 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
   const bool sparse = config_.formulation == Formulation::kSparse;
   const double d = config_.delta_s;
   model::LinearConstraint& box = *zmp_box_;
-  double* values = box.mutable_values();
+  double* values = box.mutable_values(0, 0);  // marks nothing: each write range is marked
   for (int k = 0; k < C; ++k) {
     const double ca = cos_[k], sa = sin_[k];
     const bool same_rotation = ca == box_cos_[k] && sa == box_sin_[k];
@@ -460,6 +460,8 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
     if (same_rotation && same_slots) continue;  // sample k's entries are as written
     if (same_rotation) {
     } else if (sparse) {
+      box.MarkValuesChanged(box_zx_start_[k], box_zx_start_[k] + 2);
+      box.MarkValuesChanged(box_zy_start_[k], box_zy_start_[k] + 2);
       values[box_zx_start_[k]] = ca;
       values[box_zx_start_[k] + 1] = -sa;
       values[box_zy_start_[k]] = sa;
@@ -467,6 +469,8 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
     } else {  // rows of sample k in columns l ≤ k
       for (int l = 0; l <= k; ++l) {
         const int ox = box_zx_start_[l] + 2 * (k - l), oy = box_zy_start_[l] + 2 * (k - l);
+        box.MarkValuesChanged(ox, ox + 2);
+        box.MarkValuesChanged(oy, oy + 2);
         values[ox] = d * ca;
         values[ox + 1] = d * -sa;
         values[oy] = d * sa;
@@ -475,6 +479,8 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
     }
     for (const int old : {box_slot_a_[k], box_slot_b_[k]}) {
       if (old < 0) continue;
+      box.MarkValuesChanged(box_fx_start_[old] + 2 * k, box_fx_start_[old] + 2 * k + 2);
+      box.MarkValuesChanged(box_fy_start_[old] + 2 * k, box_fy_start_[old] + 2 * k + 2);
       values[box_fx_start_[old] + 2 * k] = values[box_fx_start_[old] + 2 * k + 1] = 0.0;
       values[box_fy_start_[old] + 2 * k] = values[box_fy_start_[old] + 2 * k + 1] = 0.0;
     }
@@ -483,6 +489,8 @@ void IsmpcProblem::UpdateZmpBox(const IsmpcTick& tick) {
       const double w = SlotWeight(slot, k);
       const int ox = box_fx_start_[slot] + 2 * k, oy = box_fy_start_[slot] + 2 * k;
       if (w == 0.0) continue;  // zeroed above or never written
+      box.MarkValuesChanged(ox, ox + 2);
+      box.MarkValuesChanged(oy, oy + 2);
       values[ox] = -w * ca;
       values[ox + 1] = -w * -sa;
       values[oy] = -w * sa;
