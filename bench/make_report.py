@@ -332,10 +332,17 @@ def ismpc_section(benchmarks, context):
             b = idx.get((tail, c, form_b, s, m, False))
             if b and cpu_or_wall(a) and cpu_or_wall(b):
                 ratios.append(cpu_or_wall(a) / cpu_or_wall(b))
-        if ratios:
+        if ratios and min(ratios) >= 1.0:
             notes.append("* sparse interior point: the %s formulation is %.1f× to %.1f× faster "
                          "than the %s one (CPU medians, same ticks)."
                          % (form_b, min(ratios), max(ratios), form_a))
+        elif ratios and max(ratios) <= 1.0:
+            notes.append("* sparse interior point: the %s formulation is %.1f× to %.1f× faster "
+                         "than the %s one (CPU medians, same ticks)."
+                         % (form_a, 1.0 / max(ratios), 1.0 / min(ratios), form_b))
+        elif ratios:
+            notes.append("* sparse interior point: %s ÷ %s CPU median from %.2f to %.2f "
+                         "(same ticks)." % (form_a, form_b, min(ratios), max(ratios)))
     if notes:
         out.append("#### Observations (computed from the tables)\n")
         out.extend(notes)

@@ -11,8 +11,9 @@
 // Quick mode (--quick or BENCH_QUICK=1): IS-MPC with the sparse solver on the
 // sparse and offset formulations, the warm-started dense solver on the
 // condensed one and the warm-started pdas solver on the offset and sparse ones
-// (several runs: it is fast); the full mode adds auto (the scenario's
-// formulation), Ipopt and the sparse solver on the condensed QP.
+// (several runs: it is fast), and auto on the scenario's formulation (the
+// default offset: pdas); the full mode adds Ipopt and the sparse solver on
+// the condensed QP.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -108,10 +109,9 @@ int main(int argc, char** argv) {
       {"ismpc", "sparse", "sparse", 1}, {"ismpc", "sparse", "offset", 1},
       {"ismpc", "dense", "condensed", 1},
       {"ismpc", "pdas", "offset", n},   {"ismpc", "pdas", "sparse", n},
-      {"dcm", "pdas", "", n},
+      {"dcm", "pdas", "", n},           {"ismpc", "auto", "", n},
   };
   if (!quick) {
-    cases.push_back({"ismpc", "auto", "", 1});
     cases.push_back({"ismpc", "ipopt", "sparse", 1});
     cases.push_back({"ismpc", "sparse", "condensed", 1});
   }
