@@ -210,17 +210,7 @@ void PrimalDualActiveSetSolver::Setup(const model::QpData& qp) {
 }
 
 bool PrimalDualActiveSetSolver::PatternMatches(const model::QpData& qp) const {
-  if (qp.n() != n_ || qp.m() != m_ || qp.P.rows() != n_ || qp.P.cols() != n_ ||
-      qp.A.rows() != m_ || qp.A.cols() != n_ || !qp.P.isCompressed() || !qp.A.isCompressed() ||
-      qp.u.size() != m_)
-    return false;
-  if (static_cast<std::size_t>(qp.P.nonZeros()) != P_inner_.size() ||
-      static_cast<std::size_t>(qp.A.nonZeros()) != A_inner_.size())
-    return false;
-  return std::equal(P_outer_.begin(), P_outer_.end(), qp.P.outerIndexPtr()) &&
-         std::equal(P_inner_.begin(), P_inner_.end(), qp.P.innerIndexPtr()) &&
-         std::equal(A_outer_.begin(), A_outer_.end(), qp.A.outerIndexPtr()) &&
-         std::equal(A_inner_.begin(), A_inner_.end(), qp.A.innerIndexPtr());
+  return SamePattern(qp, n_, m_, P_outer_, P_inner_, A_outer_, A_inner_);
 }
 
 // As SparseIpmSolver::CheckConvexity (on the unscaled P), skipped while P's
@@ -714,17 +704,10 @@ SolveStatus PrimalDualActiveSetSolver::Solve(const model::QpData& qp, QpResult* 
   const double time_limit = settings_.time_limit_s;
   auto remaining = [&]() { return time_limit > 0 ? std::max(1e-9, time_limit - Seconds(start)) : 0.0; };
 
-  // Values: finite data, l ≤ u.
-  bool finite = qp.q.allFinite() && std::isfinite(qp.r);
-  for (long k = 0; finite && k < qp.P.nonZeros(); ++k) finite = std::isfinite(qp.P.valuePtr()[k]);
-  for (long k = 0; finite && k < qp.A.nonZeros(); ++k) finite = std::isfinite(qp.A.valuePtr()[k]);
-  for (int i = 0; finite && i < m_; ++i)
-    finite = !std::isnan(qp.l[i]) && !std::isnan(qp.u[i]) && qp.l[i] <= qp.u[i];
-  if (!finite) {
-    result->message = "the QP holds NaN or infinite values, or a row with l > u";
+  if (!CheckQpValues(qp, result)) {
     result->x.setZero();
     result->y.setZero();
-    return finish(SolveStatus::kInvalidProblem, "invalid values");
+    return finish(result->status, result->detail);
   }
   if (!CheckConvexity(qp, result, /*forced=*/false)) {
     result->x.setZero();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
 
 namespace steplab::qp {
 
@@ -142,6 +144,46 @@ model::QpResiduals ResidualsFromScaledProducts(const model::QpData& qp, const Ei
       qp, at(x), at(y), [&](int i) { return Ax_s[i] / E[i]; },
       [&](int j) { return Px_s[j] / D[j] / c; }, [&](int j) { return Aty_s[j] / D[j] / c; },
       scales);
+}
+
+bool SamePattern(const model::QpData& qp, int n, int m, const std::vector<int>& P_outer,
+                 const std::vector<int>& P_inner, const std::vector<int>& A_outer,
+                 const std::vector<int>& A_inner) {
+  if (qp.n() != n || qp.m() != m || qp.P.rows() != n || qp.P.cols() != n || qp.A.rows() != m ||
+      qp.A.cols() != n || qp.u.size() != m || !qp.P.isCompressed() || !qp.A.isCompressed() ||
+      qp.P.nonZeros() != static_cast<long>(P_inner.size()) ||
+      qp.A.nonZeros() != static_cast<long>(A_inner.size()))
+    return false;
+  return std::equal(P_outer.begin(), P_outer.end(), qp.P.outerIndexPtr()) &&
+         std::equal(P_inner.begin(), P_inner.end(), qp.P.innerIndexPtr()) &&
+         std::equal(A_outer.begin(), A_outer.end(), qp.A.outerIndexPtr()) &&
+         std::equal(A_inner.begin(), A_inner.end(), qp.A.innerIndexPtr());
+}
+
+bool CheckQpValues(const model::QpData& qp, QpResult* result) {
+  auto reject = [&](const std::string& what) {
+    result->status = model::SolveStatus::kInvalidProblem;
+    result->detail = "invalid values";
+    result->message = what;
+    return false;
+  };
+  const double* pv = qp.P.valuePtr();
+  for (long k = 0; k < qp.P.nonZeros(); ++k)
+    if (!std::isfinite(pv[k])) return reject("P has a non-finite value");
+  const double* av = qp.A.valuePtr();
+  for (long k = 0; k < qp.A.nonZeros(); ++k)
+    if (!std::isfinite(av[k])) return reject("A has a non-finite value");
+  if (!qp.q.allFinite() || !std::isfinite(qp.r)) return reject("q or r has a non-finite value");
+  for (int i = 0; i < qp.m(); ++i) {
+    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]))
+      return reject("l(" + std::to_string(i) + ") or u(" + std::to_string(i) + ") is NaN");
+    if (qp.l[i] > qp.u[i]) {
+      std::ostringstream s;
+      s << "l(" << i << ") = " << qp.l[i] << " > u(" << i << ") = " << qp.u[i];
+      return reject(s.str());
+    }
+  }
+  return true;
 }
 
 }  // namespace steplab::qp

@@ -5,8 +5,10 @@
 #define STEPLAB_QP_QP_KERNELS_H_
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "model/qp_data.h"
+#include "qp/qp_result.h"
 
 namespace steplab::qp {
 
@@ -77,6 +79,19 @@ inline double ObjectiveFromProduct(const model::QpData& qp, const Eigen::VectorX
                                    const Eigen::VectorXd& Px) {
   return 0.5 * x.dot(Px) + qp.q.dot(x) + qp.r;
 }
+
+// Whether qp has n variables, m rows and, in compressed storage, exactly the
+// CSC pattern of P and A that a solver recorded at Setup (outer / inner
+// index arrays).
+bool SamePattern(const model::QpData& qp, int n, int m, const std::vector<int>& P_outer,
+                 const std::vector<int>& P_inner, const std::vector<int>& A_outer,
+                 const std::vector<int>& A_inner);
+
+// Whether P, A, q and r are finite and every row has l ≤ u without NaN
+// (bounds may be infinite). Otherwise result gets kInvalidProblem, detail
+// "invalid values" and the first offending entry in its message (which only
+// then allocates).
+bool CheckQpValues(const model::QpData& qp, QpResult* result);
 
 }  // namespace steplab::qp
 

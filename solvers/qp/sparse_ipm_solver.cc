@@ -245,41 +245,7 @@ void SparseIpmSolver::Setup(const model::QpData& qp) {
 }
 
 bool SparseIpmSolver::PatternMatches(const model::QpData& qp) const {
-  if (qp.n() != n_ || qp.m() != m_ || qp.P.rows() != n_ || qp.P.cols() != n_ ||
-      qp.A.rows() != m_ || qp.A.cols() != n_ || qp.u.size() != m_ || !qp.P.isCompressed() ||
-      !qp.A.isCompressed() || qp.P.nonZeros() != static_cast<long>(P_inner_.size()) ||
-      qp.A.nonZeros() != static_cast<long>(A_inner_.size()))
-    return false;
-  return std::equal(P_outer_.begin(), P_outer_.end(), qp.P.outerIndexPtr()) &&
-         std::equal(P_inner_.begin(), P_inner_.end(), qp.P.innerIndexPtr()) &&
-         std::equal(A_outer_.begin(), A_outer_.end(), qp.A.outerIndexPtr()) &&
-         std::equal(A_inner_.begin(), A_inner_.end(), qp.A.innerIndexPtr());
-}
-
-bool SparseIpmSolver::CheckValues(const model::QpData& qp, QpResult* result) {
-  auto reject = [&](const std::string& what) {
-    result->status = SolveStatus::kInvalidProblem;
-    result->detail = "invalid values";
-    result->message = what;
-    return false;
-  };
-  const double* pv = qp.P.valuePtr();
-  for (long k = 0; k < qp.P.nonZeros(); ++k)
-    if (!std::isfinite(pv[k])) return reject("P has a non-finite value");
-  const double* av = qp.A.valuePtr();
-  for (long k = 0; k < qp.A.nonZeros(); ++k)
-    if (!std::isfinite(av[k])) return reject("A has a non-finite value");
-  if (!qp.q.allFinite() || !std::isfinite(qp.r)) return reject("q or r has a non-finite value");
-  for (int i = 0; i < m_; ++i) {
-    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]))
-      return reject("l(" + std::to_string(i) + ") or u(" + std::to_string(i) + ") is NaN");
-    if (qp.l[i] > qp.u[i]) {
-      std::ostringstream s;
-      s << "l(" << i << ") = " << qp.l[i] << " > u(" << i << ") = " << qp.u[i];
-      return reject(s.str());
-    }
-  }
-  return true;
+  return SamePattern(qp, n_, m_, P_outer_, P_inner_, A_outer_, A_inner_);
 }
 
 // The compact copy of P's nonzeros with qp's values. Along a controller's
@@ -929,7 +895,7 @@ SolveStatus SparseIpmSolver::Solve(const model::QpData& qp, QpResult* result) {
     result->solve_s = Seconds(start);
     return status;
   };
-  if (!CheckValues(qp, result)) return finish(result->status, result->detail);
+  if (!CheckQpValues(qp, result)) return finish(result->status, result->detail);
   Scale(qp);
   FillKkt(1.0, true);  // this Solve's nonzeros of K
   kkt_.AnalyzeNonzeros(K_val_.data());

@@ -105,7 +105,6 @@ class SparseIpmSolver {
   enum RowType : unsigned char { kFree, kLower, kUpper, kBoth, kEqual };
 
   bool PatternMatches(const model::QpData& qp) const;
-  bool CheckValues(const model::QpData& qp, QpResult* result);
   void CompactP(const model::QpData& qp);
   void Scale(const model::QpData& qp);
   void ProductP(const double* x, double* out) const;  // out = P̄ x (compact P̄)
