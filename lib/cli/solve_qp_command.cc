@@ -46,6 +46,18 @@ double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// One of steplab's own solvers, set up for qp and run once at tolerance eps.
+template <class Solver, class Settings>
+Solver SolveNative(const model::QpData& qp, double eps, double time_limit_s, qp::QpResult* r) {
+  Settings settings;
+  settings.eps_abs = eps;
+  settings.time_limit_s = time_limit_s;
+  Solver solver(settings);
+  solver.Setup(qp);
+  solver.Solve(qp, r);
+  return solver;
+}
+
 Row SolveOne(const std::string& file, const model::QpData& qp, const std::string& solver,
              double time_limit_s, double eps) {
   Row row;
@@ -59,27 +71,13 @@ Row SolveOne(const std::string& file, const model::QpData& qp, const std::string
     if (solver == "sparse" || solver == "dense" || solver == "pdas") {
       qp::QpResult r;
       if (solver == "pdas") {
-        qp::PdasSettings s;
-        s.eps_abs = eps;
-        s.time_limit_s = time_limit_s;
-        qp::PrimalDualActiveSetSolver pdas(s);
-        pdas.Setup(qp);
-        pdas.Solve(qp, &r);
-        row.fell_back = pdas.fell_back();
+        row.fell_back =
+            SolveNative<qp::PrimalDualActiveSetSolver, qp::PdasSettings>(qp, eps, time_limit_s, &r)
+                .fell_back();
       } else if (solver == "sparse") {
-        qp::SparseIpmSettings s;
-        s.eps_abs = eps;
-        s.time_limit_s = time_limit_s;
-        qp::SparseIpmSolver ipm(s);
-        ipm.Setup(qp);
-        ipm.Solve(qp, &r);
+        SolveNative<qp::SparseIpmSolver, qp::SparseIpmSettings>(qp, eps, time_limit_s, &r);
       } else {
-        qp::DenseActiveSetSettings s;
-        s.eps_abs = eps;
-        s.time_limit_s = time_limit_s;
-        qp::DenseActiveSetSolver gi(s);
-        gi.Setup(qp);
-        gi.Solve(qp, &r);
+        SolveNative<qp::DenseActiveSetSolver, qp::DenseActiveSetSettings>(qp, eps, time_limit_s, &r);
       }
       status = r.status;
       if (status == model::SolveStatus::kInvalidProblem)
