@@ -13,6 +13,16 @@
 
 namespace steplab::sim {
 
+// The swing foot as the plant measures it (sim/swing_foot.h,
+// walk/swing_reach.h). Active during a single support: the foot that lifted
+// off at its start and lands, as footstep target_step of the plan, at its end.
+struct SwingFootState {
+  bool active = false;
+  int target_step = -1;  // plan index of the footstep it lands as (stance + 1)
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // world [m]
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // world [m/s]
+};
+
 // What the controller measures at the start of a control tick.
 struct PlantState {
   double t_s = 0;
@@ -20,6 +30,7 @@ struct PlantState {
   Eigen::Vector2d com_velocity = Eigen::Vector2d::Zero();  // [m/s]
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  // applied ZMP now [m]
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero();  // ξ = c + ċ/η [m]
+  SwingFootState swing;  // the swing foot now (inactive in double support)
 };
 
 // The ZMP (= VRP) asked for over the coming tick: zmp at its start, moving
@@ -45,8 +56,21 @@ class Controller {
   virtual void Step(const PlantState& state, ControlCommand* command,
                     double* log_values) = 0;
   // The footsteps as the controller now intends them (adaptations included):
-  // the plant's support polygon follows this plan.
+  // the plant's support polygon follows this plan, with the landed footsteps
+  // where the plant put them (OnFootstepLanded).
   virtual const walk::FootstepPlan& plan() const = 0;
+  // Called by the closed loop, before the next Step, when footstep `step`
+  // of plan() has landed at `position` [m, world]. In the physical plant that
+  // is where the swing foot could get by its touch-down time, which may
+  // differ from the plan's position (sim/swing_foot.h); the controller must
+  // then treat the footstep as being there (plan() included). The closed
+  // loop's support polygons use the landed positions whatever the
+  // controller does; the default ignores the call (a controller whose plan
+  // is fixed).
+  virtual void OnFootstepLanded(int step, const Eigen::Vector2d& position) {
+    (void)step;
+    (void)position;
+  }
 };
 
 }  // namespace steplab::sim

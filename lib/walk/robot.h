@@ -24,6 +24,13 @@ struct RobotParams {
   // Fraction of each step's duration spent in double support on either side
   // of each impact (0.2 in the seed's code: ≈40 % of the walk in DS).
   double double_support_fraction = 0.2;
+  // Swing-foot limits per axis of the stance foot's frame (walk/swing_reach.h):
+  // the largest speed and acceleration a swing foot reaches. Not given by the
+  // seed or the papers; chosen for an HRP-4-class robot so that the seed's
+  // nominal steps (0.35 m of foot travel in 0.35 s of single support) use
+  // about half of the reach (docs/plant-and-scenarios.md, "Swing foot").
+  double max_swing_speed_mps = 3.0;
+  double max_swing_acceleration_mps2 = 20.0;
 
   // ω = η = sqrt(g / h) [1/s] (formulations.md §0: the report has it inverted).
   double eta() const { return std::sqrt(gravity_mps2 / com_height_m); }
