@@ -1,5 +1,13 @@
+# One test executable per *_test.cc here, each running the steplab program
+# (STEPLAB_EXE) as a user would.
 if(TARGET steplab)
-  steplab_add_test(NAME test_cli_steplab SOURCES steplab_cli_test.cc DEPS)
-  target_compile_definitions(test_cli_steplab PRIVATE STEPLAB_EXE="$<TARGET_FILE:steplab>")
-  add_dependencies(test_cli_steplab steplab)
+  file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+  foreach(src ${cli_tests})
+    get_filename_component(stem ${src} NAME_WE)
+    string(REGEX REPLACE "_test$" "" stem ${stem})
+    set(name test_cli_${stem})
+    steplab_add_test(NAME ${name} SOURCES ${src} DEPS)
+    target_compile_definitions(${name} PRIVATE STEPLAB_EXE="$<TARGET_FILE:steplab>")
+    add_dependencies(${name} steplab)
+  endforeach()
 endif()
