@@ -25,6 +25,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libmatio-dev zlib1g-dev
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin
 )
 
 install_missing() {
