@@ -40,13 +40,18 @@ walk::RobotParams ReadRobot(YamlReader r) {
   p.d_zy_m = r.Double("d_zy_m", p.d_zy_m, 0.0, 1.0);
   p.double_support_fraction =
       r.Double("double_support_fraction", p.double_support_fraction, 0.0, 0.5, false, true);
+  p.max_swing_speed_mps = r.Double("max_swing_speed_mps", p.max_swing_speed_mps, 0.0, 100.0, true);
+  p.max_swing_acceleration_mps2 =
+      r.Double("max_swing_acceleration_mps2", p.max_swing_acceleration_mps2, 0.0, 1000.0, true);
   r.Finish();
   const bool changed = p.mass_kg != base.mass_kg || p.com_height_m != base.com_height_m ||
                        p.gravity_mps2 != base.gravity_mps2 || p.t_min_s != base.t_min_s ||
                        p.t_max_s != base.t_max_s || p.ell_m != base.ell_m ||
                        p.d_ax_m != base.d_ax_m || p.d_ay_m != base.d_ay_m ||
                        p.d_zx_m != base.d_zx_m || p.d_zy_m != base.d_zy_m ||
-                       p.double_support_fraction != base.double_support_fraction;
+                       p.double_support_fraction != base.double_support_fraction ||
+                       p.max_swing_speed_mps != base.max_swing_speed_mps ||
+                       p.max_swing_acceleration_mps2 != base.max_swing_acceleration_mps2;
   if (changed) p.preset = "";  // custom (robot.h's convention)
   return p;
 }
@@ -79,6 +84,7 @@ VerdictSpec ReadVerdict(YamlReader r) {
   v.settle_time_s = r.Double("settle_time_s", v.settle_time_s, 0.0, 100.0);
   v.max_com_speed_mps = r.Double("max_com_speed_mps", v.max_com_speed_mps, 0.0, 10.0, true);
   v.capture_steps = r.Int("capture_steps", v.capture_steps, 0, 100);
+  v.vrp_tolerance_m = r.Double("vrp_tolerance_m", v.vrp_tolerance_m, 0.0, 1.0);
   r.Finish();
   return v;
 }

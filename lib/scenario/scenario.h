@@ -44,6 +44,9 @@ struct VerdictSpec {
   double settle_time_s = 1.0;        // after the last impact
   double max_com_speed_mps = 0.05;   // "at rest"
   int capture_steps = 0;             // N of the N-step capture distance; 0 = ∞
+  // vrp_feasible: the commanded ZMP (= VRP) may leave the support polygon by
+  // at most this much at any tick [m] (the seed's §4.3.1 test).
+  double vrp_tolerance_m = 0.001;
 };
 
 struct Scenario {

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -26,6 +28,28 @@ nlohmann::ordered_json OrNull(const std::optional<T>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
 }
 
+// summary.json's "swing": the limits and what the landed footsteps needed.
+nlohmann::ordered_json SwingJson(const SimulationResult& r) {
+  int unreached = 0, over_limit = 0;
+  double max_error = 0.0, max_needed = 0.0;
+  for (const LandedFootstep& l : r.landings) {
+    if (!l.reached) ++unreached;
+    if (l.needed_speed_mps > r.swing_limits.max_speed_mps) ++over_limit;
+    max_error = std::max(max_error, l.landing_error_m());
+    max_needed = std::max(max_needed, l.needed_speed_mps);
+  }
+  nlohmann::ordered_json s;
+  s["max_speed_mps"] = r.swing_limits.max_speed_mps;
+  s["max_acceleration_mps2"] = r.swing_limits.max_acceleration_mps2;
+  s["steps_landed"] = static_cast<int>(r.landings.size());
+  s["unreached_steps"] = unreached;
+  s["max_landing_error_m"] = max_error;
+  s["max_needed_speed_mps"] =
+      std::isfinite(max_needed) ? nlohmann::ordered_json(max_needed) : nlohmann::ordered_json();
+  s["steps_over_speed_limit"] = over_limit;
+  return s;
+}
+
 }  // namespace
 
 void WriteLogCsv(std::ostream& out, const SimulationLog& log) {
@@ -34,10 +58,12 @@ void WriteLogCsv(std::ostream& out, const SimulationLog& log) {
                                      L::kComdotY, L::kDcmX,    L::kDcmY,    L::kZmpCmdX,
                                      L::kZmpCmdY, L::kZmpX,    L::kZmpY};
   const L::Column after_support[] = {L::kZmpViolationM, L::kPushX, L::kPushY, L::kSolveTimeUs};
+  const L::Column after_labels[] = {L::kSwingX, L::kSwingY, L::kSwingVx, L::kSwingVy};
   for (L::Column c : before_labels) out << L::ColumnName(c) << ',';
   out << "support";
   for (L::Column c : after_support) out << ',' << L::ColumnName(c);
   out << ",solver_status,solver_detail,fallback";
+  for (L::Column c : after_labels) out << ',' << L::ColumnName(c);
   for (const std::string& c : log.controller_columns()) out << ',' << c;
   out << '\n';
   for (int r = 0; r < log.rows(); ++r) {
@@ -52,6 +78,10 @@ void WriteLogCsv(std::ostream& out, const SimulationLog& log) {
     }
     out << ',' << log.solver_status(r) << ',' << log.solver_detail(r) << ','
         << (log.fallback(r) ? 1 : 0);
+    for (L::Column c : after_labels) {
+      out << ',';
+      PutNumber(out, log.value(r, c));
+    }
     for (int c = L::kNumColumns; c < log.width(); ++c) {
       out << ',';
       PutNumber(out, log.value(r, c));
@@ -61,9 +91,11 @@ void WriteLogCsv(std::ostream& out, const SimulationLog& log) {
 }
 
 void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
-                       const walk::FootstepPlan& executed) {
-  out << "index,foot,x,y,theta,t_impact,plan\n";
-  auto rows = [&out](const walk::FootstepPlan& plan, const char* name) {
+                       const walk::FootstepPlan& executed,
+                       const std::vector<LandedFootstep>& landings) {
+  out << "index,foot,x,y,theta,t_impact,plan,commanded_x,commanded_y,reached,swing_duration_s,"
+         "needed_swing_speed_mps\n";
+  auto rows = [&](const walk::FootstepPlan& plan, const char* name, bool with_landings) {
     for (int j = 0; j < plan.size(); ++j) {
       const walk::Footstep& s = plan.steps[j];
       out << j << ',' << walk::FootLetter(s.foot) << ',';
@@ -74,11 +106,28 @@ void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
       PutNumber(out, s.yaw_rad);
       out << ',';
       PutNumber(out, s.t_impact_s);
-      out << ',' << name << '\n';
+      out << ',' << name;
+      const LandedFootstep* l = nullptr;
+      for (const LandedFootstep& c : landings) {
+        if (with_landings && c.index == j) l = &c;
+      }
+      if (l == nullptr) {
+        out << ",,,,,\n";
+        continue;
+      }
+      out << ',';
+      PutNumber(out, l->commanded.x());
+      out << ',';
+      PutNumber(out, l->commanded.y());
+      out << ',' << (l->reached ? 1 : 0) << ',';
+      PutNumber(out, l->swing_duration_s);
+      out << ',';
+      PutNumber(out, l->needed_speed_mps);
+      out << '\n';
     }
   };
-  rows(nominal, "nominal");
-  rows(executed, "executed");
+  rows(nominal, "nominal", false);
+  rows(executed, "executed", true);
 }
 
 nlohmann::ordered_json SummaryJson(const RunReport& report) {
@@ -99,7 +148,15 @@ nlohmann::ordered_json SummaryJson(const RunReport& report) {
   j["push"] = push;
   j["recovered"] = r.verdict.recovered;
   j["fell"] = r.verdict.fell;
+  nlohmann::ordered_json criteria;
+  criteria["capture"] = r.verdict.capture;
+  criteria["vrp_feasible"] = r.verdict.vrp_feasible;
+  criteria["reachable"] = r.verdict.reachable;
+  criteria["recovered_strict"] = r.verdict.recovered_strict;
+  j["criteria"] = criteria;
+  j["vrp_tolerance_m"] = r.vrp_tolerance_m;
   j["max_zmp_violation_m"] = r.max_zmp_violation_m;
+  j["swing"] = SwingJson(r);
   j["steps_adapted"] = r.plan_change.steps_adapted;
   j["max_step_change_m"] = r.plan_change.max_step_change_m;
   j["max_timing_change_s"] = r.plan_change.max_timing_change_s;
@@ -147,7 +204,8 @@ void WriteRunOutputs(const std::string& dir, const RunReport& report) {
   }
   std::ostringstream log, steps;
   WriteLogCsv(log, report.result.log);
-  WriteFootstepsCsv(steps, report.result.nominal, report.result.executed);
+  WriteFootstepsCsv(steps, report.result.nominal, report.result.executed,
+                    report.result.landings);
   WriteFileAtomically(dir + "/log.csv", log.str());
   WriteFileAtomically(dir + "/footsteps.csv", steps.str());
   WriteFileAtomically(dir + "/summary.json", SummaryJson(report).dump(2) + "\n");

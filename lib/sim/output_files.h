@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "sim/simulation_log.h"
+#include "sim/swing_foot.h"
 #include "walk/footstep_plan.h"
 
 namespace steplab::sim {
@@ -17,9 +19,13 @@ struct RunReport;  // sim/run.h
 
 // One row per tick: the standard columns, then the controller's.
 void WriteLogCsv(std::ostream& out, const SimulationLog& log);
-// index, foot, x, y, theta, t_impact, plan (nominal | executed).
+// index, foot, x, y, theta, t_impact, plan (nominal | executed), then for
+// the executed footsteps that landed during the run: commanded_x,
+// commanded_y, reached, swing_duration_s, needed_swing_speed_mps (empty
+// otherwise).
 void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
-                       const walk::FootstepPlan& executed);
+                       const walk::FootstepPlan& executed,
+                       const std::vector<LandedFootstep>& landings = {});
 nlohmann::ordered_json SummaryJson(const RunReport& report);
 
 // Writes `content` to path.tmp.<pid> then renames it to path (atomic on one

@@ -38,17 +38,35 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
                  lip::PushSchedule(config.pushes));
   const RecoveryJudge judge(config.robot, config.verdict);
   result.capture_distance_m = judge.capture_distance_m();
+  result.vrp_tolerance_m = config.verdict.vrp_tolerance_m;
+  result.swing_limits = walk::SwingLimitsOf(config.robot);
   const Eigen::Vector2d start = 0.5 * (nominal.steps[0].position + nominal.steps[1].position);
   const double t0 = nominal.steps[0].t_impact_s;
   plant.Reset(t0, start, Eigen::Vector2d::Zero(), start);
   const double t_end = t0 + config.ticks * config.control_period_s;
 
   const double dzx = config.robot.d_zx_m, dzy = config.robot.d_zy_m;
+  const int max_footsteps = std::max(nominal.size(), controller.plan().size()) + 8;
+  SwingFootModel swing(result.swing_limits, max_footsteps);
+  swing.Reset(controller.plan());
+  result.landings.reserve(max_footsteps);
+  const bool teleport = config.plant == scenario::PlantMode::kIdeal;
+  LandedFootstep landing;
+  // Touch-down and lift-off at time t with the controller's current plan.
+  const auto update_swing = [&](double t_s) {
+    if (!swing.Update(controller.plan(), t_s, teleport, &landing)) return;
+    result.landings.push_back(landing);
+    if (landing.landed != controller.plan().steps[landing.index].position) {
+      controller.OnFootstepLanded(landing.index, landing.landed);
+    }
+  };
   double fell_at = std::numeric_limits<double>::quiet_NaN();
   const auto wall_start = std::chrono::steady_clock::now();
   ControlCommand command;
   for (int k = 0; k < config.ticks; ++k) {
-    const PlantState state = plant.state();
+    update_swing(plant.state().t_s);
+    PlantState state = plant.state();
+    state.swing = swing.state();
     command = ControlCommand();
     // The row is taken first so that the controller writes its columns into it.
     double* row = result.log.AppendRow('D', "", "", false);
@@ -58,10 +76,13 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
                                "' commanded a non-finite ZMP at t = " + std::to_string(state.t_s) +
                                " s");
     }
+    update_swing(state.t_s);  // a touch-down the controller moved to now
     const walk::FootstepPlan& plan = controller.plan();
     const walk::SupportPhase phase = walk::PhaseAt(plan, state.t_s);
-    const walk::ConvexPolygon support = walk::SupportPolygonOf(plan, phase, dzx, dzy);
+    const walk::ConvexPolygon support = LandedSupportPolygon(plan, phase, swing, dzx, dzy);
+    const SwingFootState foot = swing.state();  // during this tick
     const TickResult tick = plant.Step(command, support);
+    swing.Advance(plan, config.control_period_s);
 
     row[SimulationLog::kT] = state.t_s;
     row[SimulationLog::kComX] = state.com.x();
@@ -78,6 +99,11 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
     row[SimulationLog::kPushX] = tick.mean_push_force_n.x();
     row[SimulationLog::kPushY] = tick.mean_push_force_n.y();
     row[SimulationLog::kSolveTimeUs] = command.solve_time_us;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    row[SimulationLog::kSwingX] = foot.active ? foot.position.x() : nan;
+    row[SimulationLog::kSwingY] = foot.active ? foot.position.y() : nan;
+    row[SimulationLog::kSwingVx] = foot.active ? foot.velocity.x() : nan;
+    row[SimulationLog::kSwingVy] = foot.active ? foot.velocity.y() : nan;
     result.log.SetRowLabels(result.log.rows() - 1, SupportLetter(plan, phase),
                             model::ToString(command.status), command.solver_status,
                             command.fallback);
@@ -102,7 +128,10 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
   if (config.progress) config.progress(plant.state().t_s, t_end);
 
   result.executed = controller.plan();
-  result.verdict = judge.Judge(result.log, result.executed, fell_at);
+  for (const LandedFootstep& l : result.landings) {
+    if (l.index < result.executed.size()) result.executed.steps[l.index].position = l.landed;
+  }
+  result.verdict = judge.Judge(result.log, result.executed, fell_at, result.landings);
   result.plan_change = ComparePlans(nominal, result.executed);
   result.solve_time = ComputeSolveTimeStats(solve_times_us);
   return result;

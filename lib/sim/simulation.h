@@ -1,6 +1,14 @@
-// The closed loop: every control tick the controller measures the plant,
-// commands a ZMP, and the plant integrates one period on the support polygon
-// of the controller's current plan (sim/plant.h). The log is preallocated:
+// The closed loop: every control tick the controller measures the plant
+// (CoM, ZMP, DCM and the swing foot, sim/swing_foot.h), commands a ZMP, and
+// the plant integrates one period on the support polygon of the controller's
+// current plan with every landed footstep where it landed (sim/plant.h).
+// Touch-downs are handled at the tick's start, before and again after the
+// controller's Step (a controller may move a touch-down to now); in the
+// physical plant a footstep lands where the swing foot is, and the
+// controller hears of it by OnFootstepLanded when that is not where its plan
+// had it. In the ideal plant the foot lands on the target (teleports) but
+// the swing model still runs and records whether it would have got there.
+// The log and the landing records are preallocated:
 // the loop itself allocates nothing (controllers should not either).
 // The run stops at the first tick that falls (sim/verdict.h).
 #ifndef STEPLAB_SIM_SIMULATION_H_
@@ -15,9 +23,11 @@
 #include "sim/plan_comparison.h"
 #include "sim/simulation_log.h"
 #include "sim/solve_stats.h"
+#include "sim/swing_foot.h"
 #include "sim/verdict.h"
 #include "walk/footstep_plan.h"
 #include "walk/robot.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::sim {
 
@@ -35,7 +45,10 @@ struct SimulationConfig {
 
 struct SimulationResult {
   SimulationLog log;
-  walk::FootstepPlan nominal, executed;  // executed: the controller's final plan()
+  // executed: the controller's final plan() with the footsteps that landed
+  // during the run where they landed.
+  walk::FootstepPlan nominal, executed;
+  std::vector<LandedFootstep> landings;  // in landing order
   std::vector<lip::TimedPush> pushes;
   Verdict verdict;
   PlanChange plan_change;
@@ -45,6 +58,8 @@ struct SimulationResult {
   int fallback_ticks = 0;           // ticks where the controller applied a fallback
   double max_zmp_violation_m = 0;   // of the commanded ZMP
   double capture_distance_m = 0;    // the fall threshold used
+  double vrp_tolerance_m = 0;       // of the vrp_feasible criterion
+  walk::SwingLimits swing_limits;   // of the swing-foot model
   double wall_time_s = 0;           // of the loop
 };
 

@@ -22,6 +22,10 @@ const char* SimulationLog::ColumnName(Column c) {
     case kPushX: return "push_x";
     case kPushY: return "push_y";
     case kSolveTimeUs: return "solve_time_us";
+    case kSwingX: return "swing_x";
+    case kSwingY: return "swing_y";
+    case kSwingVx: return "swing_vx";
+    case kSwingVy: return "swing_vy";
     case kNumColumns: break;
   }
   return "?";

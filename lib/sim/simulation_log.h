@@ -13,7 +13,8 @@ namespace steplab::sim {
 class SimulationLog {
  public:
   // Numeric standard columns, in CSV order (support, solver_status,
-  // solver_detail and fallback are stored apart and written after kSolveTimeUs).
+  // solver_detail and fallback are stored apart and written after
+  // kSolveTimeUs, before the swing-foot columns).
   enum Column {
     kT,
     kComX,
@@ -30,6 +31,10 @@ class SimulationLog {
     kPushX,
     kPushY,
     kSolveTimeUs,
+    kSwingX,   // swing foot during single support, NaN otherwise [m]
+    kSwingY,
+    kSwingVx,  // [m/s]
+    kSwingVy,
     kNumColumns
   };
   static const char* ColumnName(Column c);

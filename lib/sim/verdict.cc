@@ -29,8 +29,52 @@ bool RecoveryJudge::Falls(const Eigen::Vector2d& dcm, const walk::ConvexPolygon&
 }
 
 Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan& executed,
-                             double fell_at_s) const {
+                             double fell_at_s, const std::vector<LandedFootstep>& landings) const {
   Verdict v;
+  const bool judged = JudgeCapture(log, executed, fell_at_s, &v);
+  v.capture = v.recovered;
+  v.capture_reason = v.recovered ? "" : v.detail;
+  if (!judged) {  // fallen or undecided: no criterion holds, for the same reason
+    v.vrp_feasible_reason = v.reachable_reason = v.recovered_strict_reason = v.detail;
+    return v;
+  }
+  v.vrp_feasible = true;
+  for (int r = 0; r < log.rows(); ++r) {
+    const double violation = log.value(r, SimulationLog::kZmpViolationM);
+    if (!(violation <= spec_.vrp_tolerance_m)) {
+      std::ostringstream why;
+      why << "VRP infeasible: at t = " << log.value(r, SimulationLog::kT)
+          << " s the commanded ZMP is " << violation
+          << " m outside the support polygon (tolerance " << spec_.vrp_tolerance_m << " m)";
+      v.vrp_feasible = false;
+      v.vrp_feasible_reason = why.str();
+      break;
+    }
+  }
+  v.reachable = true;
+  for (const LandedFootstep& l : landings) {
+    if (l.reached) continue;
+    std::ostringstream why;
+    why << "unreachable: footstep " << l.index << " landed " << l.landing_error_m()
+        << " m from its target at t = " << l.t_touch_down_s << " s (a "
+        << l.swing_duration_s << " s swing needs a peak speed of at least "
+        << l.needed_speed_mps << " m/s)";
+    v.reachable = false;
+    v.reachable_reason = why.str();
+    break;
+  }
+  v.recovered_strict = v.capture && v.vrp_feasible && v.reachable;
+  if (!v.recovered_strict) {
+    v.recovered_strict_reason =
+        !v.capture ? v.capture_reason : !v.vrp_feasible ? v.vrp_feasible_reason
+                                                        : v.reachable_reason;
+  }
+  return v;
+}
+
+bool RecoveryJudge::JudgeCapture(const SimulationLog& log, const walk::FootstepPlan& executed,
+                                 double fell_at_s, Verdict* out) const {
+  Verdict& v = *out;
   std::ostringstream why;
   if (!std::isnan(fell_at_s)) {
     v.fell = true;
@@ -38,11 +82,11 @@ Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan&
     why << "fell at t = " << fell_at_s << " s: the DCM left the capture region (farther than "
         << capture_distance_m_ << " m from the support polygon)";
     v.detail = why.str();
-    return v;
+    return false;
   }
   if (log.rows() == 0 || executed.size() < 2) {
     v.detail = "no ticks were simulated";
-    return v;
+    return false;
   }
   const double t_last = executed.steps.back().t_impact_s;
   const double t_settled = t_last + spec_.settle_time_s;
@@ -52,7 +96,7 @@ Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan&
         << " s, before the last impact + settling time (" << t_last << " + "
         << spec_.settle_time_s << " s)";
     v.detail = why.str();
-    return v;
+    return false;
   }
   const int n = executed.size();
   const walk::ConvexPolygon final_support =
@@ -66,7 +110,7 @@ Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan&
       why << "not recovered: at t = " << log.value(r, SimulationLog::kT) << " s the DCM is "
           << d << " m outside the final support polygon";
       v.detail = why.str();
-      return v;
+      return true;
     }
   }
   const double speed = std::hypot(log.value(last, SimulationLog::kComdotX),
@@ -75,13 +119,13 @@ Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan&
     why << "not recovered: the CoM still moves at " << speed << " m/s at the end (limit "
         << spec_.max_com_speed_mps << " m/s)";
     v.detail = why.str();
-    return v;
+    return true;
   }
   v.recovered = true;
   why << "recovered: DCM inside the final support polygon from t = " << t_settled
       << " s, CoM speed " << speed << " m/s at the end";
   v.detail = why.str();
-  return v;
+  return true;
 }
 
 }  // namespace steplab::sim

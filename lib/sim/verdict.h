@@ -13,14 +13,27 @@
 //   the executed plan plus settle_time_s, the DCM stays inside the final
 //   support polygon (both last feet) at every tick from then on, and the
 //   CoM speed at the last tick is below max_com_speed_mps.
+//
+// Side by side (docs/plant-and-scenarios.md, "The verdicts"), a run is
+// "judged" when it did not fall and lasts until the last impact plus
+// settle_time_s:
+//   capture           = recovered (the LIP's DCM caught by the feet);
+//   vrp_feasible      judged, and at every simulated tick the commanded ZMP
+//                     (= VRP) segment lies within vrp_tolerance_m of the
+//                     support polygon (zmp_violation_m; the seed's §4.3.1);
+//   reachable         judged, and every footstep that landed during the run
+//                     was reached by the swing foot (sim/swing_foot.h);
+//   recovered_strict  all three.
 #ifndef STEPLAB_SIM_VERDICT_H_
 #define STEPLAB_SIM_VERDICT_H_
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "scenario/scenario.h"
 #include "sim/simulation_log.h"
+#include "sim/swing_foot.h"
 #include "walk/footstep_plan.h"
 #include "walk/robot.h"
 #include "walk/support_polygon.h"
@@ -36,7 +49,13 @@ struct Verdict {
   bool recovered = false;
   bool fell = false;
   double t_fell_s = 0.0;     // when fell
-  std::string detail;        // why, in words
+  std::string detail;        // why, in words (of recovered / fell)
+  // The criteria side by side; each *_reason says why when false ("" when true).
+  bool capture = false;  // = recovered
+  bool vrp_feasible = false;
+  bool reachable = false;
+  bool recovered_strict = false;
+  std::string capture_reason, vrp_feasible_reason, reachable_reason, recovered_strict_reason;
 };
 
 class RecoveryJudge {
@@ -46,15 +65,20 @@ class RecoveryJudge {
   double capture_distance_m() const { return capture_distance_m_; }
   // Per tick: true when the DCM is beyond the capture distance of `support`.
   bool Falls(const Eigen::Vector2d& dcm, const walk::ConvexPolygon& support) const;
-  // After the run: the verdict from the log and the executed plan. `fell_at`
-  // is the time of the first falling tick, or NaN if none.
-  Verdict Judge(const SimulationLog& log, const walk::FootstepPlan& executed,
-                double fell_at_s) const;
+  // After the run: the verdict from the log, the executed plan and the
+  // footsteps that landed. `fell_at` is the time of the first falling tick,
+  // or NaN if none.
+  Verdict Judge(const SimulationLog& log, const walk::FootstepPlan& executed, double fell_at_s,
+                const std::vector<LandedFootstep>& landings = {}) const;
 
  private:
   walk::RobotParams robot_;
   scenario::VerdictSpec spec_;
   double capture_distance_m_;
+
+  // recovered / fell and detail; returns whether the run is judged.
+  bool JudgeCapture(const SimulationLog& log, const walk::FootstepPlan& executed,
+                    double fell_at_s, Verdict* v) const;
 };
 
 }  // namespace steplab::sim
