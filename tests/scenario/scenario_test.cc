@@ -95,6 +95,30 @@ struct BrokenCase {
   std::string fragment;
 };
 
+TEST(Scenario, SwingLimitsAndVrpToleranceHaveDefaultsAndOverrides) {
+  const std::string preset_only = R"(
+robot: {preset: hrp4_tro2020}
+walk: {start: [0, 0, 0], goal: [1, 0, 0], steps: 4}
+timing: {duration_s: 4}
+)";
+  const Scenario d = ParseScenario(preset_only, "d.yaml");
+  EXPECT_EQ(d.robot.preset, "hrp4_tro2020");
+  EXPECT_EQ(d.robot.max_swing_speed_mps, 3.0);
+  EXPECT_EQ(d.robot.max_swing_acceleration_mps2, 20.0);
+  EXPECT_EQ(d.verdict.vrp_tolerance_m, 0.001);
+  for (const char* key : {"max_swing_speed_mps: 2.5", "max_swing_acceleration_mps2: 12"}) {
+    std::string yaml = preset_only;
+    yaml.replace(yaml.find("{preset: hrp4_tro2020}"), 22,
+                 std::string("{preset: hrp4_tro2020, ") + key + "}");
+    yaml += "verdict: {vrp_tolerance_m: 0}\n";
+    const Scenario s = ParseScenario(yaml, "s.yaml");
+    EXPECT_EQ(s.robot.preset, "") << key;  // an override makes it custom
+    EXPECT_EQ(s.verdict.vrp_tolerance_m, 0.0);
+    EXPECT_EQ(s.robot.max_swing_speed_mps + s.robot.max_swing_acceleration_mps2,
+              std::string(key).find("speed") != std::string::npos ? 22.5 : 15.0);
+  }
+}
+
 TEST(Scenario, BrokenFilesNameFileKeyAndExpectation) {
   const BrokenCase cases[] = {
       {Broken("mass_kg: 40", "mass_kg: -40"), "b.yaml: robot.mass_kg: expected a number in (0"},
@@ -130,6 +154,18 @@ TEST(Scenario, BrokenFilesNameFileKeyAndExpectation) {
       {Broken("planner: {k_t: 0.01}", "planner: [1]"), "planner: expected a mapping"},
       {Broken("  dcm: {gain: 1.1}", "  dcn: {gain: 1.1}"), "controller.dcn: expected one of the keys"},
       {Broken("settle_time_s: 1.5", "settle_time_s: -1"), "verdict.settle_time_s: expected"},
+      {Broken("settle_time_s: 1.5", "vrp_tolerance_m: -0.001"),
+       "b.yaml: verdict.vrp_tolerance_m: expected a number in [0, 1], got -0.001"},
+      {Broken("settle_time_s: 1.5", "vrp_tolerance_m: 2"), "verdict.vrp_tolerance_m: expected"},
+      {Broken("settle_time_s: 1.5", "vrp_tolerance_m: .nan"), "verdict.vrp_tolerance_m: expected"},
+      {Broken("mass_kg: 40", "max_swing_speed_mps: 0"),
+       "b.yaml: robot.max_swing_speed_mps: expected a number in (0, 100], got 0"},
+      {Broken("mass_kg: 40", "max_swing_speed_mps: 101"), "robot.max_swing_speed_mps: expected"},
+      {Broken("mass_kg: 40", "max_swing_speed_mps: fast"), "robot.max_swing_speed_mps: expected"},
+      {Broken("mass_kg: 40", "max_swing_acceleration_mps2: -5"),
+       "b.yaml: robot.max_swing_acceleration_mps2: expected a number in (0, 1000], got -5"},
+      {Broken("mass_kg: 40", "max_swing_acceleration_mps2: 1001"),
+       "robot.max_swing_acceleration_mps2: expected"},
       {Broken("walk:", "walk: 3\nwalk2:"), "walk: expected a mapping, got '3'"},
       {Broken("robot:\n  preset: hrp4_seed\n  mass_kg: 40\n", ""), "robot: expected a mapping"},
       {"[1, 2]", "b.yaml: <document>: expected a mapping"},

@@ -4,3 +4,4 @@ steplab_add_test(NAME test_sim_simulation SOURCES simulation_test.cc DEPS stepla
 steplab_add_test(NAME test_sim_output_files SOURCES output_files_test.cc DEPS steplab::sim)
 steplab_add_test(NAME test_sim_run SOURCES run_test.cc DEPS steplab::sim)
 steplab_add_test(NAME test_sim_no_allocation SOURCES no_allocation_test.cc DEPS steplab::sim)
+steplab_add_test(NAME test_sim_swing_foot SOURCES swing_foot_test.cc DEPS steplab::sim)

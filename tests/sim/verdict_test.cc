@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "walk/robot.h"
 
@@ -104,6 +106,108 @@ TEST(RecoveryJudge, FellIsReportedWithItsTime) {
   EXPECT_TRUE(v.fell);
   EXPECT_FALSE(v.recovered);
   EXPECT_DOUBLE_EQ(v.t_fell_s, 0.3);
+}
+
+// The criteria side by side on a run that is judged and recovered (21 rows,
+// last impact 0.5 s): each one fails on its own evidence.
+// zmp_violation_m per row: 0 except `violations` {row, value}.
+SimulationLog RecoveredLog(const std::vector<std::pair<int, double>>& violations = {}) {
+  SimulationLog log(21, {});
+  for (int i = 0; i < 21; ++i) {
+    double* r = log.AppendRow('D', "", "", false);
+    r[SimulationLog::kT] = 0.1 * i;
+    r[SimulationLog::kComdotX] = 0.01;
+    for (const auto& [row, value] : violations) {
+      if (row == i) r[SimulationLog::kZmpViolationM] = value;
+    }
+  }
+  return log;
+}
+
+LandedFootstep Landing(int index, bool reached) {
+  LandedFootstep l;
+  l.index = index;
+  l.commanded = {0.3, -0.1};
+  l.foot = reached ? l.commanded : Eigen::Vector2d(0.25, -0.1);
+  l.landed = l.foot;
+  l.reached = reached;
+  l.swing_duration_s = 0.35;
+  l.needed_speed_mps = reached ? 1.2 : 3.4;
+  l.t_touch_down_s = 0.4;
+  return l;
+}
+
+TEST(Criteria, AllHoldOnACleanRun) {
+  const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});
+  const Verdict v =
+      judge.Judge(RecoveredLog(), TwoFeet(0.5), kNoFall, {Landing(2, true), Landing(3, true)});
+  EXPECT_TRUE(v.capture);
+  EXPECT_TRUE(v.vrp_feasible);
+  EXPECT_TRUE(v.reachable);
+  EXPECT_TRUE(v.recovered_strict);
+  EXPECT_EQ(v.capture_reason + v.vrp_feasible_reason + v.reachable_reason +
+                v.recovered_strict_reason,
+            "");
+}
+
+TEST(Criteria, VrpFeasibleIsTheCommandedZmpWithinTheTolerance) {
+  scenario::VerdictSpec spec;
+  spec.vrp_tolerance_m = 0.001;
+  const RecoveryJudge judge(kSeed, spec);
+  EXPECT_TRUE(judge.Judge(RecoveredLog({{4, 0.001}}), TwoFeet(0.5), kNoFall).vrp_feasible);
+  // Early in the run (before the settling time) counts too.
+  const SimulationLog log = RecoveredLog({{4, 0.001}, {3, 0.0011}});
+  const Verdict v = judge.Judge(log, TwoFeet(0.5), kNoFall);
+  EXPECT_FALSE(v.vrp_feasible);
+  EXPECT_TRUE(v.capture);
+  EXPECT_TRUE(v.reachable);
+  EXPECT_FALSE(v.recovered_strict);
+  EXPECT_NE(v.vrp_feasible_reason.find("at t = 0.3 s"), std::string::npos) << v.vrp_feasible_reason;
+  EXPECT_EQ(v.recovered_strict_reason, v.vrp_feasible_reason);
+  // A looser tolerance accepts it.
+  spec.vrp_tolerance_m = 0.002;
+  EXPECT_TRUE(RecoveryJudge(kSeed, spec).Judge(log, TwoFeet(0.5), kNoFall).recovered_strict);
+}
+
+TEST(Criteria, ReachableNeedsEveryLandedFootstepReached) {
+  const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});
+  const Verdict v =
+      judge.Judge(RecoveredLog(), TwoFeet(0.5), kNoFall, {Landing(2, true), Landing(3, false)});
+  EXPECT_FALSE(v.reachable);
+  EXPECT_TRUE(v.capture);
+  EXPECT_TRUE(v.vrp_feasible);
+  EXPECT_FALSE(v.recovered_strict);
+  EXPECT_NE(v.reachable_reason.find("footstep 3 landed 0.05 m from its target"),
+            std::string::npos)
+      << v.reachable_reason;
+  EXPECT_NE(v.reachable_reason.find("3.4 m/s"), std::string::npos) << v.reachable_reason;
+}
+
+TEST(Criteria, CaptureCanFailAloneAndSaysWhy) {
+  const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});
+  std::vector<Eigen::Vector4d> rows(21, Eigen::Vector4d(0.0, 0.0, 0.0, 0.0));
+  rows[17] = {0.0, 0.15, 0.0, 0.0};  // outside the final polygon after settling
+  const Verdict v = judge.Judge(MakeLog(rows), TwoFeet(0.5), kNoFall, {Landing(2, true)});
+  EXPECT_FALSE(v.capture);
+  EXPECT_TRUE(v.vrp_feasible);  // judged: the run is long enough
+  EXPECT_TRUE(v.reachable);
+  EXPECT_FALSE(v.recovered_strict);
+  EXPECT_EQ(v.capture_reason, v.detail);
+  EXPECT_EQ(v.recovered_strict_reason, v.detail);
+}
+
+TEST(Criteria, NoneHoldsWhenFallenOrUndecided) {
+  const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});
+  for (const auto& [fell_at, t_last] : {std::pair<double, double>{0.3, 0.5}, {kNoFall, 1.5}}) {
+    const Verdict v = judge.Judge(RecoveredLog(), TwoFeet(t_last), fell_at, {Landing(2, true)});
+    EXPECT_FALSE(v.capture);
+    EXPECT_FALSE(v.vrp_feasible);
+    EXPECT_FALSE(v.reachable);
+    EXPECT_FALSE(v.recovered_strict);
+    EXPECT_EQ(v.vrp_feasible_reason, v.detail);
+    EXPECT_EQ(v.reachable_reason, v.detail);
+    EXPECT_NE(v.detail.find(std::isnan(fell_at) ? "undecided" : "fell"), std::string::npos);
+  }
 }
 
 }  // namespace
