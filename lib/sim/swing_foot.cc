@@ -179,8 +179,7 @@ void SwingFootModel::Advance(const walk::FootstepPlan& plan, double dt_s) {
 
 walk::ConvexPolygon LandedSupportPolygon(const walk::FootstepPlan& plan,
                                          const walk::SupportPhase& phase,
-                                         const SwingFootModel& swing, double d_x_m,
-                                         double d_y_m) {
+                                         const SwingFootModel& swing, double d_x_m, double d_y_m) {
   if (phase.double_support) {
     return walk::HullOfFeet(swing.Effective(plan, phase.from), swing.Effective(plan, phase.to),
                             d_x_m, d_y_m);

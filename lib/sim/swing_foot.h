@@ -45,8 +45,8 @@ constexpr double kSwingSubStep_s = 1e-3;
 // One axis, one step of h seconds of the time-optimal motion from (x, v)
 // to rest at `target` with |v| ≤ V, |a| ≤ A (v is first clamped to ±V).
 // Exact for a constant target; lands on (target, 0) when it arrives within h.
-void TimeOptimalAxisStep(double target_m, double h_s, const walk::SwingLimits& limits,
-                         double* x_m, double* v_mps);
+void TimeOptimalAxisStep(double target_m, double h_s, const walk::SwingLimits& limits, double* x_m,
+                         double* v_mps);
 
 // A footstep that landed during the run.
 struct LandedFootstep {
@@ -54,7 +54,7 @@ struct LandedFootstep {
   Eigen::Vector2d commanded = Eigen::Vector2d::Zero();  // target at touch-down [m]
   Eigen::Vector2d foot = Eigen::Vector2d::Zero();       // swing foot at touch-down [m]
   Eigen::Vector2d landed = Eigen::Vector2d::Zero();     // where the footstep is [m]
-  bool reached = false;        // |foot − commanded| ≤ kReachedTolerance_m
+  bool reached = false;  // |foot − commanded| ≤ kReachedTolerance_m
   double t_lift_off_s = 0, t_touch_down_s = 0, swing_duration_s = 0;
   // max over the stance-frame axes of walk::RestToRestPeakSpeed(commanded −
   // lift-off position, swing duration, A): the smallest peak speed any
@@ -79,8 +79,7 @@ class SwingFootModel {
   // with landed = foot when teleport is false, else = commanded); then a
   // single support that has begun lifts its swing foot off. Idempotent for
   // one t and plan. No heap allocation once `plan` fits the capacity.
-  bool Update(const walk::FootstepPlan& plan, double t_s, bool teleport,
-              LandedFootstep* landing);
+  bool Update(const walk::FootstepPlan& plan, double t_s, bool teleport, LandedFootstep* landing);
 
   // Moves the swing foot over dt toward the current target of `plan`.
   void Advance(const walk::FootstepPlan& plan, double dt_s);
@@ -97,19 +96,18 @@ class SwingFootModel {
 
   walk::SwingLimits limits_;
   SwingFootState state_;
-  int stance_ = -1;             // stance foot of the active swing
-  int last_swung_stance_ = 0;   // single supports already swung (stance ≤ this)
+  int stance_ = -1;            // stance foot of the active swing
+  int last_swung_stance_ = 0;  // single supports already swung (stance ≤ this)
   double t_lift_off_s_ = 0;
   Eigen::Vector2d lift_off_ = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2d> landed_;     // per plan index
-  std::vector<unsigned char> has_landed_;   // per plan index
+  std::vector<Eigen::Vector2d> landed_;    // per plan index
+  std::vector<unsigned char> has_landed_;  // per plan index
 };
 
 // The support polygon of `phase` with every landed footstep where it landed.
 walk::ConvexPolygon LandedSupportPolygon(const walk::FootstepPlan& plan,
                                          const walk::SupportPhase& phase,
-                                         const SwingFootModel& swing, double d_x_m,
-                                         double d_y_m);
+                                         const SwingFootModel& swing, double d_x_m, double d_y_m);
 
 }  // namespace steplab::sim
 

@@ -26,9 +26,9 @@ struct RobotParams {
   double double_support_fraction = 0.2;
   // Swing-foot limits per axis of the stance foot's frame (walk/swing_reach.h):
   // the largest speed and acceleration a swing foot reaches. Not given by the
-  // seed or the papers; chosen for an HRP-4-class robot so that the seed's
-  // nominal steps (0.35 m of foot travel in 0.35 s of single support) use
-  // about half of the reach (docs/plant-and-scenarios.md, "Swing foot").
+  // seed or the papers: assumptions for an HRP-4-class robot that admit the
+  // seed's nominal steps with margin (walk/robot.cc; docs/plant-and-scenarios.md,
+  // "Swing foot").
   double max_swing_speed_mps = 3.0;
   double max_swing_acceleration_mps2 = 20.0;
 

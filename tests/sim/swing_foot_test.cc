@@ -127,8 +127,7 @@ TEST(SwingFootModel, AReachableTargetIsReachedAtRest) {
   EXPECT_NEAR(l.t_lift_off_s, 0.62, 0.01 + 1e-9);
   EXPECT_NEAR(l.t_touch_down_s, 0.98, 0.01 + 1e-9);
   EXPECT_NEAR(l.swing_duration_s, l.t_touch_down_s - l.t_lift_off_s, 1e-15);
-  EXPECT_NEAR(l.needed_speed_mps, walk::RestToRestPeakSpeed(0.3, l.swing_duration_s, 20.0),
-              1e-15);
+  EXPECT_NEAR(l.needed_speed_mps, walk::RestToRestPeakSpeed(0.3, l.swing_duration_s, 20.0), 1e-15);
   // Lifts off at rest from footstep 0; at rest on the target before touch-down.
   const SwingFootState* first = nullptr;
   const SwingFootState* last = nullptr;
@@ -325,7 +324,7 @@ TEST(SimulateSwing, ATouchDownMovedToNowLandsWhereTheFootIs) {
   const LandedFootstep& l = r.landings[0];
   EXPECT_EQ(l.t_touch_down_s, controller.t_moved_);
   EXPECT_EQ(l.landed, controller.foot_when_moved_);
-  EXPECT_GT(l.landed.x(), 0.05);  // under way (0.18 s of a 0.245 s motion) ...
+  EXPECT_GT(l.landed.x(), 0.05);        // under way (0.18 s of a 0.245 s motion) ...
   EXPECT_LT(l.landed.x(), 0.3 - 0.01);  // ... but not there
   EXPECT_FALSE(l.reached);
   ASSERT_EQ(controller.calls.size(), 1u);

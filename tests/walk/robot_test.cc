@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
+
+#include "walk/swing_reach.h"
 
 namespace steplab::walk {
 namespace {
@@ -33,6 +36,23 @@ TEST(RobotPreset, Tro2020MatchesIsMpcSectionVIII) {
   EXPECT_DOUBLE_EQ(p.d_ay_m, 0.07);
   EXPECT_DOUBLE_EQ(p.ell_m, 0.18);
   EXPECT_DOUBLE_EQ(p.double_support_fraction, 0.2);  // 60/40 single/double
+}
+
+// The swing limits admit the seed's nominal swing, 0.348 m (two steps of
+// 0.174 m) in 0.348 s of single support (0.58 s steps, 40 % double support),
+// at rest at both ends: it needs 1.2 m/s at 20 m/s² and at least 4d/T².
+TEST(RobotPreset, SwingLimitsAdmitTheSeedsNominalSwing) {
+  const double d = 2 * 0.174, t_single = 0.6 * 0.58;
+  for (const std::string& name : RobotPresetNames()) {
+    const RobotParams p = RobotPreset(name);
+    EXPECT_EQ(p.max_swing_speed_mps, 3.0) << name;
+    EXPECT_EQ(p.max_swing_acceleration_mps2, 20.0) << name;
+    EXPECT_GT(p.max_swing_acceleration_mps2, 4 * d / (t_single * t_single)) << name;
+    const double needed = RestToRestPeakSpeed(d, t_single, p.max_swing_acceleration_mps2);
+    EXPECT_NEAR(needed, 1.21, 0.01) << name;
+    EXPECT_GT(p.max_swing_speed_mps, 2 * needed) << name;
+    EXPECT_LE(TimeToRest(d, 0.0, SwingLimitsOf(p)), t_single) << name;
+  }
 }
 
 TEST(RobotPreset, UnknownNameListsKnownOnes) {
