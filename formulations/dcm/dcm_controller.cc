@@ -1,8 +1,10 @@
 #include "dcm/dcm_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
+#include <string>
 
 #include "walk/support_polygon.h"
 
@@ -30,9 +32,13 @@ enum LogColumn {
 };
 
 const char* const kLogColumnNames[kNumLogColumns] = {
-    "dcm_ref_x",     "dcm_ref_y",        "vrp_ref_x",        "vrp_ref_y",     "dcm_error_m",
-    "vrp_outside_m", "stance",           "adapter_solved",   "adapter_step_x", "adapter_step_y",
-    "dcm_eos_x",     "dcm_eos_y",        "adapted_impact_t", "adapter_sigma", "replanned"};
+    "dcm_ref_x",     "dcm_ref_y", "vrp_ref_x",        "vrp_ref_y",      "dcm_error_m",
+    "vrp_outside_m", "stance",    "adapter_solved",   "adapter_step_x", "adapter_step_y",
+    "dcm_eos_x",     "dcm_eos_y", "adapted_impact_t", "adapter_sigma",  "replanned"};
+
+// A touch-down this much earlier than the swing foot needs counts as one it
+// cannot make [s].
+constexpr double kReachTolerance_s = 1e-6;
 
 bool Finite(const StepAdapterResult& r) {
   return r.next_step.allFinite() && r.dcm_eos.allFinite() && std::isfinite(r.next_impact_s) &&
@@ -65,8 +71,7 @@ DcmController::DcmController(const walk::RobotParams& robot, const walk::Footste
   if (settings.adapt_steps) {
     adapter_ = std::make_unique<StepAdapter>(omega_, settings.adapter, std::move(solver));
     if (settings.later_steps == LaterSteps::kPlanner && !planner_) {
-      throw std::invalid_argument(
-          "DcmController: later_steps = planner needs a LaterStepsPlanner");
+      throw std::invalid_argument("DcmController: later_steps = planner needs a LaterStepsPlanner");
     }
   }
   reference_.Generate(plan_);
@@ -78,17 +83,12 @@ std::vector<std::string> DcmController::LogColumns() const {
   return std::vector<std::string>(kLogColumnNames, kLogColumnNames + kNumLogColumns);
 }
 
-void DcmController::ApplyAdaptation(int k, const StepAdapterResult& res) {
-  walk::Footstep& next = plan_.steps[k + 1];
-  const Eigen::Vector2d dp = res.next_step - next.position;
-  const double dt = res.next_impact_s - next.t_impact_s;
-  next.position = res.next_step;
-  next.t_impact_s = res.next_impact_s;
-  bool shift = settings_.later_steps == LaterSteps::kShift;
+void DcmController::FollowLaterSteps(int last_kept, const Eigen::Vector2d& dp, double dt) {
+  bool shift = settings_.later_steps == LaterSteps::kShift || !planner_;
   if (!shift) {
     try {
-      walk::FootstepPlan replanned = planner_(plan_, k + 1);
-      if (replanned.size() < k + 2) throw std::runtime_error("replanned plan too short");
+      walk::FootstepPlan replanned = planner_(plan_, last_kept);
+      if (replanned.size() < last_kept + 1) throw std::runtime_error("replanned plan too short");
       plan_.steps.assign(replanned.steps.begin(), replanned.steps.end());
     } catch (const std::exception&) {
       ++stats_.planner_failures;
@@ -96,17 +96,42 @@ void DcmController::ApplyAdaptation(int k, const StepAdapterResult& res) {
     }
   }
   if (shift) {
-    for (int j = k + 2; j < plan_.size(); ++j) {
+    for (int j = last_kept + 1; j < plan_.size(); ++j) {
       plan_.steps[j].position += dp;
       plan_.steps[j].t_impact_s += dt;
     }
   }
+}
+
+void DcmController::ApplyAdaptation(int k, const StepAdapterResult& res) {
+  walk::Footstep& next = plan_.steps[k + 1];
+  const Eigen::Vector2d dp = res.next_step - next.position;
+  const double dt = res.next_impact_s - next.t_impact_s;
+  next.position = res.next_step;
+  next.t_impact_s = res.next_impact_s;
+  FollowLaterSteps(k + 1, dp, dt);
   reference_.Regenerate(plan_, k, res.dcm_eos);
   ++stats_.replans;
 }
 
-void DcmController::Step(const sim::PlantState& state, sim::ControlCommand* command,
-                         double* log) {
+void DcmController::OnFootstepLanded(int step, const Eigen::Vector2d& position) {
+  if (step < 0 || step >= plan_.size() || !position.allFinite()) {
+    throw std::invalid_argument("DcmController::OnFootstepLanded: step " + std::to_string(step) +
+                                " outside the plan or a non-finite position");
+  }
+  walk::Footstep& landed = plan_.steps[step];
+  const Eigen::Vector2d dp = position - landed.position;
+  if (dp.isZero(0.0)) return;
+  landed.position = position;
+  FollowLaterSteps(step, dp, 0.0);
+  if (plan_.size() >= 3) {
+    reference_.Regenerate(plan_, std::clamp(step, 1, plan_.size() - 2));
+  }
+  if (snapshot_.stance >= step) snapshot_.stance = -1;  // retake its nominal values
+  ++stats_.footsteps_relocated;
+}
+
+void DcmController::Step(const sim::PlantState& state, sim::ControlCommand* command, double* log) {
   const double t = state.t_s;
   command->status = model::SolveStatus::kNotSolved;
   command->solver_status = "";
@@ -137,18 +162,34 @@ void DcmController::Step(const sim::PlantState& state, sim::ControlCommand* comm
     in.next_step_nominal = snapshot_.next_step;
     in.dcm_eos_nominal = snapshot_.dcm_eos;
     in.next_impact_nominal_s = snapshot_.next_impact_s;
+    const sim::SwingFootState& swing = state.swing;
+    in.swing_measured = swing.active && swing.target_step == k + 1;
+    in.swing_position = in.swing_measured ? swing.position : plan_.steps[k - 1].position;
+    in.swing_velocity = in.swing_measured ? swing.velocity : Eigen::Vector2d::Zero();
     const StepAdapterResult& res = adapter_->Solve(in);
     ++stats_.adapter_solves;
-    if (res.timing_fixed) ++stats_.timing_fixed_ticks;
+    if (res.window_empty) ++stats_.window_empty_ticks;
+    if (res.reach_raised_timing) ++stats_.reach_raised_ticks;
+    if (res.reach_overrides_kinematic) ++stats_.reach_override_ticks;
+    if (res.reach_shortfall_s > kReachTolerance_s) ++stats_.reach_unresolved_ticks;
+    stats_.max_reach_shortfall_s = std::max(stats_.max_reach_shortfall_s, res.reach_shortfall_s);
     if (res.solve_time_s > stats_.max_solve_time_s) stats_.max_solve_time_s = res.solve_time_s;
     command->status = res.status;
     command->solver_status = res.solver_status;
     command->solve_time_us = 1e6 * res.solve_time_s;
     if (model::IsSuccess(res.status) && Finite(res)) {
       solved = true;
-      const ReplanDecision d = DecideReplan(
-          settings_.replan, plan_.steps[k + 1].position, res.next_step, reference_.xi_eos(k),
-          res.dcm_eos, plan_.steps[k + 1].t_impact_s, res.next_impact_s);
+      ReplanDecision d = DecideReplan(settings_.replan, plan_.steps[k + 1].position, res.next_step,
+                                      reference_.xi_eos(k), res.dcm_eos,
+                                      plan_.steps[k + 1].t_impact_s, res.next_impact_s);
+      // The seed's rule knows no swing foot: a planned step the foot cannot
+      // make by its touch-down is replaced, however small the change.
+      if (!d.replan &&
+          adapter_->ReachShortfall(plan_.steps[k + 1].position, plan_.steps[k + 1].t_impact_s) >
+              kReachTolerance_s) {
+        d.replan = true;
+        ++stats_.reach_forced_replans;
+      }
       if (d.replan) {
         ApplyAdaptation(k, res);
         replanned = true;

@@ -5,14 +5,15 @@
 //     solve the step adapter QP (step_adapter.h) with the measured DCM and, as
 //     r₁, the VRP the simplified model control commands now on the current
 //     reference (in single support the reference VRP is the foot centre, so
-//     r₁ differs from it by K(ξ − ξ_ref) only), against the nominal next step, ξ^eos and impact time taken
-//     when this single support began. If the solution moves the next footstep
-//     or its ξ^eos by more than 0.01 m or its impact by more than 0.01 s with
-//     respect to the current plan (replanning_rule.h), replan: footstep k+1
-//     and its impact become the adapter's, the later footsteps are replanned
-//     from it (the footstep planner, or shifted by the same displacement and
-//     time change: DcmSettings::later_steps), and the DCM reference is
-//     regenerated from step k with ξ_k^eos = r_T + γ_T (dcm_reference.h).
+//     r₁ differs from it by K(ξ − ξ_ref) only), against the nominal next step, ξ^eos and impact
+//     time taken when this single support began. If the solution moves the next footstep or its
+//     ξ^eos by more than 0.01 m or its impact by more than 0.01 s with respect to the current plan
+//     (replanning_rule.h), replan: footstep k+1 and its impact become the adapter's, the later
+//     footsteps are replanned from it (the footstep planner, or shifted by the same displacement
+//     and time change: DcmSettings::later_steps), and the DCM reference is regenerated from step k
+//     with ξ_k^eos = r_T + γ_T (dcm_reference.h). With swing_reach, a planned step the swing foot
+//     cannot make by its touch-down (StepAdapter::ReachShortfall) is replanned whatever the
+//     thresholds.
 //  2. VRP command from the reference, r = ξ_ref − ξ̇_ref/ω + K(ξ − ξ_ref)
 //     (simplified_model_control.h; by default with the feedforward's exact
 //     zero-order-hold equivalent over the control period), held constant
@@ -21,6 +22,11 @@
 //     support polygon of the (possibly new) plan at t (vrp_monitor.h). The
 //     controller never saturates the VRP itself; in physical plant mode the
 //     plant projects it onto the support polygon (sim/plant.h).
+//
+// The adapter sees the measured swing foot (PlantState::swing, when it is
+// active and lands as footstep k+1) or, without one, footstep k−1 as the
+// lift-off point (step_adapter.h, "Swing reach"). Executed footsteps that
+// landed elsewhere than planned replace the plan's (OnFootstepLanded).
 //
 // Solver failures: the solve's status goes into the command (and the log);
 // the fallback is to keep the current plan (the last accepted adapter
@@ -59,12 +65,18 @@ using LaterStepsPlanner =
 struct DcmControllerStats {
   int ticks = 0;
   int adapter_solves = 0;
-  int adapter_failures = 0;      // solves whose status was not a success
-  int replans = 0;               // ticks where the replanning rule fired
-  int timing_fixed_ticks = 0;    // the timing window was empty (step_adapter.h)
-  int planner_failures = 0;      // later steps shifted because the planner threw
-  double max_dcm_error_m = 0;    // max ‖ξ − ξ_ref‖ at the start of a tick
-  double sum_sq_dcm_error = 0;   // for the RMS
+  int adapter_failures = 0;          // solves whose status was not a success
+  int replans = 0;                   // ticks where the replanning rule fired
+  int window_empty_ticks = 0;        // T_lo > T_hi: T = T_lo, beyond T_max (step_adapter.h)
+  int reach_raised_ticks = 0;        // the swing reach raised the earliest touch-down
+  int reach_override_ticks = 0;      // the reach box and the kinematic region were disjoint
+  int reach_unresolved_ticks = 0;    // touch-down still earlier than the swing needs
+  double max_reach_shortfall_s = 0;  // largest such shortfall
+  int reach_forced_replans = 0;      // replans because the plan's step was out of reach
+  int footsteps_relocated = 0;       // OnFootstepLanded calls that moved a footstep
+  int planner_failures = 0;          // later steps shifted because the planner threw
+  double max_dcm_error_m = 0;        // max ‖ξ − ξ_ref‖ at the start of a tick
+  double sum_sq_dcm_error = 0;       // for the RMS
   double max_solve_time_s = 0;
   double rms_dcm_error_m() const;
 };
@@ -83,6 +95,14 @@ class DcmController : public sim::Controller {
   void Step(const sim::PlantState& state, sim::ControlCommand* command,
             double* log_values) override;
   const walk::FootstepPlan& plan() const override { return plan_; }
+  // The executed footstep: footstep `step` of plan() is moved to `position`
+  // (a landing somewhere other than planned), the later footsteps follow the
+  // later_steps policy (replanned from it, or shifted by the same
+  // displacement), and the DCM reference is regenerated from it with the
+  // recursion (from step N−2 when it is the last footstep). A landing at the
+  // planned position changes nothing. Throws std::invalid_argument for a
+  // step outside [0, N) or a non-finite position.
+  void OnFootstepLanded(int step, const Eigen::Vector2d& position) override;
 
   const walk::FootstepPlan& nominal_plan() const { return nominal_; }
   const DcmReference& reference() const { return reference_; }
@@ -102,6 +122,10 @@ class DcmController : public sim::Controller {
     double next_impact_s = 0;
   };
   void ApplyAdaptation(int stance, const StepAdapterResult& result);
+  // Footstep `last_kept` + 1 onwards after footstep last_kept moved by dp and
+  // its impact by dt: the planner, or shift them (kShift, no planner, or the
+  // planner failed).
+  void FollowLaterSteps(int last_kept, const Eigen::Vector2d& dp, double dt);
 
   walk::RobotParams robot_;
   DcmSettings settings_;

@@ -37,6 +37,9 @@ DcmSettings DefaultDcmSettings(const walk::RobotParams& robot) {
   s.adapter.t_min_s = robot.t_min_s;
   s.adapter.t_max_s = robot.t_max_s;
   s.adapter.kinematic_half_box_m = Eigen::Vector2d(robot.d_ax_m, robot.d_ay_m);
+  s.adapter.ell_m = robot.ell_m;
+  s.adapter.stance_box_m = Eigen::Vector2d(robot.d_ax_m, robot.d_ay_m);
+  s.adapter.swing_limits = walk::SwingLimitsOf(robot);
   return s;
 }
 
@@ -72,20 +75,21 @@ DcmSettings ParseDcmSettings(scenario::YamlReader& r, const walk::RobotParams& r
 
   scenario::YamlReader a = r.Child("step_adapter");
   s.adapt_steps = a.Bool("enabled", true);
-  s.adapter.form = ParseAdapterForm(
-      a.String("form", ToString(s.adapter.form), {"mean_zmp", "constant_zmp"}));
+  s.adapter.form =
+      ParseAdapterForm(a.String("form", ToString(s.adapter.form), {"mean_zmp", "constant_zmp"}));
+  s.adapter.kinematic_region = ParseKinematicRegion(
+      a.String("kinematic_region", ToString(s.adapter.kinematic_region), {"stance", "nominal"}));
+  s.adapter.swing_reach = a.Bool("swing_reach", s.adapter.swing_reach);
   const StepAdapterSettings& d = s.adapter;
-  const std::vector<double> w =
-      a.Vector("weights",
-               {d.weight_step.x(), d.weight_step.y(), d.weight_offset.x(), d.weight_offset.y(),
-                d.weight_timing},
-               5, 1e-12, 1e12);
+  const std::vector<double> w = a.Vector("weights",
+                                         {d.weight_step.x(), d.weight_step.y(), d.weight_offset.x(),
+                                          d.weight_offset.y(), d.weight_timing},
+                                         5, 1e-12, 1e12);
   s.adapter.weight_step = Eigen::Vector2d(w[0], w[1]);
   s.adapter.weight_offset = Eigen::Vector2d(w[2], w[3]);
   s.adapter.weight_timing = w[4];
-  const std::vector<double> box =
-      a.Vector("kinematic_box", {d.kinematic_half_box_m.x(), d.kinematic_half_box_m.y()}, 2, 0.0,
-               10.0);
+  const std::vector<double> box = a.Vector(
+      "kinematic_box", {d.kinematic_half_box_m.x(), d.kinematic_half_box_m.y()}, 2, 0.0, 10.0);
   s.adapter.kinematic_half_box_m = Eigen::Vector2d(box[0], box[1]);
   s.adapter.t_min_s = a.Double("t_min", d.t_min_s, 0.0, 10.0, /*open_min=*/true);
   s.adapter.t_max_s = a.Double("t_max", d.t_max_s, 0.0, 10.0, /*open_min=*/true);

@@ -12,7 +12,12 @@
 //         enabled: true
 //         form: mean_zmp             # mean_zmp (seed Eq. 21) | constant_zmp (Khadiv)
 //         weights: [100, 100, 500, 500, 0.01]  # H = diag(α₁x, α₁y, α₂x, α₂y, α₃)
-//         kinematic_box: [0.5, 0.05] # |r_T − r_T,nom| per axis [m] (robot d_a,x, d_a,y)
+//         kinematic_region: stance   # stance: IS-MPC's box, |r_T − (0, ±ℓ)| ≤ d_a/2 in
+//                                    # the stance frame (robot ℓ, d_a,x, d_a,y) |
+//                                    # nominal: |r_T − r_T,nom| ≤ kinematic_box (seed)
+//         kinematic_box: [0.5, 0.05] # nominal region only: per axis [m] (robot d_a,x, d_a,y)
+//         swing_reach: true          # touch-down reachable by the swing foot (robot's
+//                                    # max_swing_*; step_adapter.h) | false (seed)
 //         t_min: 0.2                 # step duration bounds [s] (robot T_min, T_max)
 //         t_max: 0.65
 //       replanning:
@@ -53,7 +58,8 @@ struct DcmSettings {
   model::SolverOptions solver_options;
 };
 
-// The seed's settings with the robot's T_min, T_max and d_a box.
+// The seed's settings with the robot's T_min, T_max, ℓ, d_a box and swing
+// limits.
 DcmSettings DefaultDcmSettings(const walk::RobotParams& robot);
 
 // Throws scenario::InputError ("<where>: <key>: expected ...") for an invalid

@@ -11,20 +11,48 @@
 //   min  α₁‖r_T − r_T,nom‖² + α₂‖γ_T − γ_nom‖² + α₃(σ − e^{ωT_nom})²   (Eq. 22)
 //        (α₁, α₂ may differ per axis: H = diag(α₁x, α₁y, α₂x, α₂y, α₃))
 //   s.t. r_T + γ_T + (m − ξ₀) σ = m                 "dcm_eos_identity" (Eq. 21)
-//        r_T,nom − h ≤ r_T ≤ r_T,nom + h             "kinematic_box"    (Eq. 24)
-//        e^{ωT_lo} ≤ σ ≤ e^{ωT_hi}                    "step_timing"      (Eq. 24)
+//        r_lo ≤ r_T ≤ r_hi                           "kinematic_box"    (Eq. 24)
+//        σ_lo ≤ σ ≤ σ_hi                             "step_timing"      (Eq. 24)
 // with ξ₀ the measured DCM and m the mean ZMP of the remaining single support:
 //  * AdapterForm::kMeanZmp (the seed's Eq. 21): the ZMP moves exponentially
 //    (Eq. 12) from r₁, the VRP applied now, to r₂, the ZMP planned at the end
 //    of single support (the stance foot centre); m = (r₁ + r₂)/2.
 //  * AdapterForm::kConstantZmp (Khadiv et al.): the ZMP stays at r₀ = r₂,
 //    m = r₀ (the special case r₁ = r₂ = r₀).
+//
+// Kinematic region [r_lo, r_hi] (seed Table 2: d_a,x, d_a,y):
+//  * KinematicRegion::kStance (default; IS-MPC's "kinematic" rows): the
+//    d_a,x × d_a,y box centred at (0, ±ℓ) in the stance frame, i.e.
+//    |r_T − (0, ±ℓ)| ≤ d_a/2 per axis, +ℓ when the next foot is a left one.
+//  * KinematicRegion::kNominal (the seed's words, "maximum allowed distances
+//    from the nominal quantities"): |r_T − r_T,nom| ≤ h per axis.
+//
+// Timing window, with e = t − t_k the time since the stance foot landed and
+// f the double-support fraction: T_hi = T_max − e, T_lo = max(T_min − e,
+// f·e/(1−f)); the second term keeps the next impact's double support,
+// f·(e + T), from starting in the past. If T_lo > T_hi (the step has been
+// stretched to T_max) the window is the single point T = T_lo, the earliest
+// allowed landing, exceeding T_max as little as possible (window_empty).
+//
+// Swing reach (settings.swing_reach; walk/swing_reach.h; not in the papers,
+// whose only limits are the box and T_min, T_max). Touch-down is the end of
+// single support, t + (1−f)T − f·e, so the swing has τ(T) = (1−f)T − f·e
+// from the measured swing foot (position p, velocity v). Without a
+// measurement the foot is taken to have lifted off at rest from footstep
+// k−1 (p, v = 0) at the start of single support, t_k + f(e + T): then
+// τ(T) = (1−2f)(e + T). In both cases τ(T) = a·T + b.
+//  (a) r_T is also inside the reach box of the foot at the latest allowed
+//      touch-down, τ(T_hi) (ReachAtRest); where on an axis the reach box and
+//      the kinematic region do not meet, r_T is fixed at the reach box's end
+//      nearest the region (physics wins; reach_overrides_kinematic).
+//  (b) the touch-down is never earlier than the foot can be there at rest:
+//      T ≥ T_req(r_T) = (TimeToRest(r_T − p, v) − b)/a. T_req depends on the
+//      solution, so: solve, and while T < T_req(r_T) raise σ_lo to e^{ωT_req}
+//      and solve again (at most max_reach_solves solves). By (a), T_req ≤
+//      T_hi unless the foot cannot stop by T_hi; then σ_hi is raised too.
+//
 // The bounds are rows, not variable bounds, so that the per-tick update is
-// allocation-free (LinearConstraint::mutable_lower/upper). Timing window, with
-// e = t − t_k the time since the stance foot landed and f the double-support
-// fraction: T_hi = T_max − e, T_lo = max(T_min − e, f·e/(1−f)); the second
-// term keeps the next impact's double support, f·(e + T), from starting in the
-// past. If T_lo > T_hi the timing is fixed at the nominal T (flagged).
+// allocation-free (LinearConstraint::mutable_lower/upper).
 //
 // Outputs: the next footstep r_T, its end-of-step DCM ξ^eos = r_T + γ_T, and
 // the next impact t + ln(σ)/ω (world frame).
@@ -39,6 +67,7 @@
 #include "model/solution.h"
 #include "model/solver.h"
 #include "walk/footstep_plan.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::dcm {
 
@@ -47,50 +76,77 @@ const char* ToString(AdapterForm form);  // "mean_zmp" | "constant_zmp"
 // Throws std::invalid_argument for any other name.
 AdapterForm ParseAdapterForm(const std::string& name);
 
+enum class KinematicRegion { kStance, kNominal };
+const char* ToString(KinematicRegion region);  // "stance" | "nominal"
+// Throws std::invalid_argument for any other name.
+KinematicRegion ParseKinematicRegion(const std::string& name);
+
 struct StepAdapterSettings {
   // H = diag(α₁, α₂, α₃) of seed Eq. 23, per axis of the stance frame.
   Eigen::Vector2d weight_step = Eigen::Vector2d(100.0, 100.0);    // α₁ [1/m²]
   Eigen::Vector2d weight_offset = Eigen::Vector2d(500.0, 500.0);  // α₂ [1/m²]
   double weight_timing = 0.01;                                    // α₃ [-]
-  // h: |r_T − r_T,nom| ≤ h per axis of the stance frame [m] (the seed's d_a,x,
-  // d_a,y: "the maximum allowed distances from the nominal quantities").
+  KinematicRegion kinematic_region = KinematicRegion::kStance;
+  // kStance: the robot's ℓ and (d_a,x, d_a,y), the box's full sizes [m].
+  double ell_m = 0.2;
+  Eigen::Vector2d stance_box_m = Eigen::Vector2d(0.5, 0.05);
+  // kNominal: h, |r_T − r_T,nom| ≤ h per axis of the stance frame [m] (the
+  // seed's d_a,x, d_a,y: "the maximum allowed distances from the nominal
+  // quantities").
   Eigen::Vector2d kinematic_half_box_m = Eigen::Vector2d(0.5, 0.05);
   double t_min_s = 0.2;   // shortest step, impact to impact
   double t_max_s = 0.65;  // longest step
   AdapterForm form = AdapterForm::kMeanZmp;
+  // Reachable touch-down (above); false: the seed's adapter.
+  bool swing_reach = true;
+  walk::SwingLimits swing_limits;  // the robot's (walk::SwingLimitsOf)
+  int max_reach_solves = 6;        // solves per tick with swing_reach (≥ 1)
 };
 
 // Throws std::invalid_argument naming the field (prefixed by `where`) when a
-// weight is not finite and > 0, h is negative or not finite, or not
-// 0 < t_min < t_max.
+// weight is not finite and > 0, h, ℓ or the stance box are negative or not
+// finite, not 0 < t_min < t_max, the swing limits are not finite and > 0,
+// or max_reach_solves < 1.
 void ValidateStepAdapterSettings(const StepAdapterSettings& settings,
                                  const std::string& where = "step adapter");
 
 // The data of one tick (world frame).
 struct StepAdapterInput {
-  walk::Footstep stance;          // the stance foot k (t_impact_s = t_k)
-  double t_s = 0;                 // now
+  walk::Footstep stance;  // the stance foot k (t_impact_s = t_k)
+  double t_s = 0;         // now
   double double_support_fraction = 0.2;
-  Eigen::Vector2d current_vrp = Eigen::Vector2d::Zero();    // r₁ [m]
-  Eigen::Vector2d end_of_ss_zmp = Eigen::Vector2d::Zero();  // r₂ (= r₀) [m]
-  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();            // ξ₀ measured [m]
+  Eigen::Vector2d current_vrp = Eigen::Vector2d::Zero();        // r₁ [m]
+  Eigen::Vector2d end_of_ss_zmp = Eigen::Vector2d::Zero();      // r₂ (= r₀) [m]
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();                // ξ₀ measured [m]
   Eigen::Vector2d next_step_nominal = Eigen::Vector2d::Zero();  // r_T,nom [m]
   Eigen::Vector2d dcm_eos_nominal = Eigen::Vector2d::Zero();    // ξ^eos_nom [m]
   double next_impact_nominal_s = 0;                             // t + T_nom
+  // The swing foot (swing_reach): measured (sim::SwingFootState, world), or
+  // else swing_position is footstep k−1's position and velocity is ignored.
+  bool swing_measured = false;
+  Eigen::Vector2d swing_position = Eigen::Vector2d::Zero();  // [m]
+  Eigen::Vector2d swing_velocity = Eigen::Vector2d::Zero();  // [m/s]
 };
 
 struct StepAdapterResult {
   model::SolveStatus status = model::SolveStatus::kNotSolved;
   const char* solver_status = "";
-  double solve_time_s = 0;  // wall time of solver->Solve
+  double solve_time_s = 0;                               // wall time of solver->Solve
   Eigen::Vector2d next_step = Eigen::Vector2d::Zero();   // r_T [m], world
   Eigen::Vector2d dcm_offset = Eigen::Vector2d::Zero();  // γ_T [m], world axes
   Eigen::Vector2d dcm_eos = Eigen::Vector2d::Zero();     // r_T + γ_T [m], world
   double sigma = 1;
-  double remaining_time_s = 0;  // ln(σ)/ω
-  double next_impact_s = 0;     // t + ln(σ)/ω
-  double sigma_min = 1, sigma_max = 1;  // the window used
-  bool timing_fixed = false;  // the window was empty: T fixed at the nominal
+  double remaining_time_s = 0;          // ln(σ)/ω
+  double next_impact_s = 0;             // t + ln(σ)/ω
+  double sigma_min = 1, sigma_max = 1;  // the window of the last solve
+  bool window_empty = false;            // T_lo > T_hi: T = T_lo (beyond T_max)
+  // Swing reach (zero / false without swing_reach):
+  int solves = 0;                          // QP solves this tick
+  bool reach_raised_timing = false;        // σ_lo was raised by (b)
+  bool reach_overrides_kinematic = false;  // (a): reach box and region disjoint
+  double swing_time_s = 0;                 // τ(T), the swing's time until touch-down
+  double swing_needed_s = 0;               // TimeToRest(r_T − p, v)
+  double reach_shortfall_s = 0;            // max(0, T_req − T) after the last solve
 };
 
 class StepAdapter {
@@ -108,8 +164,14 @@ class StepAdapter {
   // input.
   const StepAdapterResult& Solve(const StepAdapterInput& input);
 
-  // Only updates the problem's values (Solve does this first).
+  // Only updates the problem's values for the first solve (Solve does this
+  // first).
   void Update(const StepAdapterInput& input);
+
+  // With swing_reach, after Update: max(0, T_req(r) − T) [s] for a next
+  // footstep at r [m, world] landing at next_impact_s (T = next_impact − t),
+  // with this tick's swing foot; 0 without swing_reach.
+  double ReachShortfall(const Eigen::Vector2d& next_step, double next_impact_s) const;
 
   model::Problem& problem() { return problem_; }
   const model::Solution& solution() const { return solution_; }
@@ -119,6 +181,11 @@ class StepAdapter {
   double omega() const { return omega_; }
 
  private:
+  // Solves once and reads the outputs into result_.
+  void SolveOnce();
+  // TimeToRest of this tick's swing foot to a footstep at r [m, world].
+  double SwingTimeNeeded(const Eigen::Vector2d& next_step) const;
+
   double omega_;
   StepAdapterSettings settings_;
   std::unique_ptr<model::Solver> solver_;
@@ -132,6 +199,9 @@ class StepAdapter {
   Eigen::Matrix2d rotation_ = Eigen::Matrix2d::Identity();  // stance frame → world
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   double t_s_ = 0;
+  // Swing reach of this tick, stance frame: τ(T) = reach_a_·T + reach_b_.
+  Eigen::Vector2d swing_p_ = Eigen::Vector2d::Zero(), swing_v_ = Eigen::Vector2d::Zero();
+  double reach_a_ = 0, reach_b_ = 0;
   model::Solution solution_;
   StepAdapterResult result_;
 };

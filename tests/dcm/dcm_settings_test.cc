@@ -23,6 +23,13 @@ TEST(DcmSettings, DefaultsAreTheSeeds) {
   EXPECT_EQ(s.adapter.weight_offset, Eigen::Vector2d(500, 500));
   EXPECT_EQ(s.adapter.weight_timing, 0.01);
   EXPECT_EQ(s.adapter.kinematic_half_box_m, Eigen::Vector2d(0.5, 0.05));
+  // Matched to IS-MPC by default: the robot's stance-frame box, reachable steps.
+  EXPECT_EQ(s.adapter.kinematic_region, KinematicRegion::kStance);
+  EXPECT_EQ(s.adapter.ell_m, 0.2);
+  EXPECT_EQ(s.adapter.stance_box_m, Eigen::Vector2d(0.5, 0.05));
+  EXPECT_TRUE(s.adapter.swing_reach);
+  EXPECT_EQ(s.adapter.swing_limits.max_speed_mps, 3.0);
+  EXPECT_EQ(s.adapter.swing_limits.max_acceleration_mps2, 20.0);
   EXPECT_EQ(s.adapter.t_min_s, 0.2);
   EXPECT_EQ(s.adapter.t_max_s, 0.65);
   EXPECT_EQ(s.replan.footstep_m, 0.01);
@@ -42,7 +49,9 @@ step_adapter:
   enabled: false
   form: constant_zmp
   weights: [1, 2, 3, 4, 5]
+  kinematic_region: nominal
   kinematic_box: [0.2, 0.03]
+  swing_reach: false
   t_min: 0.3
   t_max: 0.7
 replanning: {footstep_m: 0.02, dcm_eos_m: 0.03, impact_s: 0.04, later_steps: shift}
@@ -58,7 +67,9 @@ solver_options: {max_iter: 50, tol: 1e-9, mode: fast}
   EXPECT_EQ(s.adapter.weight_step, Eigen::Vector2d(1, 2));
   EXPECT_EQ(s.adapter.weight_offset, Eigen::Vector2d(3, 4));
   EXPECT_EQ(s.adapter.weight_timing, 5);
+  EXPECT_EQ(s.adapter.kinematic_region, KinematicRegion::kNominal);
   EXPECT_EQ(s.adapter.kinematic_half_box_m, Eigen::Vector2d(0.2, 0.03));
+  EXPECT_FALSE(s.adapter.swing_reach);
   EXPECT_EQ(s.adapter.t_min_s, 0.3);
   EXPECT_EQ(s.adapter.t_max_s, 0.7);
   EXPECT_EQ(s.replan.footstep_m, 0.02);
@@ -96,6 +107,8 @@ TEST(DcmSettings, RejectsBadValuesNamingTheKey) {
   fails_with("step_adapter: {kinematic_box: [-0.1, 0.05]}", "step_adapter.kinematic_box");
   fails_with("step_adapter: {t_min: 0.7}", "step_adapter.t_min");
   fails_with("step_adapter: {form: median}", "step_adapter.form");
+  fails_with("step_adapter: {kinematic_region: box}", "step_adapter.kinematic_region");
+  fails_with("step_adapter: {swing_reach: maybe}", "step_adapter.swing_reach");
   fails_with("replanning: {impact_s: -0.01}", "replanning.impact_s");
   fails_with("replanning: {later_steps: never}", "replanning.later_steps");
   fails_with("feedforward: exact", "controller.dcm.feedforward");

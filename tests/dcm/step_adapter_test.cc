@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "model/qp_data.h"
 #include "solvers/registry.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::dcm {
 namespace {
@@ -55,6 +57,7 @@ StepAdapterInput RandomInput(std::mt19937& rng, double dcm_noise_m = 0.01) {
   in.next_step_nominal = in.stance.position + 0.17 * ahead - 0.2 * left;
   in.dcm_eos_nominal = in.next_step_nominal + 0.06 * ahead + 0.08 * left;
   in.next_impact_nominal_s = in.stance.t_impact_s + 0.58;
+  in.swing_position = in.stance.position - 0.17 * ahead - 0.2 * left;  // footstep k−1
   // Near the nominal DCM (the exponential reaching ξ^eos_nom at the impact).
   in.dcm = in.end_of_ss_zmp +
            std::exp(-kOmega * (in.next_impact_nominal_s - in.t_s)) *
@@ -200,11 +203,14 @@ TEST(StepAdapter, SolutionSatisfiesKktAndMatchesADenseSolve) {
   EXPECT_GE(checked, 15);
 }
 
-// A large disturbance drives r_T to the kinematic box; KKT still holds and
-// the dense solve with the active side added agrees.
+// kinematic_region: nominal (the seed's box around r_T,nom): a large
+// disturbance drives r_T to it; KKT still holds and the dense solve with the
+// active side added agrees.
 TEST(StepAdapter, ActiveKinematicBoxMatchesDenseSolve) {
   std::mt19937 rng(9);
   StepAdapterSettings settings;
+  settings.kinematic_region = KinematicRegion::kNominal;  // today's box around r_T,nom
+  settings.swing_reach = false;
   settings.weight_timing = 1e4;  // keep the timing: the step must absorb the push
   StepAdapter adapter(kOmega, settings, Ipopt());
   StepAdapterInput in = RandomInput(rng);
@@ -240,9 +246,9 @@ TEST(StepAdapter, KeepsTheNominalStepOnTheReference) {
     in.next_step_nominal = {0.67, -0.1};
     in.dcm_eos_nominal = {0.6, 0.02};
     in.next_impact_nominal_s = 1.58;
-    in.dcm = in.stance.position +
-             std::exp(-kOmega * (in.next_impact_nominal_s - in.t_s)) *
-                 (in.dcm_eos_nominal - in.stance.position);
+    in.swing_position = {0.33, -0.1};
+    in.dcm = in.stance.position + std::exp(-kOmega * (in.next_impact_nominal_s - in.t_s)) *
+                                      (in.dcm_eos_nominal - in.stance.position);
     const StepAdapterResult& res = adapter.Solve(in);
     ASSERT_TRUE(model::IsSuccess(res.status));
     EXPECT_LT((res.next_step - in.next_step_nominal).norm(), 1e-7);
@@ -253,9 +259,12 @@ TEST(StepAdapter, KeepsTheNominalStepOnTheReference) {
 }
 
 // A sagittal push (DCM ahead): the adapter steps further and/or earlier, and
-// the timing window follows the elapsed time.
+// the timing window follows the elapsed time (the seed's window: without the
+// swing reach, which would raise its lower end).
 TEST(StepAdapter, ReactsToASagittalPushWithinTheTimingWindow) {
-  StepAdapter adapter(kOmega, {}, Ipopt());
+  StepAdapterSettings settings;
+  settings.swing_reach = false;
+  StepAdapter adapter(kOmega, settings, Ipopt());
   StepAdapterInput in;
   in.stance.position = {0.5, 0.1};
   in.stance.t_impact_s = 1.0;
@@ -264,8 +273,9 @@ TEST(StepAdapter, ReactsToASagittalPushWithinTheTimingWindow) {
   in.next_step_nominal = {0.67, -0.1};
   in.dcm_eos_nominal = {0.6, 0.02};
   in.next_impact_nominal_s = 1.58;
-  const Eigen::Vector2d xi_nom = in.stance.position + std::exp(-kOmega * 0.33) *
-                                                          (in.dcm_eos_nominal - in.stance.position);
+  in.swing_position = {0.33, -0.1};
+  const Eigen::Vector2d xi_nom =
+      in.stance.position + std::exp(-kOmega * 0.33) * (in.dcm_eos_nominal - in.stance.position);
   in.dcm = xi_nom + Eigen::Vector2d(0.06, 0.0);
   const StepAdapterResult& res = adapter.Solve(in);
   ASSERT_TRUE(model::IsSuccess(res.status));
@@ -275,7 +285,206 @@ TEST(StepAdapter, ReactsToASagittalPushWithinTheTimingWindow) {
   EXPECT_NEAR(res.sigma_max, std::exp(kOmega * (0.65 - 0.25)), 1e-12);
   EXPECT_GE(res.sigma, res.sigma_min - 1e-8);
   EXPECT_LE(res.sigma, res.sigma_max + 1e-8);
-  EXPECT_FALSE(res.timing_fixed);
+  EXPECT_FALSE(res.window_empty);
+}
+
+std::unique_ptr<model::Solver> Dense() { return solvers::MakeSolver("dense", {}); }
+
+Eigen::Matrix2d Rotation(double yaw) {
+  Eigen::Matrix2d R;
+  R << std::cos(yaw), -std::sin(yaw), std::sin(yaw), std::cos(yaw);
+  return R;
+}
+
+// A left stance foot at (0.5, 0.1) with yaw 0.3 that landed at t = 1, now
+// t = 1 + e, the nominal next (right) footstep at (0.17, −0.2) in its frame,
+// landing at 1.58; the measured DCM on the nominal exponential plus `push`
+// (stance frame); footstep k−1 at (−0.17, −0.2).
+StepAdapterInput StanceInput(double e, const Eigen::Vector2d& push = Eigen::Vector2d::Zero()) {
+  StepAdapterInput in;
+  in.stance.position = {0.5, 0.1};
+  in.stance.yaw_rad = 0.3;
+  in.stance.foot = walk::Foot::kLeft;
+  in.stance.t_impact_s = 1.0;
+  in.t_s = 1.0 + e;
+  const Eigen::Matrix2d R = Rotation(in.stance.yaw_rad);
+  in.end_of_ss_zmp = in.current_vrp = in.stance.position;
+  in.next_step_nominal = in.stance.position + R * Eigen::Vector2d(0.17, -0.2);
+  in.dcm_eos_nominal = in.stance.position + R * Eigen::Vector2d(0.1, -0.08);
+  in.next_impact_nominal_s = 1.58;
+  in.dcm = in.stance.position +
+           std::exp(-kOmega * (in.next_impact_nominal_s - in.t_s)) *
+               (in.dcm_eos_nominal - in.stance.position) +
+           R * push;
+  in.swing_position = in.stance.position + R * Eigen::Vector2d(-0.17, -0.2);
+  return in;
+}
+
+Eigen::Vector2d Local(const StepAdapterInput& in, const Eigen::Vector2d& world) {
+  return Rotation(in.stance.yaw_rad).transpose() * (world - in.stance.position);
+}
+
+// kinematic_region: stance (default) is IS-MPC's "kinematic" box: d_a/2 around
+// (0, ±ℓ) in the stance frame, +ℓ when the next foot is a left one, whatever
+// r_T,nom is; a large push drives r_T onto its boundary.
+TEST(StepAdapter, StanceRegionIsTheIsmpcKinematicBox) {
+  StepAdapterSettings settings;
+  settings.swing_reach = false;
+  ASSERT_EQ(settings.kinematic_region, KinematicRegion::kStance);
+  const double ell = settings.ell_m;
+  const Eigen::Vector2d half = 0.5 * settings.stance_box_m;  // (0.25, 0.025)
+  StepAdapter adapter(kOmega, settings, Dense());
+  for (walk::Foot stance_foot : {walk::Foot::kLeft, walk::Foot::kRight}) {
+    StepAdapterInput in = StanceInput(0.2);
+    in.stance.foot = stance_foot;
+    in.next_step_nominal += Eigen::Vector2d(0.3, -0.4);  // does not move the region
+    adapter.Update(in);
+    const model::QpData& qp = adapter.problem().LowerToQp();
+    const int box = adapter.problem().linear_row_offset("kinematic_box");
+    const double centre_y = stance_foot == walk::Foot::kRight ? ell : -ell;
+    EXPECT_NEAR(qp.l(box), -half.x(), 1e-15);
+    EXPECT_NEAR(qp.u(box), half.x(), 1e-15);
+    EXPECT_NEAR(qp.l(box + 1), centre_y - half.y(), 1e-15);
+    EXPECT_NEAR(qp.u(box + 1), centre_y + half.y(), 1e-15);
+  }
+  // Pushed forward and outwards (to the right of a left stance foot), the
+  // timing held: r_T lands on the box's front and outer sides.
+  settings.weight_timing = 1e4;
+  StepAdapter held(kOmega, settings, Dense());
+  const StepAdapterInput in = StanceInput(0.2, Eigen::Vector2d(0.15, -0.15));
+  const StepAdapterResult& res = held.Solve(in);
+  ASSERT_TRUE(model::IsSuccess(res.status)) << res.solver_status;
+  const Eigen::Vector2d r = Local(in, res.next_step);
+  EXPECT_NEAR(r.x(), half.x(), 1e-9);
+  EXPECT_NEAR(r.y(), -ell - half.y(), 1e-9);
+  // The seed's region (nominal ± h = ±(0.5, 0.05)) lets it go further out.
+  settings.kinematic_region = KinematicRegion::kNominal;
+  StepAdapter seed(kOmega, settings, Dense());
+  const Eigen::Vector2d r_seed = Local(in, seed.Solve(in).next_step);
+  EXPECT_NEAR(r_seed.y(), -0.2 - 0.05, 1e-9);
+  EXPECT_GT(r_seed.x(), half.x() + 0.01);
+}
+
+// Near and past T_max the window stays non-empty: the landing is the earliest
+// allowed one, T_lo (never the stale nominal, here in the past), its double
+// support does not start in the past, and the window-empty case is flagged.
+TEST(StepAdapter, TimingWindowIsNeverEmptyNearTMax) {
+  StepAdapterSettings settings;
+  settings.swing_reach = false;
+  StepAdapter adapter(kOmega, settings, Dense());
+  const double f = 0.2;
+  int empty = 0;
+  for (double e : {0.45, 0.5, 0.52, 0.55, 0.6, 0.65, 0.7, 0.8}) {
+    const StepAdapterInput in = StanceInput(e, Eigen::Vector2d(-0.02, 0.0));
+    const StepAdapterResult& res = adapter.Solve(in);
+    ASSERT_TRUE(model::IsSuccess(res.status)) << "e = " << e;
+    const double T = res.remaining_time_s;
+    const double t_lo = std::max(settings.t_min_s - e, f * e / (1 - f));
+    const double t_hi = settings.t_max_s - e;
+    EXPECT_GT(T, 0.0) << e;
+    EXPECT_GE(T - f * (e + T), -1e-9) << e;  // next double support starts now or later
+    EXPECT_GE(T, t_lo - 1e-9) << e;
+    if (t_lo <= t_hi) {
+      EXPECT_FALSE(res.window_empty) << e;
+      EXPECT_LE(T, t_hi + 1e-9) << e;
+    } else {
+      ++empty;
+      EXPECT_TRUE(res.window_empty) << e;
+      EXPECT_NEAR(T, t_lo, 1e-9) << e;
+      EXPECT_NEAR(res.sigma_min, std::exp(kOmega * t_lo), 1e-12) << e;
+      EXPECT_NEAR(res.sigma_max, res.sigma_min, 0.0) << e;
+    }
+  }
+  EXPECT_EQ(empty, 5);
+}
+
+// A measured swing foot far behind the target and moving away: the touch-down
+// leaves it the time it needs to be there at rest (TimeToRest), r_T is in its
+// reach box at the latest allowed touch-down; the seed's adapter lands sooner
+// than the foot can get there.
+TEST(StepAdapter, TouchDownLeavesTheSwingFootTheTimeItNeeds) {
+  const StepAdapterSettings settings;  // swing_reach: true
+  const walk::SwingLimits& limits = settings.swing_limits;
+  const double e = 0.2, f = 0.2;
+  StepAdapterInput in = StanceInput(e, Eigen::Vector2d(0.03, 0.0));
+  const Eigen::Matrix2d R = Rotation(in.stance.yaw_rad);
+  in.swing_measured = true;
+  in.swing_position = in.stance.position + R * Eigen::Vector2d(-0.3, -0.2);
+  in.swing_velocity = R * Eigen::Vector2d(-1.0, 0.5);
+  const Eigen::Vector2d p = Local(in, in.swing_position), v(-1.0, 0.5);
+
+  StepAdapter adapter(kOmega, settings, Dense());
+  const StepAdapterResult& res = adapter.Solve(in);
+  ASSERT_TRUE(model::IsSuccess(res.status)) << res.solver_status;
+  const Eigen::Vector2d r = Local(in, res.next_step);
+  const double T = res.remaining_time_s;
+  const double swing_time = (1 - f) * T - f * e;  // until the end of single support
+  EXPECT_NEAR(res.swing_time_s, swing_time, 1e-12);
+  EXPECT_GE(swing_time, walk::TimeToRest(r - p, v, limits) - 1e-6);
+  EXPECT_TRUE(res.reach_raised_timing);
+  EXPECT_LE(res.solves, settings.max_reach_solves);
+  EXPECT_LT(res.reach_shortfall_s, 1e-6);
+  const walk::ReachBox reach =
+      walk::ReachAtRest(v, (1 - f) * (settings.t_max_s - e) - f * e, limits);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GE(r(i) - p(i), reach.lo_m(i) - 1e-9) << i;
+    EXPECT_LE(r(i) - p(i), reach.hi_m(i) + 1e-9) << i;
+  }
+
+  StepAdapterSettings seed_settings = settings;
+  seed_settings.swing_reach = false;
+  StepAdapter seed(kOmega, seed_settings, Dense());
+  const StepAdapterResult& s = seed.Solve(in);
+  ASSERT_TRUE(model::IsSuccess(s.status));
+  const double seed_swing_time = (1 - f) * s.remaining_time_s - f * e;
+  EXPECT_LT(seed_swing_time, walk::TimeToRest(Local(in, s.next_step) - p, v, limits) - 0.05);
+}
+
+// Without a measured swing foot: the foot lifts off at rest from footstep
+// k−1 at the start of single support, so the single support, (1−2f)(e + T),
+// covers the rest-to-rest time to r_T.
+TEST(StepAdapter, UnmeasuredSwingLiftsOffAtRestFromTheStepBefore) {
+  StepAdapter adapter(kOmega, {}, Dense());
+  const double e = 0.15, f = 0.2;
+  StepAdapterInput in = StanceInput(e, Eigen::Vector2d(0.04, 0.0));
+  in.swing_position =
+      in.stance.position + Rotation(in.stance.yaw_rad) * Eigen::Vector2d(-0.45, -0.2);
+  const StepAdapterResult& res = adapter.Solve(in);
+  ASSERT_TRUE(model::IsSuccess(res.status));
+  const Eigen::Vector2d d = Local(in, res.next_step) - Local(in, in.swing_position);
+  const double single_support = (1 - 2 * f) * (e + res.remaining_time_s);
+  EXPECT_NEAR(res.swing_time_s, single_support, 1e-12);
+  EXPECT_TRUE(res.reach_raised_timing);
+  EXPECT_GE(single_support,
+            walk::TimeToRest(d, Eigen::Vector2d::Zero(), adapter.settings().swing_limits) - 1e-6);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(walk::RestToRestPeakSpeed(d(i), single_support,
+                                        adapter.settings().swing_limits.max_acceleration_mps2),
+              adapter.settings().swing_limits.max_speed_mps + 1e-6);
+  }
+}
+
+// Where the swing foot cannot reach the kinematic region by the latest
+// touch-down (here on the wrong side, moving away), physics wins: r_T is the
+// end of its reach box nearest the region, flagged.
+TEST(StepAdapter, ReachBoxWinsWhenDisjointFromTheKinematicRegion) {
+  const StepAdapterSettings settings;
+  const double e = 0.35, f = 0.2;
+  StepAdapterInput in = StanceInput(e);
+  const Eigen::Matrix2d R = Rotation(in.stance.yaw_rad);
+  in.swing_measured = true;
+  in.swing_position = in.stance.position + R * Eigen::Vector2d(0.1, 0.2);
+  in.swing_velocity = R * Eigen::Vector2d(0.0, 2.0);
+  StepAdapter adapter(kOmega, settings, Dense());
+  const StepAdapterResult& res = adapter.Solve(in);
+  ASSERT_TRUE(model::IsSuccess(res.status)) << res.solver_status;
+  EXPECT_TRUE(res.reach_overrides_kinematic);
+  const walk::ReachBox reach = walk::ReachAtRest(
+      Eigen::Vector2d(0.0, 2.0), (1 - f) * (settings.t_max_s - e) - f * e, settings.swing_limits);
+  const Eigen::Vector2d r = Local(in, res.next_step);
+  EXPECT_NEAR(r.y(), 0.2 + reach.lo_m.y(), 1e-9);
+  EXPECT_GT(r.y(), -settings.ell_m + 0.5 * settings.stance_box_m.y());  // outside the region
+  EXPECT_GE(res.swing_time_s, res.swing_needed_s - 1e-6);
 }
 
 }  // namespace
