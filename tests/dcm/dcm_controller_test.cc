@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "dcm/dcm_from_scenario.h"
@@ -13,6 +14,8 @@
 #include "scenario/scenario.h"
 #include "scenario/yaml_reader.h"
 #include "sim/run.h"
+#include "solvers/registry.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::dcm {
 namespace {
@@ -52,7 +55,7 @@ DcmSettings SettingsOf(const scenario::Scenario& s) {
 }
 
 ClosedLoop Simulate(const std::string& name, scenario::PlantMode plant, const std::string& solver,
-             void (*tweak)(DcmSettings*) = nullptr) {
+                    void (*tweak)(DcmSettings*) = nullptr) {
   ClosedLoop run;
   run.scenario = scenario::LoadScenario(ScenarioPath(name));
   run.scenario.plant = plant;
@@ -83,8 +86,9 @@ TEST(DcmController, NominalWalkNeedsNoAdaptationAndTracksTheDcm) {
 TEST(DcmController, SeedLawWithContinuousFeedforwardAlsoWalksTheNominalPlan) {
   // Eq. 10 as written: its feedforward is not exact under the 10 ms hold, so
   // the DCM error is larger (it is reported in docs/dcm-controller.md).
-  const ClosedLoop run = Simulate("seed_nominal", scenario::PlantMode::kIdeal, "dense",
-                           [](DcmSettings* s) { s->feedforward = Feedforward::kContinuous; });
+  const ClosedLoop run =
+      Simulate("seed_nominal", scenario::PlantMode::kIdeal, "dense",
+               [](DcmSettings* s) { s->feedforward = Feedforward::kContinuous; });
   EXPECT_TRUE(run.report.result.verdict.recovered);
   EXPECT_GT(run.controller->stats().max_dcm_error_m, 1e-3);
 }
@@ -128,22 +132,32 @@ TEST(DcmController, AnyRegisteredSolverGivesTheSameWalk) {
 TEST(DcmController, LateralPushDrivesTheVrpOutOfTheSupportPolygon) {
   // The seed's §4.3.1 finding: in ideal mode the commanded VRP leaves the
   // support polygon by far after the lateral push; in physical mode the
-  // plant clips it. Outcomes as observed (docs/dcm-controller.md).
+  // plant clips it. Outcomes as observed (docs/dcm-controller.md): with the
+  // default, matched limits (IS-MPC's stance box, reachable touch-downs) the
+  // physical run falls at 78 N; the seed's adapter (box around the nominal,
+  // no swing limit) recovers it with single supports of 40–90 ms.
   const ClosedLoop ideal = Simulate("seed_push_lateral", scenario::PlantMode::kIdeal, "dense");
-  const ClosedLoop physical = Simulate("seed_push_lateral", scenario::PlantMode::kPhysical, "dense");
+  const ClosedLoop physical =
+      Simulate("seed_push_lateral", scenario::PlantMode::kPhysical, "dense");
+  const ClosedLoop seed =
+      Simulate("seed_push_lateral", scenario::PlantMode::kPhysical, "dense", [](DcmSettings* s) {
+        s->adapter.kinematic_region = KinematicRegion::kNominal;
+        s->adapter.swing_reach = false;
+      });
   const double t0 = ideal.push_start();
   EXPECT_GT(ideal.Max("vrp_outside_m", t0, t0 + 1.0), 0.1);
   EXPECT_GT(physical.Max("vrp_outside_m", t0, t0 + 1.0), 0.1);
+  EXPECT_GT(seed.Max("vrp_outside_m", t0, t0 + 1.0), 0.1);
   EXPECT_TRUE(ideal.report.result.verdict.recovered) << ideal.report.result.verdict.detail;
-  EXPECT_TRUE(physical.report.result.verdict.recovered) << physical.report.result.verdict.detail;
+  EXPECT_TRUE(physical.report.result.verdict.fell) << physical.report.result.verdict.detail;
+  EXPECT_TRUE(seed.report.result.verdict.recovered) << seed.report.result.verdict.detail;
   // Physical: the applied ZMP stays in the polygon, so the DCM error grows.
-  EXPECT_GT(physical.controller->stats().max_dcm_error_m,
-            ideal.controller->stats().max_dcm_error_m);
+  EXPECT_GT(seed.controller->stats().max_dcm_error_m, ideal.controller->stats().max_dcm_error_m);
 }
 
 TEST(DcmController, ShiftPolicyMovesLaterStepsWithTheAdaptedOne) {
   const ClosedLoop run = Simulate("seed_push_sagittal", scenario::PlantMode::kIdeal, "dense",
-                           [](DcmSettings* s) { s->later_steps = LaterSteps::kShift; });
+                                  [](DcmSettings* s) { s->later_steps = LaterSteps::kShift; });
   const walk::FootstepPlan& e = run.report.result.executed;
   const walk::FootstepPlan& n = run.nominal;
   EXPECT_TRUE(run.report.result.verdict.recovered);
@@ -155,6 +169,99 @@ TEST(DcmController, ShiftPolicyMovesLaterStepsWithTheAdaptedOne) {
   EXPECT_GT(d.norm(), 0.01);
   EXPECT_LT((e.steps[last - 1].position - n.steps[last - 1].position - d).norm(), 0.02);
   EXPECT_NEAR(e.steps[last - 1].t_impact_s - n.steps[last - 1].t_impact_s, dt, 0.02);
+}
+
+// The largest needed swing speed of an executed plan [m/s]: per footstep
+// j ≥ 2, walk::RestToRestPeakSpeed of footstep j − footstep j−2 (its lift-off
+// point) over the single support of foot j−1, (1−2f)(t_j − t_{j−1}) plus
+// the adapter's 1 µs tolerance (at the acceleration limit the peak speed
+// jumps from AT/2 to +inf), per axis of foot j−1's frame.
+double MaxNeededSwingSpeed(const walk::FootstepPlan& plan, double max_acceleration_mps2) {
+  double worst = 0.0;
+  const double f = plan.double_support_fraction;
+  for (int j = 2; j < plan.size(); ++j) {
+    const walk::Footstep& stance = plan.steps[j - 1];
+    const double c = std::cos(stance.yaw_rad), s = std::sin(stance.yaw_rad);
+    const Eigen::Vector2d d = plan.steps[j].position - plan.steps[j - 2].position;
+    const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    const double single_support =
+        (1 - 2 * f) * (plan.steps[j].t_impact_s - stance.t_impact_s) + 1e-6;
+    for (int i = 0; i < 2; ++i) {
+      worst = std::max(worst,
+                       walk::RestToRestPeakSpeed(local(i), single_support, max_acceleration_mps2));
+    }
+  }
+  return worst;
+}
+
+// The seed pushes with the default settings (stance region, swing reach) are
+// recovered, and every executed step is one a swing foot within the robot's
+// limits can make; the seed's adapter (nominal region, no reach) needs faster
+// swings on the lateral push. Values as measured (docs/dcm-controller.md).
+TEST(DcmController, SeedPushesRecoverWithReachableSteps) {
+  for (const char* name : {"seed_push_sagittal", "seed_push_lateral"}) {
+    const ClosedLoop run = Simulate(name, scenario::PlantMode::kIdeal, "dense");
+    const sim::SimulationResult& r = run.report.result;
+    const walk::RobotParams& robot = run.scenario.robot;
+    EXPECT_TRUE(r.verdict.recovered) << name << ": " << r.verdict.detail;
+    EXPECT_FALSE(r.verdict.fell) << name;
+    EXPECT_GT(r.plan_change.steps_adapted, 0) << name;
+    const double speed = MaxNeededSwingSpeed(r.executed, robot.max_swing_acceleration_mps2);
+    std::printf("%s: max needed swing speed %.3f m/s, reach-raised ticks %d, unresolved %d\n", name,
+                speed, run.controller->stats().reach_raised_ticks,
+                run.controller->stats().reach_unresolved_ticks);
+    EXPECT_LE(speed, robot.max_swing_speed_mps + 1e-6) << name;
+    EXPECT_EQ(run.controller->stats().reach_unresolved_ticks, 0) << name;
+    // Every executed step lies in IS-MPC's kinematic box of its stance foot.
+    for (int j = 2; j < r.executed.size(); ++j) {
+      const walk::Footstep& stance = r.executed.steps[j - 1];
+      const double c = std::cos(stance.yaw_rad), s = std::sin(stance.yaw_rad);
+      const Eigen::Vector2d d = r.executed.steps[j].position - stance.position;
+      const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      const double ell = r.executed.steps[j].foot == walk::Foot::kLeft ? robot.ell_m : -robot.ell_m;
+      EXPECT_LE(std::abs(local.x()), 0.5 * robot.d_ax_m + 1e-6) << name << " step " << j;
+      EXPECT_LE(std::abs(local.y() - ell), 0.5 * robot.d_ay_m + 1e-6) << name << " step " << j;
+    }
+  }
+}
+
+// OnFootstepLanded: the landed footstep replaces the plan's, later ones
+// follow (shift: by the same displacement), and the DCM reference is
+// regenerated from it (its single-support VRP is the new foot centre).
+TEST(DcmController, LandedFootstepReplacesThePlansAndTheReference) {
+  const scenario::Scenario s = scenario::LoadScenario(ScenarioPath("seed_nominal"));
+  const walk::FootstepPlan nominal = footsteps::PlanScenario(s).plan;
+  DcmSettings settings = SettingsOf(s);
+  settings.later_steps = LaterSteps::kShift;
+  DcmController controller(s.robot, nominal, settings, solvers::MakeSolver("dense", {}), {},
+                           s.timing.control_period_s);
+  const int j = 4;
+  const walk::FootstepPlan& plan = controller.plan();
+  const double f = plan.double_support_fraction;
+  const double t_ss =
+      plan.steps[j].t_impact_s + 0.5 * (plan.steps[j + 1].t_impact_s - plan.steps[j].t_impact_s);
+  const Eigen::Vector2d eos_before = controller.reference().xi_eos(j);
+  controller.OnFootstepLanded(j, plan.steps[j].position);  // where planned: no change
+  EXPECT_EQ(controller.stats().footsteps_relocated, 0);
+  EXPECT_EQ(controller.reference().xi_eos(j), eos_before);
+
+  const Eigen::Vector2d dp(0.03, -0.02);
+  const Eigen::Vector2d landed = nominal.steps[j].position + dp;
+  controller.OnFootstepLanded(j, landed);
+  EXPECT_EQ(controller.stats().footsteps_relocated, 1);
+  EXPECT_EQ(plan.steps[j].position, landed);
+  for (int i = 0; i < j; ++i) EXPECT_EQ(plan.steps[i].position, nominal.steps[i].position) << i;
+  for (int i = j + 1; i < plan.size(); ++i) {
+    EXPECT_LT((plan.steps[i].position - nominal.steps[i].position - dp).norm(), 1e-12) << i;
+    EXPECT_EQ(plan.steps[i].t_impact_s, nominal.steps[i].t_impact_s) << i;
+  }
+  ASSERT_FALSE(walk::PhaseAt(plan, t_ss).double_support);
+  ASSERT_GT(t_ss, plan.steps[j].t_impact_s + f * 0.1);
+  EXPECT_LT((controller.reference().Evaluate(t_ss).vrp - landed).norm(), 1e-9);
+  EXPECT_GT((controller.reference().xi_eos(j) - eos_before).norm(), 0.01);
+  EXPECT_THROW(controller.OnFootstepLanded(plan.size(), landed), std::invalid_argument);
+  EXPECT_THROW(controller.OnFootstepLanded(j, Eigen::Vector2d(std::nan(""), 0)),
+               std::invalid_argument);
 }
 
 // A back-end that always fails: the controller keeps its plan, reports the
