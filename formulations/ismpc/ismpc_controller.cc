@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace steplab::ismpc {
 namespace {
@@ -32,7 +34,7 @@ IsmpcProblemConfig ProblemConfig(const IsmpcSettings& s, const walk::RobotParams
 
 enum Column {
   kXuX, kXuY, kXuMinX, kXuMaxX, kXuMinY, kXuMaxY, kRegionInside, kTimingShift, kTimingStep,
-  kNextImpact, kNextFootX, kNextFootY, kAdaptable, kIterations, kNumColumns
+  kNextImpact, kNextFootX, kNextFootY, kAdaptable, kIterations, kReachTau, kNumColumns
 };
 
 // v[offset + stride·i + r] ← v[offset + stride·(i + shift) + r] for i = 0..count−1
@@ -151,6 +153,7 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
   timing_.delta_s = settings_.sampling_s;
   timing_.d_zx_m = robot.d_zx_m;
   timing_.d_zy_m = robot.d_zy_m;
+  swing_limits_ = walk::SwingLimitsOf(robot);
   const int C = settings_.control_samples();
   ux_ = Eigen::VectorXd::Zero(C);
   uy_ = Eigen::VectorXd::Zero(C);
@@ -165,11 +168,19 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
   tick_.stability = &stability_;
 }
 
+void IsmpcController::OnFootstepLanded(int step, const Eigen::Vector2d& position) {
+  if (step < 0 || step >= plan_.size()) {
+    throw std::out_of_range("IsmpcController::OnFootstepLanded: step " + std::to_string(step) +
+                            " is not in the plan (" + std::to_string(plan_.size()) + " steps)");
+  }
+  plan_.steps[step].position = position;
+}
+
 std::vector<std::string> IsmpcController::LogColumns() const {
   return {"xu_x",        "xu_y",          "xu_min_x",        "xu_max_x",
           "xu_min_y",    "xu_max_y",      "xu_inside",       "timing_shift_s",
           "timing_step", "next_impact_s", "next_footstep_x", "next_footstep_y",
-          "adaptable_footsteps", "qp_iterations"};
+          "adaptable_footsteps", "qp_iterations", "reach_tau_s"};
 }
 
 void IsmpcController::PrepareTick(const sim::PlantState& state) {
@@ -190,7 +201,12 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
   // [TIMING]: shorten the current step if x_u left (or nears) the region.
   TimingDecision timing;
   if (settings_.timing_adaptation) {
-    timing = DecideStepTiming(timing_, plan_, state.t_s, x_u, region_);
+    const int next = walk::PhaseAt(plan_, state.t_s).stance + 1;  // single support only
+    const double earliest =
+        settings_.swing_reach
+            ? EarliestReachableImpact(plan_, next, state.swing, state.t_s, swing_limits_)
+            : -std::numeric_limits<double>::infinity();
+    timing = DecideStepTiming(timing_, plan_, state.t_s, x_u, region_, earliest);
     if (timing.change) {
       ApplyStepTiming(timing, &plan_);
       ++num_timing_changes_;
@@ -200,6 +216,9 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
 
   // The QP.
   tick_.zmp = state.zmp;
+  tick_.reach = settings_.swing_reach
+                    ? FirstStepReach(layout_, plan_, state.swing, state.t_s, swing_limits_)
+                    : StepReach();
   qp_.Update(tick_);
   const int C = settings_.control_samples();
   if (have_previous_) {  // warm start: the previous solution shifted by one sample
@@ -278,6 +297,7 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     v[kNextFootY] = has_next ? plan_.steps[next].position.y() : std::nan("");
     v[kAdaptable] = layout_.num_adaptable();
     v[kIterations] = solution_.iterations;
+    v[kReachTau] = tick_.reach.active ? tick_.reach.tau_s : std::nan("");
   }
 }
 

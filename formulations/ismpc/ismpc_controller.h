@@ -4,8 +4,10 @@
 //   2. the tail and the stability constraint (stability_constraint.h),
 //   3. the feasibility region x_u^m, x_u^M (feasibility_region.h, logged),
 //   4. step timing adaptation [TIMING] if x_u is outside it or within the
-//      margin (step_timing_adaptation.h; then 1–3 again),
-//   5. the QP values (ismpc_problem.h), the user hook, the solve,
+//      margin (step_timing_adaptation.h; then 1–3 again), no shorter than the
+//      swing foot needs (swing_reach, step_reach.h),
+//   5. the swing foot's reach of the first adaptable footstep (swing_reach,
+//      step_reach.h), the QP values (ismpc_problem.h), the user hook, the solve,
 //   6. the command: the ZMP now and the first ZMP velocity ẋ_z^k (the plant
 //      integrates the exact LIP with it); the adapted footsteps go into plan().
 //
@@ -28,11 +30,13 @@
 #include "ismpc/ismpc_problem.h"
 #include "ismpc/ismpc_settings.h"
 #include "ismpc/stability_constraint.h"
+#include "ismpc/step_reach.h"
 #include "ismpc/step_timing_adaptation.h"
 #include "model/solver.h"
 #include "sim/controller.h"
 #include "walk/footstep_plan.h"
 #include "walk/robot.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::ismpc {
 
@@ -76,6 +80,10 @@ class IsmpcController : public sim::Controller {
   void Step(const sim::PlantState& state, sim::ControlCommand* command,
             double* log_values) override;
   const walk::FootstepPlan& plan() const override { return plan_; }
+  // The footstep landed where the plant put it: plan() has it there from now
+  // on (the kinematic rows, the support boxes, the tails and the region use
+  // it). Throws std::out_of_range for a step not in the plan.
+  void OnFootstepLanded(int step, const Eigen::Vector2d& position) override;
 
   // ---- for users and tests ------------------------------------------------
   IsmpcProblem& qp() { return qp_; }
@@ -87,6 +95,9 @@ class IsmpcController : public sim::Controller {
   const HorizonLayout& layout() const { return layout_; }
   const StabilityConstraint& stability() const { return stability_; }
   const FeasibilityRegion& region() const { return region_; }
+  // The reach box of the first adaptable footstep this tick (inactive with
+  // swing_reach off).
+  const StepReach& reach() const { return tick_.reach; }
   const model::Solution& solution() const { return solution_; }
   const sim::PlantState& state() const { return state_; }  // of the current tick
   model::Solver& solver() { return *solver_; }
@@ -109,6 +120,7 @@ class IsmpcController : public sim::Controller {
   StabilityConstraint stability_;
   IsmpcProblem qp_;
   StepTimingSettings timing_;
+  walk::SwingLimits swing_limits_;
   TickHook hook_;
   std::vector<int> shift_rows_, shift_columns_;
   // The structure version (never 0) and slot shift shift_rows_/shift_columns_ were made for.

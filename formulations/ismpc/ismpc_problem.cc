@@ -65,6 +65,19 @@ double RotT(double c, double s, int a, int b) {
   return a == 0 ? s : -s;
 }
 
+// [lo, hi] ∩ [reach_lo, reach_hi]; when they do not overlap, the reachable
+// point nearest [lo, hi] (physics wins over the kinematic box).
+void IntersectReach(double reach_lo, double reach_hi, double* lo, double* hi) {
+  if (reach_hi < *lo) {
+    *lo = *hi = reach_hi;
+  } else if (reach_lo > *hi) {
+    *lo = *hi = reach_lo;
+  } else {
+    *lo = std::max(*lo, reach_lo);
+    *hi = std::min(*hi, reach_hi);
+  }
+}
+
 }  // namespace
 
 IsmpcProblem::IsmpcProblem(const IsmpcProblemConfig& config) : config_(config) {
@@ -693,6 +706,12 @@ void IsmpcProblem::UpdateKinematic(const IsmpcTick& tick) {
     kin_hi_[2 * s] = ox + 0.5 * robot.d_ax_m;
     kin_lo_[2 * s + 1] = oy - 0.5 * robot.d_ay_m;
     kin_hi_[2 * s + 1] = oy + 0.5 * robot.d_ay_m;
+    if (s == 0 && tick.reach.active && tick.reach.step == j) {
+      for (int axis = 0; axis < 2; ++axis) {
+        IntersectReach(tick.reach.lo_m[axis], tick.reach.hi_m[axis], &kin_lo_[axis],
+                       &kin_hi_[axis]);
+      }
+    }
   }
   kin.mutable_lower() = kin_lo_;
   kin.mutable_upper() = kin_hi_;

@@ -40,7 +40,12 @@
 //                        −d_z/2 ≤ R(θ_i)ᵀ(p_z^{k+i} − c_i) ≤ d_z/2, i = 1..C
 //                        (c_i the moving box centre, horizon.h; the rotation
 //                        couples x and y; condensed: p_z^{k+i} = p_z^k + δΣ_{l<i} u_l)
-//   rows  "kinematic"    2F: −d_a/2 ≤ R(θ_{j−1})ᵀ(p_f^j − p_f^{j−1}) − (0, ±ℓ) ≤ d_a/2
+//   rows  "kinematic"    2F: −d_a/2 ≤ R(θ_{j−1})ᵀ(p_f^j − p_f^{j−1}) − (0, ±ℓ) ≤ d_a/2;
+//                        slot 0 (p_f^{j−1} data): its bounds intersected with
+//                        the swing foot's reach box tick.reach (step_reach.h)
+//                        when active; per axis, when the two do not overlap,
+//                        the bound collapses to the reachable point nearest
+//                        the kinematic box (the foot cannot be elsewhere)
 //   rows  "stability"    2: stability_constraint.h, x then y (equalities);
 //                        offset: Σ_i c_i (z_{i+1} − z_i) = δ · rhs, over (v, f)
 //   rows  "zmp_dynamics" 2C, sparse only: x_z^{k+i+1} − x_z^{k+i} − δ ẋ_z^{k+i} = 0
@@ -57,6 +62,7 @@
 #include "ismpc/horizon.h"
 #include "ismpc/ismpc_settings.h"
 #include "ismpc/stability_constraint.h"
+#include "ismpc/step_reach.h"
 #include "model/problem.h"
 #include "model/solution.h"
 #include "walk/footstep_plan.h"
@@ -87,6 +93,8 @@ struct IsmpcTick {
   const walk::FootstepPlan* nominal = nullptr;  // candidate footsteps p̂
   const StabilityConstraint* stability = nullptr;
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  // x_z^k
+  // Where slot 0 can land (step_reach.h); inactive: the paper's QP.
+  StepReach reach;
 };
 
 class IsmpcProblem {

@@ -116,6 +116,7 @@ IsmpcSettings ParseIsmpcSettings(scenario::YamlReader& r, const YAML::Node& sect
   s.residual = ParseResidual(r.String("residual", ToString(s.residual), {"truncated", "periodic"}));
   s.timing_adaptation = r.Bool("timing_adaptation", s.timing_adaptation);
   s.timing_margin_m = r.Double("timing_margin", s.timing_margin_m, 0.0, 0.5);
+  s.swing_reach = r.Bool("swing_reach", s.swing_reach);
   s.solver = r.String("solver", s.solver);
   if (r.Has("solver_options")) {
     r.Child("solver_options");  // marks the key as read; the values follow

@@ -56,6 +56,11 @@ struct IsmpcSettings {
   // region or comes within timing_margin_m of its bounds.
   bool timing_adaptation = true;
   double timing_margin_m = 0.0;
+  // Plan only footsteps the swing foot can reach (step_reach.h): the first
+  // adaptable footstep's kinematic box is intersected with the swing foot's
+  // reach, and the timing adaptation does not shorten a step below the time
+  // the swing foot needs. Not in [IS-MPC] (false = the paper's constraints).
+  bool swing_reach = true;
   std::string solver = "ipopt";         // solvers/registry.h name
   model::SolverOptions solver_options;  // passed to the solver as given
 
@@ -71,6 +76,7 @@ void ValidateIsmpcSettings(const IsmpcSettings& settings, const std::string& whe
 //   tail: truncated|periodic|anticipative   horizon: T_c [s]   preview: T_p [s]
 //   sampling_time: δ [s]   beta: β   formulation: condensed|sparse|offset
 //   residual: truncated|periodic   timing_adaptation: bool   timing_margin: [m]
+//   swing_reach: bool
 //   solver: name   solver_options: {name: value, ...}
 // `section` is the raw mapping the reader reads (for solver_options, whose
 // names belong to the solver and are checked by it). Calls reader.Finish().

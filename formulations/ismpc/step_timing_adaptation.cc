@@ -8,7 +8,7 @@ namespace steplab::ismpc {
 
 TimingDecision DecideStepTiming(const StepTimingSettings& s, const walk::FootstepPlan& plan,
                                 double t_k_s, const Eigen::Vector2d& x_u,
-                                const FeasibilityRegion& region) {
+                                const FeasibilityRegion& region, double earliest_impact_s) {
   TimingDecision d;
   const walk::SupportPhase phase = walk::PhaseAt(plan, t_k_s);
   if (phase.double_support) return d;  // timing is adapted in single support
@@ -53,6 +53,10 @@ TimingDecision DecideStepTiming(const StepTimingSettings& s, const walk::Footste
   if (duration > s.t_max_s) {
     duration = s.t_max_s;
     d.clipped = true;
+  }
+  if (t_j + duration < earliest_impact_s) {  // the swing foot would not be there yet
+    duration = earliest_impact_s - t_j;
+    d.reach_limited = true;
   }
   const double new_impact = t_j + duration;
   if (!(new_impact < t_next - s.min_change_s)) return d;

@@ -17,10 +17,14 @@
 // axes are combined by taking the shorter step. Only shortening is applied,
 // the later impacts shift by the same amount, and the result is re-checked
 // by the next tick's region (the model ignores the double-support ramp).
+// Not shorter than the swing foot needs: the new impact is at least
+// `earliest_impact_s` (step_reach.h, EarliestReachableImpact: the end of
+// single support, t_{j+1} − f Δ_j, no earlier than t_k + τ_reach).
 #ifndef STEPLAB_ISMPC_STEP_TIMING_ADAPTATION_H_
 #define STEPLAB_ISMPC_STEP_TIMING_ADAPTATION_H_
 
 #include <Eigen/Dense>
+#include <limits>
 
 #include "ismpc/feasibility_region.h"
 #include "walk/footstep_plan.h"
@@ -29,11 +33,12 @@ namespace steplab::ismpc {
 
 struct TimingDecision {
   bool change = false;
-  int step = -1;              // plan index of the impact moved
-  double new_impact_s = 0;    // its new time
-  double shift_s = 0;         // new − old (< 0: shorter step)
-  bool clipped = false;       // the closed-form duration was outside [T_min, T_max]
-  bool triggered = false;     // x_u was outside the region (with the margin)
+  int step = -1;               // plan index of the impact moved
+  double new_impact_s = 0;     // its new time
+  double shift_s = 0;          // new − old (< 0: shorter step)
+  bool clipped = false;        // the closed-form duration was outside [T_min, T_max]
+  bool reach_limited = false;  // raised to the earliest impact the swing foot allows
+  bool triggered = false;      // x_u was outside the region (with the margin)
 };
 
 struct StepTimingSettings {
@@ -46,9 +51,12 @@ struct StepTimingSettings {
 };
 
 // The decision at t_k (does not modify the plan). No allocation.
-TimingDecision DecideStepTiming(const StepTimingSettings& settings,
-                                const walk::FootstepPlan& plan, double t_k_s,
-                                const Eigen::Vector2d& x_u, const FeasibilityRegion& region);
+// earliest_impact_s: the earliest new impact time the swing foot allows
+// (−inf: no such bound, the paper's).
+TimingDecision DecideStepTiming(
+    const StepTimingSettings& settings, const walk::FootstepPlan& plan, double t_k_s,
+    const Eigen::Vector2d& x_u, const FeasibilityRegion& region,
+    double earliest_impact_s = -std::numeric_limits<double>::infinity());
 
 // Moves impact decision.step and all later ones by decision.shift_s.
 void ApplyStepTiming(const TimingDecision& decision, walk::FootstepPlan* plan);

@@ -13,3 +13,5 @@ steplab_add_test(NAME test_ismpc_offset_allocations SOURCES offset_allocation_te
   DEPS ${ISMPC_TEST_DEPS})
 steplab_add_test(NAME test_ismpc_incremental SOURCES incremental_update_test.cc
   DEPS steplab::ismpc steplab::footsteps)
+steplab_add_test(NAME test_ismpc_step_reach SOURCES step_reach_test.cc
+  DEPS steplab::ismpc steplab::footsteps steplab::solvers)

@@ -13,6 +13,7 @@ namespace steplab::ismpc {
 namespace {
 
 using testing::SeedTick;
+using testing::TimingSettings;
 
 // A tick in single support on a foot of the seed walk (no double support on
 // data feet in the horizon), ZMP at the foot centre.
@@ -99,18 +100,6 @@ TEST(IsmpcFeasibility, RegionIsTheQpFeasibleSet) {
       }
     }
   }
-}
-
-StepTimingSettings TimingSettings(const SeedTick& t, double margin = 0.0) {
-  StepTimingSettings s;
-  s.t_min_s = t.robot.t_min_s;
-  s.t_max_s = t.robot.t_max_s;
-  s.margin_m = margin;
-  s.eta = t.robot.eta();
-  s.delta_s = t.delta;
-  s.d_zx_m = t.robot.d_zx_m;
-  s.d_zy_m = t.robot.d_zy_m;
-  return s;
 }
 
 TEST(IsmpcTiming, NoChangeInsideTheRegion) {

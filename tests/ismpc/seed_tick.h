@@ -11,6 +11,8 @@
 #include "ismpc/horizon.h"
 #include "ismpc/ismpc_problem.h"
 #include "ismpc/stability_constraint.h"
+#include "ismpc/step_reach.h"
+#include "ismpc/step_timing_adaptation.h"
 #include "ismpc/tail.h"
 #include "scenario/scenario.h"
 
@@ -31,6 +33,7 @@ struct SeedTick {
   StabilityConstraint stability;
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero();
+  StepReach reach;  // slot 0's reach (inactive: the paper's QP)
 
   SeedTick(TailKind tail, double horizon_s, double preview_s, double delta_s = 0.01,
            Residual residual = Residual::kTruncated)
@@ -58,6 +61,7 @@ struct SeedTick {
     t.nominal = &plan;
     t.stability = &stability;
     t.zmp = zmp;
+    t.reach = reach;
     return t;
   }
   // The problem for this tick's sizes in formulation f.
@@ -71,6 +75,19 @@ struct SeedTick {
     return c;
   }
 };
+
+// The step timing adaptation's settings for the tick's robot.
+inline StepTimingSettings TimingSettings(const SeedTick& t, double margin = 0.0) {
+  StepTimingSettings s;
+  s.t_min_s = t.robot.t_min_s;
+  s.t_max_s = t.robot.t_max_s;
+  s.margin_m = margin;
+  s.eta = t.robot.eta();
+  s.delta_s = t.delta;
+  s.d_zx_m = t.robot.d_zx_m;
+  s.d_zy_m = t.robot.d_zy_m;
+  return s;
+}
 
 }  // namespace steplab::ismpc::testing
 

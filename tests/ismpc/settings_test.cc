@@ -34,13 +34,15 @@ TEST(IsmpcSettings, DefaultsAreThePapers) {
   EXPECT_EQ(s.control_samples(), 160);
   EXPECT_EQ(s.preview_samples(), 320);
   EXPECT_TRUE(s.timing_adaptation);
+  EXPECT_TRUE(s.swing_reach);  // not the paper's: step_reach.h
 }
 
 TEST(IsmpcSettings, ParsesEveryKey) {
   const IsmpcSettings s = Parse(
       "{tail: periodic, horizon: 0.8, preview: 1.2, sampling_time: 0.02, beta: 100,"
       " formulation: condensed, residual: periodic, timing_adaptation: false,"
-      " timing_margin: 0.01, solver: sparse, solver_options: {max_iter: 50, eps_abs: 1e-7}}");
+      " timing_margin: 0.01, swing_reach: false, solver: sparse,"
+      " solver_options: {max_iter: 50, eps_abs: 1e-7}}");
   EXPECT_EQ(s.tail, TailKind::kPeriodic);
   EXPECT_EQ(s.control_samples(), 40);
   EXPECT_EQ(s.preview_samples(), 60);
@@ -48,6 +50,7 @@ TEST(IsmpcSettings, ParsesEveryKey) {
   EXPECT_EQ(s.residual, Residual::kPeriodic);
   EXPECT_FALSE(s.timing_adaptation);
   EXPECT_DOUBLE_EQ(s.timing_margin_m, 0.01);
+  EXPECT_FALSE(s.swing_reach);
   EXPECT_EQ(s.solver, "sparse");
   EXPECT_EQ(std::get<int>(s.solver_options.at("max_iter")), 50);
   EXPECT_DOUBLE_EQ(std::get<double>(s.solver_options.at("eps_abs")), 1e-7);
@@ -81,6 +84,9 @@ TEST(IsmpcSettings, BadValuesNameTheKey) {
   EXPECT_NE(ErrorOf("{horizon: 0.505}").find("horizon"), std::string::npos);
   EXPECT_NE(ErrorOf("{beta: 0}").find("beta"), std::string::npos);
   EXPECT_NE(ErrorOf("{unknown_key: 1}").find("unknown_key"), std::string::npos);
+  const std::string reach = ErrorOf("{swing_reach: sometimes}");
+  EXPECT_NE(reach.find("controller.ismpc.swing_reach"), std::string::npos) << reach;
+  EXPECT_NE(reach.find("true or false"), std::string::npos) << reach;
   EXPECT_NE(ErrorOf("{solver_options: 3}").find("solver_options"), std::string::npos);
 }
 
