@@ -7,8 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "closed_loop_support.h"
+#include "ismpc/step_reach.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::ismpc {
 namespace {
@@ -114,6 +117,107 @@ TEST(IsmpcClosedLoop, SagittalPushShortensTheStep) {
   EXPECT_LT(total, -0.01);  // the pushed step ended earlier
   EXPECT_NEAR(run.controller->plan().steps[6].t_impact_s - run.nominal.steps[6].t_impact_s,
               total, 1e-9);
+}
+
+// The largest speed a swing foot needs for the footsteps executed by t_end:
+// per axis of the stance frame, rest to rest from its lift-off (footstep
+// j − 2) to footstep j over the single support (1 − 2f)(t_j − t_{j−1})
+// (walk::RestToRestPeakSpeed). A footstep the reach puts on the boundary of
+// what A allows (rest to rest in exactly T) is there up to the solver's
+// tolerance, and a micrometre beyond it needs +inf: the distance is taken
+// 1 µm shorter.
+constexpr double kFootstepToleranceM = 1e-6;
+struct NeededSwing {
+  double speed_mps = 0;
+  int step = -1;
+};
+NeededSwing MaxNeededSwingSpeed(const walk::FootstepPlan& plan, double t_end_s, double A) {
+  NeededSwing out;
+  const double f = plan.double_support_fraction;
+  for (int j = 2; j < plan.size() && TouchDownTime(plan, j) <= t_end_s; ++j) {
+    const Eigen::Vector2d d = Eigen::Rotation2Dd(-plan.steps[j - 1].yaw_rad) *
+                              (plan.steps[j].position - plan.steps[j - 2].position);
+    const double T = (1 - 2 * f) * (plan.steps[j].t_impact_s - plan.steps[j - 1].t_impact_s);
+    for (int axis = 0; axis < 2; ++axis) {
+      const double v =
+          walk::RestToRestPeakSpeed(std::max(0.0, std::abs(d[axis]) - kFootstepToleranceM), T, A);
+      if (v > out.speed_mps) out = {v, j};
+    }
+  }
+  return out;
+}
+
+// The defaults (offset formulation, anticipative tail, swing_reach on) with
+// `auto` (pdas): the seed pushes are recovered with footsteps a swing foot
+// can reach (RobotParams::max_swing_speed_mps), also with swing_reach off
+// (measured and printed, not asserted: the paper's QP has no such limit).
+class SeedPushDefaults : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SeedPushDefaults, RecoverWithReachableSteps) {
+  const scenario::Scenario scenario = SeedScenario(GetParam());
+  for (const bool reach : {true, false}) {
+    IsmpcSettings s;
+    s.solver = "auto";
+    s.swing_reach = reach;
+    const auto run = RunIsmpc(scenario, s, scenario::PlantMode::kPhysical, 0);
+    const sim::SimulationResult& r = run.result;
+    const NeededSwing needed =
+        MaxNeededSwingSpeed(run.controller->plan(), r.ticks * scenario.timing.control_period_s,
+                            scenario.robot.max_swing_acceleration_mps2);
+    const IsmpcController& c = *run.controller;
+    double step_change = 0, timing_change = 0;
+    for (int j = 0; j < c.plan().size(); ++j) {
+      step_change = std::max(step_change,
+                             (c.plan().steps[j].position - run.nominal.steps[j].position).norm());
+      timing_change = std::max(
+          timing_change, std::abs(c.plan().steps[j].t_impact_s - run.nominal.steps[j].t_impact_s));
+    }
+    std::printf("%s swing_reach %d: needed swing speed %.3f m/s (step %d), max step change "
+                "%.4f m, max timing change %.3f s, %d timing changes, qp failures %d, %s\n",
+                GetParam(), reach, needed.speed_mps, needed.step, step_change, timing_change,
+                c.num_timing_changes(), r.qp_failures, r.verdict.detail.c_str());
+    EXPECT_TRUE(r.verdict.recovered) << reach << " " << r.verdict.detail;
+    EXPECT_FALSE(r.verdict.fell) << reach;
+    EXPECT_EQ(r.qp_failures, 0) << reach;
+    EXPECT_LE(r.max_zmp_violation_m, 1e-6) << reach;
+    EXPECT_GT(needed.step, 2);
+    if (reach) EXPECT_LE(needed.speed_mps, scenario.robot.max_swing_speed_mps + 1e-6);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(IsmpcPushes, SeedPushDefaults,
+                         ::testing::Values("seed_push_sagittal", "seed_push_lateral"));
+
+// A sagittal push of 150 N (1.6 times the seed's): the paper's QP recovers
+// the LIP with a step 6 no swing foot could make (rest to rest over 0.37 m in
+// a 0.21 s single support needs more than A = 20 m/s² allows), while with
+// swing_reach the executed steps stay reachable and the robot falls: the
+// capability the LIP alone overstates. Physical outcomes as measured
+// (docs/ismpc.md), not targets.
+TEST(IsmpcClosedLoop, StrongPushRecoveredOnlyWithUnreachableSteps) {
+  scenario::Scenario scenario = SeedScenario("seed_push_sagittal");
+  ASSERT_EQ(scenario.pushes.size(), 1u);
+  scenario.pushes[0].force_n = {150.0, 0.0};
+  for (const bool reach : {true, false}) {
+    IsmpcSettings s;
+    s.solver = "auto";
+    s.swing_reach = reach;
+    const auto run = RunIsmpc(scenario, s, scenario::PlantMode::kPhysical, 0);
+    const NeededSwing needed = MaxNeededSwingSpeed(
+        run.controller->plan(), run.result.ticks * scenario.timing.control_period_s,
+        scenario.robot.max_swing_acceleration_mps2);
+    std::printf("150 N swing_reach %d: needed swing speed %.3f m/s (step %d), qp failures %d, %s\n",
+                reach, needed.speed_mps, needed.step, run.result.qp_failures,
+                run.result.verdict.detail.c_str());
+    EXPECT_GE(needed.step, 6) << reach;
+    if (reach) {
+      EXPECT_LE(needed.speed_mps, scenario.robot.max_swing_speed_mps + 1e-6);
+      EXPECT_TRUE(run.result.verdict.fell) << run.result.verdict.detail;
+    } else {
+      EXPECT_GT(needed.speed_mps, scenario.robot.max_swing_speed_mps);
+      EXPECT_TRUE(run.result.verdict.recovered) << run.result.verdict.detail;
+    }
+  }
 }
 
 // At least one closed loop on Ipopt (slow: ~25–90 ms per QP), kept short.

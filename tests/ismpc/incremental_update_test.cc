@@ -4,8 +4,9 @@
 // what a from-scratch computation gives: the lowered QP of a problem that
 // saw many other ticks before equals, bit for bit, the one of a fresh problem
 // updated once with the same tick, in every formulation, for straight,
-// rotated and turning plans, with adapted footsteps, a shortened step and
-// ticks out of order; every layout sample equals SupportAt at its time.
+// rotated and turning plans, with adapted footsteps, a shortened step, a
+// changing swing foot (slot 0's reach, step_reach.h) and ticks out of order;
+// every layout sample equals SupportAt at its time.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,8 +15,10 @@
 
 #include "ismpc/horizon.h"
 #include "ismpc/ismpc_problem.h"
+#include "ismpc/step_reach.h"
 #include "model/problem.h"
 #include "seed_tick.h"
+#include "walk/swing_reach.h"
 
 namespace steplab::ismpc {
 namespace {
@@ -51,6 +54,21 @@ void SetTick(SeedTick* t, const walk::FootstepPlan& base, int tick) {
   const Eigen::Vector2d zmp = SupportCentre(t->plan, t->layout.sample(0)) +
                               Eigen::Vector2d(0.01 * std::sin(0.2 * tick), 0.0);
   t->At(t_k, zmp, zmp + Eigen::Vector2d(0.03 * std::sin(0.05 * tick), 0.01));
+  // The swing foot: measured in most single supports (moving), absent in
+  // some (from rest at lift-off), in double support none; every fifth tick
+  // swing_reach is off.
+  sim::SwingFootState swing;
+  const int j = t->layout.first_adaptable();
+  if (!t->layout.sample(0).double_support && tick % 3 != 0 && j >= 2 && j < t->plan.size()) {
+    swing.active = true;
+    swing.target_step = j;
+    swing.position = t->plan.steps[j - 2].position +
+                     Eigen::Vector2d(0.2 * std::sin(0.03 * tick) + 0.1, 0.01 * std::cos(tick));
+    swing.velocity = Eigen::Vector2d(1.5 * std::cos(0.11 * tick), 0.2 * std::sin(0.3 * tick));
+  }
+  t->reach = tick % 5 == 0
+                 ? StepReach()
+                 : FirstStepReach(t->layout, t->plan, swing, t_k, walk::SwingLimitsOf(t->robot));
 }
 
 // Exact equality of two value arrays (−0 equals +0).
@@ -91,8 +109,11 @@ TEST(IsmpcIncrementalUpdate, KeptProblemEqualsAFreshOneEveryTick) {
       SeedTick t(TailKind::kAnticipative, 1.0, 3.2);
       const walk::FootstepPlan base = Variant(t.plan, variant);
       IsmpcProblem kept(t.Config(f));
+      int measured = 0, from_rest = 0;
       for (const int tick : TickOrder()) {
         SetTick(&t, base, tick);
+        measured += t.reach.active && t.reach.measured;
+        from_rest += t.reach.active && !t.reach.measured;
         const IsmpcTick data = t.Tick();
         kept.Update(data);
         IsmpcProblem fresh(t.Config(f));
@@ -101,6 +122,8 @@ TEST(IsmpcIncrementalUpdate, KeptProblemEqualsAFreshOneEveryTick) {
                      std::string(ToString(f)) + " plan " + std::to_string(variant) + " tick " +
                          std::to_string(tick));
       }
+      EXPECT_GT(measured, 5);
+      EXPECT_GT(from_rest, 5);
     }
   }
 }

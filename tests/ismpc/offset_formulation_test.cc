@@ -238,6 +238,43 @@ TEST(IsmpcOffset, SameMinimiserWithPinnedFootsteps) {
   }
 }
 
+// Slot 0 limited by the swing foot's reach (step_reach.h): a box that cuts
+// off where the paper's QP puts it (the bound is active at the minimiser),
+// and one that collapses an axis to a point outside the kinematic box.
+TEST(IsmpcOffset, SameMinimiserWithTheReachActive) {
+  const std::vector<RecordedTick>& ticks = RecordedTicks();
+  int checked = 0;
+  for (const int i : {3, 9, 12}) {
+    for (const bool collapse : {false, true}) {
+      SeedTick t(TailKind::kAnticipative, 1.0, 3.2);
+      Replay(ticks[i], 0.3, 0.0, &t);
+      if (t.layout.num_adaptable() < 1) continue;
+      const int j = t.layout.first_adaptable();
+      const Eigen::Matrix2d Rt =
+          Eigen::Rotation2Dd(t.plan.steps[j - 1].yaw_rad).toRotationMatrix().transpose();
+      const Minimiser paper = Solve(t, Formulation::kCondensed);
+      const Eigen::Vector2d at = Rt * Eigen::Vector2d(paper.fx[0], paper.fy[0]);
+      t.reach.active = true;
+      t.reach.step = j;
+      t.reach.lo_m = at - Eigen::Vector2d(1.0, 1.0);
+      t.reach.hi_m = at + Eigen::Vector2d(-0.004, 1.0);  // 4 mm short in x
+      if (collapse) {  // y: a point 1 cm outside the kinematic box d_a,y
+        const double y_out = at.y() + 0.5 * t.robot.d_ay_m + 0.01;
+        t.reach.lo_m.y() = y_out;
+        t.reach.hi_m.y() = y_out + 0.02;
+      }
+      ExpectSameMinimiser(t, std::string(collapse ? "collapsed" : "cut") + " reach, t_k " +
+                                 std::to_string(ticks[i].t_k));
+      const Minimiser m = Solve(t, Formulation::kOffset);
+      const Eigen::Vector2d f0 = Rt * Eigen::Vector2d(m.fx[0], m.fy[0]);
+      EXPECT_NEAR(f0.x(), t.reach.hi_m.x(), 1e-7) << i;  // the reach bound is active
+      if (collapse) EXPECT_NEAR(f0.y(), t.reach.lo_m.y(), 1e-9) << i;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 4);
+}
+
 // The structure the sparse solvers see: only the kinematic and stability
 // rows have more than one entry (the box is the variable bounds), P has no
 // v_x,k–v_y,k entry, and neither changes from tick to tick.
