@@ -1,7 +1,9 @@
 // `steplab compare`: the seed report's push-recovery comparison (seed §4) as
-// one command, and `steplab capability`: the largest recoverable push, by
-// bisection. Both run `steplab simulate` in child processes, in parallel
-// (docs/results.md shows what they produce).
+// one command, judged under every recovery criterion, and `steplab
+// capability`: the largest push each criterion survives, by a coarse sweep
+// and a bisection per criterion that does not assume recovery is monotone in
+// the force (docs/capability.md). Both run `steplab simulate` in child
+// processes, in parallel (docs/results.md shows what they produce).
 
 #include <unistd.h>
 
@@ -18,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/capability_search.h"
 #include "cli/command_registry.h"
 #include "cli/process_pool.h"
 #include "scenario/input_error.h"
@@ -35,9 +38,8 @@ using nlohmann::json;
 
 namespace steplab::cli {
 
-
 struct CompareOptions {
-  std::vector<std::string> scenarios;  // default: the three seed scenarios
+  std::vector<std::string> scenarios;  // default: the seed scenarios and the −y push
   std::string out_dir = "results";
   std::vector<std::string> controllers{"dcm", "ismpc"};
   std::vector<std::string> tails{"truncated", "periodic", "anticipative"};
@@ -46,11 +48,14 @@ struct CompareOptions {
   // IS-MPC's formulation: offset (the ZMP box as variable bounds), the
   // controller's default, which `auto` solves with pdas (docs/benchmarks.md).
   std::string ismpc_formulation = "offset";
-  // IS-MPC tails the capability search covers (each costs ~10 runs).
+  // IS-MPC tails the capability search covers (each costs ~50 runs a direction).
   std::vector<std::string> capability_tails{"anticipative"};
+  // x, y (the seed's pushes) and 270 (−y: the lateral push mirrored).
+  std::vector<std::string> capability_directions{"x", "y", "270"};
+  std::string criterion = "all";        // the tables' criteria: one or all
   bool capability = true;               // also the recoverable-push table
   std::string capability_scenario;      // default: seed_push_sagittal
-  double capability_max_force_n = 400;  // bisection upper end
+  double capability_max_force_n = 400;  // coarse sweep's upper end
   int jobs = 0;                         // 0: number of cores
   bool figures = true;
   bool quiet = false;
@@ -67,8 +72,11 @@ struct CapabilityOptions {
   std::string solver = "auto";
   std::string formulation;   // IS-MPC only; "" = scenario default
   std::string out_dir;
-  double max_force_n = 400;  // bisection upper end
-  double resolution_n = 1;
+  std::string criterion = "all";  // a name of CapabilityCriteria() or "all"
+  double max_force_n = 400;       // coarse sweep's upper end
+  double coarse_step_n = 10;
+  double resolution_n = 1;        // bisection stops at brackets this narrow
+  int jobs = 0;                   // 0: number of cores
   bool quiet = false;
 };
 
@@ -78,11 +86,13 @@ int RunCapability(const CapabilityOptions& options);
 // examples/scenarios/ (so `steplab compare` works from anywhere).
 std::string ResolveScenarioPath(const std::string& path);
 
-
 namespace {
 
 const char* kSeedScenarios[] = {"seed_nominal.yaml", "seed_push_sagittal.yaml",
-                                "seed_push_lateral.yaml"};
+                                "seed_push_lateral.yaml", "seed_push_lateral_neg.yaml"};
+
+// At most this many coarse forces per search.
+constexpr int kMaxCoarseForces = 1000;
 
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 
@@ -112,6 +122,13 @@ std::string Fixed(double v, int digits) {
   return s.str();
 }
 
+// A force as a short name part: "95", "302.5".
+std::string ForceName(double force_n) {
+  std::ostringstream s;
+  s << std::setprecision(10) << std::round(force_n * 1000) / 1000;
+  return s.str();
+}
+
 std::string NumberOr(const json& j, const char* key, int digits) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "–";
   return Fixed(j[key].get<double>(), digits);
@@ -129,11 +146,53 @@ std::string RunName(const Run& r) {
   return n + "__" + r.plant;
 }
 
-std::string Verdict(const json& s) {
-  if (!s.is_object()) return "error";
-  if (s.value("recovered", false)) return "recovered";
-  if (s.value("fell", false)) return "**fell**";
-  return "not settled";
+// Short column names of the criteria.
+std::string CriterionLabel(const std::string& criterion) {
+  return criterion == "recovered_strict" ? "strict" : criterion;
+}
+
+// One run's verdict under a criterion, for the per-run table.
+std::string VerdictCell(const json& s, const std::string& criterion) {
+  const bool ok = s.at("criteria").at(criterion).get<bool>();
+  if (ok) return "yes";
+  if (criterion != "capture") return "**no**";
+  return s.value("fell", false) ? "**fell**" : "**not settled**";
+}
+
+bool HasEveryCriterion(const json& s) {
+  const json c = s.value("criteria", json());
+  for (const auto& name : CapabilityCriteria())
+    if (!c.is_object() || !c.contains(name) || !c[name].is_boolean()) return false;
+  return true;
+}
+
+// "needed / limit" swing speed; the needed one is null when infinite.
+std::string SwingSpeedCell(const json& s) {
+  const json swing = s.value("swing", json());
+  if (!swing.is_object()) return "–";
+  const json needed = swing.value("max_needed_speed_mps", json());
+  return (needed.is_null() ? std::string("∞") : NumberOr(swing, "max_needed_speed_mps", 2)) +
+         " / " + NumberOr(swing, "max_speed_mps", 2);
+}
+
+// A capability table cell: the largest force with every force tried up to
+// it recovered, "≥" when none failed, "fails at 0 N" when even 0 N fails.
+std::string CapabilityCell(const CriterionCapability& c) {
+  if (!c.max_recoverable_force_n) return "fails at 0 N";
+  return (c.bracketed ? "" : "≥ ") + ForceName(*c.max_recoverable_force_n);
+}
+
+CriterionCapability CapabilityFromJson(const json& j) {
+  CriterionCapability c;
+  if (j.value("max_recoverable_force_n", json()).is_number())
+    c.max_recoverable_force_n = j["max_recoverable_force_n"].get<double>();
+  if (j.value("first_failure_n", json()).is_number())
+    c.first_failure_n = j["first_failure_n"].get<double>();
+  c.bracketed = j.value("bracketed", false);
+  c.monotone = j.value("monotone", true);
+  c.recovered_above_failure_n =
+      j.value("recovered_above_failure_n", std::vector<double>{});
+  return c;
 }
 
 bool MatplotlibAvailable() {
@@ -147,10 +206,267 @@ std::string PlotScript() {
   return (fs::path(STEPLAB_DATA_DIR) / "plot_compare.py").string();
 }
 
-// The seed report's numbers for the capability table (seed §4.3.1).
+std::vector<std::string> SearchedCriteria(const std::string& criterion) {
+  if (criterion == "all") return CapabilityCriteria();
+  return {criterion};
+}
+
+// The seed report's numbers (seed §4.3.1). For the DCM controller they are
+// where its commanded VRP left the support polygon: limits under
+// vrp_feasible. For IS-MPC they are the pushes the seed recovered.
 std::string SeedCapability(const std::string& controller, const std::string& direction) {
-  if (controller == "dcm") return direction == "x" ? "≈95 N" : (direction == "y" ? "≈70 N" : "–");
-  return direction == "x" ? "> 94 N" : (direction == "y" ? "> 78 N" : "–");
+  if (controller == "dcm") return direction == "x" ? "≈95" : (direction == "y" ? "≈70" : "–");
+  return direction == "x" ? "> 94" : (direction == "y" ? "> 78" : "–");
+}
+
+std::string DirectionLabel(const std::string& direction) {
+  if (direction == "270") return "−y (270°)";
+  if (direction == "180") return "−x (180°)";
+  if (direction == "x" || direction == "y") return direction;
+  return direction + "°";
+}
+
+struct Cap {
+  std::string controller, tail, direction, dir;
+  int exit_code = -1;
+  json result;  // capability.json, once run
+};
+
+std::string CapName(const Cap& c) {
+  return c.controller + (c.tail.empty() ? "" : " (" + c.tail + ")");
+}
+
+std::vector<Run> PlanRuns(const CompareOptions& o) {
+  std::vector<Run> runs;
+  for (const auto& s : o.scenarios)
+    for (const auto& c : o.controllers)
+      for (const auto& p : o.plants) {
+        const std::vector<std::string> tails =
+            c == "ismpc" ? o.tails : std::vector<std::string>{""};
+        for (const auto& t : tails) {
+          Run r{s, Stem(s), c, t, p, "", -1, 0};
+          r.dir = "runs/" + RunName(r);
+          runs.push_back(r);
+        }
+      }
+  return runs;
+}
+
+std::vector<Cap> PlanCaps(const CompareOptions& o) {
+  std::vector<Cap> caps;
+  if (!o.capability) return caps;
+  for (const auto& c : o.controllers) {
+    const std::vector<std::string> tails =
+        c == "ismpc" ? o.capability_tails : std::vector<std::string>{""};
+    for (const auto& t : tails)
+      for (const auto& d : o.capability_directions)
+        caps.push_back(
+            {c, t, d, "capability/" + c + (t.empty() ? "" : "-" + t) + "__" + d, -1, json()});
+  }
+  return caps;
+}
+
+Job SimulateJob(const CompareOptions& o, const fs::path& out, const std::string& self,
+                const Run& r) {
+  Job j;
+  j.argv = {self, "simulate", r.scenario_path, "--controller", r.controller, "--plant", r.plant,
+            "--solver", o.solver, "--out", (out / r.dir).string(), "--quiet"};
+  if (!r.tail.empty())
+    j.argv.insert(j.argv.end(), {"--tail", r.tail, "--formulation", o.ismpc_formulation});
+  j.output_file = (out / (r.dir + ".stderr.txt")).string();
+  j.label = RunName(r);
+  return j;
+}
+
+// One search per child, each serial (--jobs 1): the pool runs several at once.
+Job CapabilityJob(const CompareOptions& o, const fs::path& out, const std::string& self,
+                  const Cap& c) {
+  Job j;
+  j.argv = {self, "capability", o.capability_scenario, "--controller", c.controller,
+            "--direction", c.direction, "--solver", o.solver, "--criterion", o.criterion,
+            "--max-force", Fixed(o.capability_max_force_n, 1), "--jobs", "1",
+            "--out", (out / c.dir).string(), "--quiet"};
+  if (!c.tail.empty())
+    j.argv.insert(j.argv.end(), {"--tail", c.tail, "--formulation", o.ismpc_formulation});
+  j.output_file = (out / (c.dir + ".stderr.txt")).string();
+  j.label = "capability " + fs::path(c.dir).filename().string();
+  return j;
+}
+
+// The per-run table; returns how many rows are errors.
+int WriteRunTable(std::ostream& md, const std::vector<Run>& runs, const fs::path& out,
+                  const std::vector<std::string>& criteria) {
+  md << "| scenario | controller | tail | plant |";
+  for (const auto& c : criteria) md << " " << CriterionLabel(c) << " |";
+  md << " max ZMP violation [mm] | unreached steps | swing speed needed / limit [m/s] | "
+        "steps adapted | max step change [mm] | max timing change [ms] | "
+        "solve median / p99 / max [µs] | QP failures | wall [s] |\n|---|---|---|---|";
+  for (size_t k = 0; k < criteria.size() + 9; ++k) md << "---|";
+  md << "\n";
+  int errors = 0;
+  for (const auto& r : runs) {
+    const json s = ReadJson(out / r.dir / "summary.json");
+    md << "| " << r.scenario << " | " << r.controller << " | " << (r.tail.empty() ? "–" : r.tail)
+       << " | " << r.plant << " | ";
+    if (r.exit_code != 0 || !s.is_object() || !HasEveryCriterion(s)) {
+      ++errors;
+      md << "error (exit " << r.exit_code << ", "
+         << (r.exit_code == 0 ? "summary.json has no per-criterion verdicts"
+                              : "see `" + r.dir + ".stderr.txt`")
+         << ") |\n";
+      continue;
+    }
+    const json st = s.value("solve_time_us", json::object());
+    auto mm = [&](const char* k) {
+      return s.contains(k) && s[k].is_number() ? Fixed(1000 * s[k].get<double>(), 1) : "–";
+    };
+    for (const auto& c : criteria) md << VerdictCell(s, c) << " | ";
+    md << mm("max_zmp_violation_m") << " | "
+       << NumberOr(s.value("swing", json()), "unreached_steps", 0) << " | " << SwingSpeedCell(s)
+       << " | " << NumberOr(s, "steps_adapted", 0) << " | " << mm("max_step_change_m") << " | "
+       << mm("max_timing_change_s") << " | " << NumberOr(st, "median", 0) << " / "
+       << NumberOr(st, "p99", 0) << " / " << NumberOr(st, "max", 0) << " | "
+       << NumberOr(s, "qp_failures", 0) << " | " << NumberOr(s, "wall_time_s", 2) << " |\n";
+  }
+  return errors;
+}
+
+bool CapOk(const Cap& c) { return c.exit_code == 0 && c.result.is_object(); }
+
+CriterionCapability CapFor(const Cap& c, const std::string& criterion) {
+  return CapabilityFromJson(
+      c.result.value("criteria", json::object()).value(criterion, json::object()));
+}
+
+std::string ForceList(const std::vector<double>& forces_n) {
+  std::string s;
+  for (size_t i = 0; i < forces_n.size(); ++i) s += (i ? ", " : "") + ForceName(forces_n[i]);
+  return s;
+}
+
+std::string JoinCriteria(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : (i + 1 == names.size() ? " and " : ", ")) + names[i];
+  return s;
+}
+
+// The capability table; returns how many searches failed.
+int WriteCapabilityTable(std::ostream& md, const std::vector<Cap>& caps,
+                         const CompareOptions& o, const std::vector<std::string>& criteria) {
+  const json search = caps.empty() || !CapOk(caps[0]) ? json() : caps[0].result.value("search", json());
+  md << "\n## Largest recoverable push (physical plant, push timed as in "
+     << Stem(o.capability_scenario) << ")\n\n"
+     << "Found by `steplab capability`: every force 0, " << NumberOr(search, "coarse_step_n", 0)
+     << ", … " << NumberOr(search, "max_force_n", 0) << " N is run, then each criterion's "
+     << "bracket is bisected to " << NumberOr(search, "resolution_n", 0)
+     << " N (docs/capability.md). A cell is the largest force F such that every force tried "
+        "≤ F was recovered under that criterion; \"≥\" when no force tried failed; † when a "
+        "force above the first failure was recovered again (listed under the table). The "
+        "seed's numbers are where the DCM controller's commanded VRP left the support polygon: "
+        "compare them with vrp_feasible. `capability/<name>/capability.json` lists every "
+        "run.\n\n"
+     << "| controller | tail | direction |";
+  for (const auto& c : criteria) {
+    md << " " << CriterionLabel(c) << " [N] |";
+    if (c == "vrp_feasible") md << " seed report [N] (VRP in the polygon) |";
+  }
+  const bool seed_shown =
+      std::find(criteria.begin(), criteria.end(), "vrp_feasible") != criteria.end();
+  if (!seed_shown) md << " seed report [N] (VRP in the polygon) |";
+  md << "\n|---|---|---|";
+  for (size_t k = 0; k < criteria.size() + 1; ++k) md << "---|";
+  md << "\n";
+  int errors = 0;
+  std::vector<std::string> notes;
+  for (const auto& c : caps) {
+    md << "| " << c.controller << " | " << (c.tail.empty() ? "–" : c.tail) << " | "
+       << DirectionLabel(c.direction) << " |";
+    const std::string seed = SeedCapability(c.controller, c.direction);
+    for (const auto& name : criteria) {
+      if (!CapOk(c)) {
+        md << " error (exit " << c.exit_code << ", see `" << c.dir << ".stderr.txt`) |";
+      } else {
+        const CriterionCapability cc = CapFor(c, name);
+        md << " " << CapabilityCell(cc) << (cc.monotone ? "" : " †") << " |";
+        if (!cc.monotone)
+          notes.push_back(CapName(c) + ", " + DirectionLabel(c.direction) + ", " + name +
+                          ": first failure at " + ForceName(*cc.first_failure_n) +
+                          " N, recovered again at " + ForceList(cc.recovered_above_failure_n) +
+                          " N");
+      }
+      if (name == "vrp_feasible") md << " " << seed << " |";
+    }
+    if (!seed_shown) md << " " << seed << " |";
+    md << "\n";
+    errors += !CapOk(c);
+  }
+  if (!notes.empty()) md << "\n";
+  for (const auto& n : notes) md << "† " << n << ".\n";
+  return errors;
+}
+
+// For each direction and criterion, which controller is more robust, and a
+// sentence when the criteria rank them differently.
+void WriteRankings(std::ostream& md, const std::vector<Cap>& caps, const CompareOptions& o,
+                   const std::vector<std::string>& criteria) {
+  md << "\n## Rankings\n\n"
+     << "Generated from the table above. \"A > B\": A recovered every force tried up to one at "
+        "which B had already failed; \"≈\": their brackets overlap at the search's resolution. "
+        "Stated about the forces tried (docs/capability.md).\n";
+  for (const auto& d : o.capability_directions) {
+    std::map<std::string, std::vector<std::string>> by_ranking;  // key → criteria
+    std::vector<std::string> order;
+    md << "\n- **" << DirectionLabel(d) << "**:";
+    for (const auto& name : criteria) {
+      std::vector<RankedCapability> entries;
+      for (const auto& c : caps)
+        if (c.direction == d && CapOk(c)) entries.push_back({CapName(c), CapFor(c, name)});
+      if (entries.size() < 2) continue;
+      const CapabilityRanking r = RankByCapability(entries);
+      md << "\n  - " << name << ": ";
+      for (size_t i = 0; i < r.order.size(); ++i) {
+        md << r.order[i].name << " (" << CapabilityCell(r.order[i].capability)
+           << (r.order[i].capability.monotone ? "" : " †") << " N)";
+        if (i + 1 < r.order.size()) md << (r.strictly_more[i] ? " > " : " ≈ ");
+      }
+      const std::string key = RankingKey(r);
+      if (!by_ranking.count(key)) order.push_back(key);
+      by_ranking[key].push_back(name);
+    }
+    if (by_ranking.size() > 1) {
+      md << "\n  - The ranking depends on the criterion:";
+      for (size_t i = 0; i < order.size(); ++i) {
+        const auto& names = by_ranking[order[i]];
+        md << (i ? ";" : "") << " " << JoinCriteria(names) << (names.size() > 1 ? " give " : " gives ")
+           << order[i];
+      }
+      md << ".";
+    }
+  }
+  md << "\n";
+}
+
+// Runs the figure script; returns 1 when it failed.
+int MakeFigures(const CompareOptions& o, const fs::path& out) {
+  if (!MatplotlibAvailable()) {
+    std::fprintf(stderr,
+                 "steplab compare: matplotlib not found, no figures. Install it "
+                 "(apt-get install python3-matplotlib) and run\n  /usr/bin/python3 %s %s\n",
+                 PlotScript().c_str(), out.c_str());
+    return 0;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + PlotScript() + "' '" + out.string() + "' > '" +
+                          (out / "figures.txt").string() + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "steplab compare: the figure script failed, see %s\n",
+                 (out / "figures.txt").c_str());
+    return 1;
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "steplab compare: figures in %s/ (list in %s)\n",
+                 (out / "figures").c_str(), (out / "figures.txt").c_str());
+  return 0;
 }
 
 }  // namespace
@@ -176,59 +492,18 @@ int RunCompare(const CompareOptions& in) {
   if (o.capability) scenario::LoadScenario(o.capability_scenario);
   const int jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
   const std::string self = SelfExecutable();
+  const std::vector<std::string> criteria = SearchedCriteria(o.criterion);
 
-  std::vector<Run> runs;
-  for (const auto& s : o.scenarios)
-    for (const auto& c : o.controllers)
-      for (const auto& p : o.plants) {
-        const std::vector<std::string> tails =
-            c == "ismpc" ? o.tails : std::vector<std::string>{""};
-        for (const auto& t : tails) {
-          Run r{s, Stem(s), c, t, p, "", -1, 0};
-          r.dir = "runs/" + RunName(r);
-          runs.push_back(r);
-        }
-      }
-  struct Cap {
-    std::string controller, tail, direction, dir;
-    int exit_code = -1;
-  };
-  std::vector<Cap> caps;
-  if (o.capability)
-    for (const auto& c : o.controllers) {
-      const std::vector<std::string> tails =
-          c == "ismpc" ? o.capability_tails : std::vector<std::string>{""};
-      for (const auto& t : tails)
-        for (const char* d : {"x", "y"})
-          caps.push_back({c, t, d, "capability/" + c + (t.empty() ? "" : "-" + t) + "__" + d});
-    }
-
+  std::vector<Run> runs = PlanRuns(o);
+  std::vector<Cap> caps = PlanCaps(o);
   const fs::path out(o.out_dir);
   fs::create_directories(out / "runs");
   if (o.capability) fs::create_directories(out / "capability");
 
+  // The searches first: they are the longest jobs.
   std::vector<Job> all;
-  for (const auto& r : runs) {
-    Job j;
-    j.argv = {self, "simulate", r.scenario_path, "--controller", r.controller, "--plant", r.plant,
-              "--solver", o.solver, "--out", (out / r.dir).string(), "--quiet"};
-    if (!r.tail.empty())
-      j.argv.insert(j.argv.end(), {"--tail", r.tail, "--formulation", o.ismpc_formulation});
-    j.output_file = (out / (r.dir + ".stderr.txt")).string();
-    j.label = RunName(r);
-    all.push_back(j);
-  }
-  for (const auto& c : caps) {
-    Job j;
-    j.argv = {self, "capability", o.capability_scenario, "--controller", c.controller,
-              "--direction", c.direction, "--solver", o.solver, "--max-force",
-              Fixed(o.capability_max_force_n, 1), "--out", (out / c.dir).string(), "--quiet"};
-    if (!c.tail.empty())
-      j.argv.insert(j.argv.end(), {"--tail", c.tail, "--formulation", o.ismpc_formulation});
-    j.output_file = (out / (c.dir + ".stderr.txt")).string();
-    j.label = "capability " + fs::path(c.dir).filename().string();
-    all.push_back(j);
-  }
+  for (const auto& c : caps) all.push_back(CapabilityJob(o, out, self, c));
+  for (const auto& r : runs) all.push_back(SimulateJob(o, out, self, r));
   if (!o.quiet)
     std::fprintf(stderr, "steplab compare: %zu simulations and %zu capability searches on %d cores\n",
                  runs.size(), caps.size(), jobs);
@@ -240,92 +515,46 @@ int RunCompare(const CompareOptions& in) {
     progress.Report(done, what);
   });
   progress.Finish();
-  for (size_t i = 0; i < runs.size(); ++i) {
-    runs[i].exit_code = all[i].exit_code;
-    runs[i].wall_time_s = all[i].wall_time_s;
+  for (size_t i = 0; i < caps.size(); ++i) {
+    caps[i].exit_code = all[i].exit_code;
+    caps[i].result = ReadJson(out / caps[i].dir / "capability.json");
   }
-  for (size_t i = 0; i < caps.size(); ++i) caps[i].exit_code = all[runs.size() + i].exit_code;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    runs[i].exit_code = all[caps.size() + i].exit_code;
+    runs[i].wall_time_s = all[caps.size() + i].wall_time_s;
+  }
 
   // runs.json: the index the figure script reads.
   json index;
+  index["criteria"] = criteria;
   index["runs"] = json::array();
-  int failures = 0;
-  for (const auto& r : runs) {
+  for (const auto& r : runs)
     index["runs"].push_back({{"scenario", r.scenario}, {"controller", r.controller},
                              {"tail", r.tail}, {"plant", r.plant}, {"dir", r.dir},
                              {"exit_code", r.exit_code}});
-    failures += r.exit_code != 0;
-  }
-  for (const auto& c : caps) failures += c.exit_code != 0;
+  index["capability"] = json::array();
+  for (const auto& c : caps)
+    index["capability"].push_back({{"controller", c.controller}, {"tail", c.tail},
+                                   {"direction", c.direction}, {"dir", c.dir},
+                                   {"exit_code", c.exit_code}});
   WriteFileAtomically(out / "runs.json", index.dump(2) + "\n");
 
-  // comparison.md
   std::ostringstream md;
   md << "# Push-recovery comparison\n\n"
      << "Made by `steplab compare` (solver `" << o.solver << "`). One row per run; "
-     << "each run's files are in `runs/<name>/` (log.csv, footsteps.csv, summary.json).\n\n"
-     << "| scenario | controller | tail | plant | verdict | max ZMP violation [mm] | "
-        "steps adapted | max step change [mm] | max timing change [ms] | "
-        "solve median / p99 / max [µs] | QP failures | wall [s] |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& r : runs) {
-    const json s = ReadJson(out / r.dir / "summary.json");
-    md << "| " << r.scenario << " | " << r.controller << " | " << (r.tail.empty() ? "–" : r.tail)
-       << " | " << r.plant << " | ";
-    if (r.exit_code != 0 || !s.is_object()) {
-      md << "error (exit " << r.exit_code << ", see `" << r.dir << ".stderr.txt`) | | | | | | | |\n";
-      continue;
-    }
-    const json st = s.value("solve_time_us", json::object());
-    auto mm = [&](const char* k) {
-      return s.contains(k) && s[k].is_number() ? Fixed(1000 * s[k].get<double>(), 1) : "–";
-    };
-    md << Verdict(s) << " | " << mm("max_zmp_violation_m") << " | "
-       << NumberOr(s, "steps_adapted", 0) << " | " << mm("max_step_change_m") << " | "
-       << mm("max_timing_change_s") << " | " << NumberOr(st, "median", 0) << " / "
-       << NumberOr(st, "p99", 0) << " / " << NumberOr(st, "max", 0) << " | "
-       << NumberOr(s, "qp_failures", 0) << " | " << NumberOr(s, "wall_time_s", 2) << " |\n";
-  }
+     << "each run's files are in `runs/<name>/` (log.csv, footsteps.csv, summary.json). "
+     << "Criteria: capture — the LIP's DCM caught by the feet; vrp_feasible — the commanded "
+        "ZMP/VRP inside the support polygon at every tick (the seed's test) and not fallen; "
+        "reachable — every landed footstep reached by the swing foot within its limits; "
+        "strict — all three.\n\n";
+  int failures = WriteRunTable(md, runs, out, criteria);
   if (o.capability) {
-    md << "\n## Largest recoverable push (physical plant, push timed as in "
-       << Stem(o.capability_scenario) << ")\n\n"
-       << "Found by `steplab capability` (bisection to 1 N); `capability/<name>/capability.json` "
-          "lists the runs tried.\n\n"
-       << "| controller | tail | direction | max recoverable force [N] | seed report |\n"
-       << "|---|---|---|---|---|\n";
-    for (const auto& c : caps) {
-      const json j = ReadJson(out / c.dir / "capability.json");
-      md << "| " << c.controller << " | " << (c.tail.empty() ? "–" : c.tail) << " | "
-         << c.direction << " | ";
-      if (c.exit_code != 0 || !j.is_object())
-        md << "error (exit " << c.exit_code << ")";
-      else
-        md << (j.value("bracketed", true) ? "" : "≥ ") << NumberOr(j, "max_recoverable_force_n", 0);
-      md << " | " << SeedCapability(c.controller, c.direction) << " |\n";
-    }
+    failures += WriteCapabilityTable(md, caps, o, criteria);
+    WriteRankings(md, caps, o, criteria);
   }
   WriteFileAtomically(out / "comparison.md", md.str());
   if (!o.quiet) std::fprintf(stderr, "steplab compare: table in %s\n", (out / "comparison.md").c_str());
-
-  if (o.figures) {
-    if (MatplotlibAvailable()) {
-      const std::string cmd = "/usr/bin/python3 '" + PlotScript() + "' '" + out.string() +
-                              "' > '" + (out / "figures.txt").string() + "' 2>&1";
-      if (std::system(cmd.c_str()) == 0) {
-        if (!o.quiet) std::fprintf(stderr, "steplab compare: figures in %s/ (list in %s)\n",
-                                   (out / "figures").c_str(), (out / "figures.txt").c_str());
-      } else {
-        std::fprintf(stderr, "steplab compare: the figure script failed, see %s\n",
-                     (out / "figures.txt").c_str());
-        ++failures;
-      }
-    } else {
-      std::fprintf(stderr,
-                   "steplab compare: matplotlib not found, no figures. Install it "
-                   "(apt-get install python3-matplotlib) and run\n  /usr/bin/python3 %s %s\n",
-                   PlotScript().c_str(), out.c_str());
-    }
-  }
+  if (o.figures) failures += MakeFigures(o, out);
   if (failures > 0) {
     std::fprintf(stderr, "steplab compare: %d run(s) failed; see the *.stderr.txt files in %s\n",
                  failures, out.c_str());
@@ -334,71 +563,151 @@ int RunCompare(const CompareOptions& in) {
   return 0;
 }
 
-int RunCapability(const CapabilityOptions& o) {
-  const std::string scen = ResolveScenarioPath(o.scenario);
-  scenario::LoadScenario(scen);  // validates; throws InputError
+namespace {
+
+// summary.json's criteria as verdicts; every criterion must be there (no
+// missing key is taken for a pass).
+CriterionVerdicts ReadCriteria(const json& summary, const std::string& where) {
+  const json c = summary.is_object() ? summary.value("criteria", json()) : json();
+  CriterionVerdicts v;
+  for (const auto& name : CapabilityCriteria()) {
+    if (!c.is_object() || !c.contains(name) || !c[name].is_boolean())
+      throw std::runtime_error(where + ": summary.json has no boolean criteria." + name +
+                               " (a steplab without the per-criterion verdicts?)");
+    v[name] = c[name].get<bool>();
+  }
+  return v;
+}
+
+void CheckCapabilityOptions(const CapabilityOptions& o) {
   if (!(o.max_force_n > 0) || !std::isfinite(o.max_force_n))
     throw scenario::InputError("--max-force: expected a force > 0 N, got " + Fixed(o.max_force_n, 3));
-  if (!(o.resolution_n > 0) || !std::isfinite(o.resolution_n))
-    throw scenario::InputError("--resolution: expected > 0 N, got " + Fixed(o.resolution_n, 3));
+  if (!(o.coarse_step_n > 0) || !(o.coarse_step_n <= o.max_force_n))
+    throw scenario::InputError("--coarse-step: expected a force in (0, --max-force = " +
+                               Fixed(o.max_force_n, 1) + "] N, got " + Fixed(o.coarse_step_n, 3));
+  if (o.max_force_n / o.coarse_step_n > kMaxCoarseForces)
+    throw scenario::InputError("--coarse-step: expected at least --max-force / " +
+                               std::to_string(kMaxCoarseForces) + " = " +
+                               Fixed(o.max_force_n / kMaxCoarseForces, 3) + " N (at most " +
+                               std::to_string(kMaxCoarseForces) + " coarse runs), got " +
+                               Fixed(o.coarse_step_n, 3));
+  if (!(o.resolution_n > 0) || !(o.resolution_n <= o.coarse_step_n))
+    throw scenario::InputError("--resolution: expected a force in (0, --coarse-step = " +
+                               Fixed(o.coarse_step_n, 1) + "] N, got " + Fixed(o.resolution_n, 3));
+}
+
+json CriterionJson(const CriterionCapability& c) {
+  auto or_null = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  return {{"max_recoverable_force_n", or_null(c.max_recoverable_force_n)},
+          {"first_failure_n", or_null(c.first_failure_n)},
+          {"bracketed", c.bracketed},
+          {"monotone", c.monotone},
+          {"recovered_above_failure_n", c.recovered_above_failure_n}};
+}
+
+std::string VerdictLine(const CriterionVerdicts& v) {
+  std::string line;
+  for (const auto& name : CapabilityCriteria())
+    line += " " + name + (v.at(name) ? " yes" : " NO");
+  return line;
+}
+
+}  // namespace
+
+int RunCapability(const CapabilityOptions& o) {
+  CheckCapabilityOptions(o);
+  const std::string scen = ResolveScenarioPath(o.scenario);
+  scenario::LoadScenario(scen);  // validates; throws InputError
   const fs::path out(o.out_dir);
   fs::create_directories(out / "runs");
   const std::string self = SelfExecutable();
-  json tried = json::array();
-  // One probe: simulate with the given force; returns recovered?
-  auto probe = [&](double force) -> bool {
-    Job j;
-    const std::string name = "force_" + Fixed(force, 1);
-    j.argv = {self, "simulate", scen, "--controller", o.controller, "--plant", "physical",
-              "--solver", o.solver, "--push-force", Fixed(force, 3), "--push-direction",
-              o.direction, "--out", (out / "runs" / name).string(), "--quiet"};
-    if (!o.tail.empty()) j.argv.insert(j.argv.end(), {"--tail", o.tail});
-    if (!o.formulation.empty()) j.argv.insert(j.argv.end(), {"--formulation", o.formulation});
-    j.output_file = (out / "runs" / (name + ".stderr.txt")).string();
-    std::vector<Job> one{j};
-    RunJobs(&one, 1, [](const Job&, int) {});
-    const json s = ReadJson(out / "runs" / name / "summary.json");
-    if (one[0].exit_code != 0 || !s.is_object()) {
-      std::ifstream err(j.output_file);
-      std::stringstream msg;
-      msg << err.rdbuf();
-      throw std::runtime_error("capability: the run at " + Fixed(force, 1) + " N failed (exit " +
-                               std::to_string(one[0].exit_code) + "): " + msg.str());
+  const int jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
+  std::map<double, json> run_records;  // force → its entry in "runs"
+  // Runs the forces in parallel; each run's verdict under every criterion.
+  auto probe = [&](const std::vector<double>& forces) {
+    std::vector<Job> batch;
+    for (double force : forces) {
+      Job j;
+      const std::string name = "force_" + ForceName(force);
+      j.argv = {self, "simulate", scen, "--controller", o.controller, "--plant", "physical",
+                "--solver", o.solver, "--push-force", Fixed(force, 3), "--push-direction",
+                o.direction, "--out", (out / "runs" / name).string(), "--quiet"};
+      if (!o.tail.empty()) j.argv.insert(j.argv.end(), {"--tail", o.tail});
+      if (!o.formulation.empty()) j.argv.insert(j.argv.end(), {"--formulation", o.formulation});
+      j.output_file = (out / "runs" / (name + ".stderr.txt")).string();
+      j.label = name;
+      batch.push_back(j);
     }
-    const bool recovered = s.value("recovered", false);
-    tried.push_back({{"force_n", force}, {"recovered", recovered}, {"fell", s.value("fell", false)},
-                     {"dir", "runs/" + name}});
-    if (!o.quiet)
-      std::fprintf(stderr, "  %s %s: %6.1f N -> %s\n", o.controller.c_str(), o.direction.c_str(),
-                   force, recovered ? "recovered" : "not recovered");
-    return recovered;
+    RunJobs(&batch, jobs, [](const Job&, int) {});
+    std::vector<CriterionVerdicts> verdicts;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const Job& j = batch[i];
+      const std::string dir = "runs/" + j.label;
+      const json s = ReadJson(out / dir / "summary.json");
+      if (j.exit_code != 0 || !s.is_object()) {
+        std::ifstream err(j.output_file);
+        std::stringstream msg;
+        msg << err.rdbuf();
+        throw std::runtime_error("capability: the run at " + Fixed(forces[i], 1) +
+                                 " N failed (exit " + std::to_string(j.exit_code) + "): " +
+                                 msg.str());
+      }
+      verdicts.push_back(ReadCriteria(s, (out / dir).string()));
+      const json swing = s.value("swing", json::object());
+      run_records[forces[i]] = {{"force_n", forces[i]},
+                                {"criteria", verdicts.back()},
+                                {"fell", s.value("fell", false)},
+                                {"max_zmp_violation_m", s.value("max_zmp_violation_m", json())},
+                                {"unreached_steps", swing.value("unreached_steps", json())},
+                                {"dir", dir}};
+      if (!o.quiet)
+        std::fprintf(stderr, "  %s %s %7.1f N:%s\n", o.controller.c_str(), o.direction.c_str(),
+                     forces[i], VerdictLine(verdicts.back()).c_str());
+    }
+    return verdicts;
   };
-  double lo = 0, hi = o.max_force_n;
-  bool bracketed = true;
-  const bool nominal_ok = probe(0.0);
-  if (!nominal_ok) {
-    lo = hi = 0;
-  } else if (probe(hi)) {
-    lo = hi;
-    bracketed = false;  // recovers even the largest force tried
-  } else {
-    while (hi - lo > o.resolution_n) {
-      const double mid = std::round(0.5 * (lo + hi));
-      if (mid <= lo || mid >= hi) break;
-      (probe(mid) ? lo : hi) = mid;
-    }
-  }
-  json result = {{"scenario", scen},        {"controller", o.controller},
-                 {"tail", o.tail},          {"direction", o.direction},
-                 {"plant", "physical"},     {"solver", o.solver},
-                 {"resolution_n", o.resolution_n}, {"max_force_tried_n", o.max_force_n},
-                 {"max_recoverable_force_n", lo}, {"first_unrecovered_force_n", bracketed ? hi : -1},
-                 {"bracketed", bracketed},  {"nominal_recovered", nominal_ok},
-                 {"runs", tried}};
-  WriteFileAtomically(out / "capability.json", result.dump(2) + "\n");
+  CapabilitySearchParams params;
+  params.max_force_n = o.max_force_n;
+  params.coarse_step_n = o.coarse_step_n;
+  params.resolution_n = o.resolution_n;
+  params.criteria = SearchedCriteria(o.criterion);
   if (!o.quiet)
-    std::fprintf(stderr, "steplab capability: %s%.0f N (%s)\n", bracketed ? "" : "≥ ", lo,
+    std::fprintf(stderr, "steplab capability: coarse sweep 0..%.1f N every %.1f N on %d cores\n",
+                 o.max_force_n, o.coarse_step_n, jobs);
+  const CapabilitySearchResult found = SearchCapability(params, probe);
+
+  json runs = json::array();
+  for (const CapabilityTrial& t : found.trials) {
+    json r = run_records.at(t.force_n);
+    r["stage"] = t.coarse ? "coarse" : "refinement";
+    runs.push_back(r);
+  }
+  json criteria = json::object();
+  for (const auto& [name, c] : found.criteria) criteria[name] = CriterionJson(c);
+  const json result = {
+      {"scenario", scen},
+      {"controller", o.controller},
+      {"tail", o.tail},
+      {"formulation", o.formulation},
+      {"direction", o.direction},
+      {"plant", "physical"},
+      {"solver", o.solver},
+      {"search",
+       {{"method", "coarse sweep, then bisection per criterion inside its bracket"},
+        {"max_force_n", o.max_force_n},
+        {"coarse_step_n", o.coarse_step_n},
+        {"resolution_n", o.resolution_n},
+        {"criteria", params.criteria}}},
+      {"criteria", criteria},
+      {"runs", runs}};
+  WriteFileAtomically(out / "capability.json", result.dump(2) + "\n");
+  if (!o.quiet) {
+    for (const auto& [name, c] : found.criteria)
+      std::fprintf(stderr, "steplab capability: %s: %s%s\n", name.c_str(),
+                   CapabilityCell(c).c_str(), c.monotone ? "" : " (not monotone in the force)");
+    std::fprintf(stderr, "steplab capability: %zu runs, %s\n", runs.size(),
                  (out / "capability.json").c_str());
+  }
   return 0;
 }
 
@@ -407,13 +716,19 @@ int RunCapability(const CapabilityOptions& o) {
 namespace steplab::cli {
 namespace {
 
-void CheckDirection(const std::string& d) {
+void CheckDirection(const std::string& d, const std::string& flag) {
   if (d == "x" || d == "y") return;
   char* end = nullptr;
   const double deg = std::strtod(d.c_str(), &end);
   if (d.empty() || *end != '\0' || !std::isfinite(deg))
-    throw scenario::InputError("--direction: expected x, y or an angle in degrees, got '" + d +
-                               "'");
+    throw scenario::InputError(flag + ": expected x, y or an angle in degrees, got '" + d + "'");
+}
+
+// --criterion: one of the criteria or all.
+CLI::Option* AddCriterionOption(CLI::App* cmd, std::string* criterion, const char* what) {
+  std::vector<std::string> names = CapabilityCriteria();
+  names.push_back("all");
+  return cmd->add_option("--criterion", *criterion, what)->check(CLI::IsMember(names));
 }
 
 void AddCompareCommand(CLI::App& app) {
@@ -421,11 +736,14 @@ void AddCompareCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "compare",
       "The seed report's push-recovery comparison: both controllers from the same nominal plan\n"
-      "on the seed scenarios (nominal, 94 N sagittal, 78 N lateral), in ideal and physical plant\n"
-      "modes, IS-MPC with each tail; plus the largest recoverable push per controller, tail and\n"
-      "direction. Writes DIR/comparison.md, DIR/runs/*/, DIR/capability/*/ and DIR/figures/*.png.");
+      "on the seed scenarios (nominal, 94 N sagittal, 78 N lateral, and the lateral push along\n"
+      "-y), in ideal and physical plant modes, IS-MPC with each tail, judged under every\n"
+      "criterion (capture, vrp_feasible, reachable, strict); plus the largest recoverable push\n"
+      "per controller, tail, direction and criterion, and which controller each criterion ranks\n"
+      "first. Writes DIR/comparison.md, DIR/runs/*/, DIR/capability/*/ and DIR/figures/*.png.");
   cmd->add_option("scenarios", o->scenarios,
-                  "Scenario files (default: the seed's three, examples/scenarios/seed_*.yaml)");
+                  "Scenario files (default: examples/scenarios/seed_*.yaml, the seed's three "
+                  "and seed_push_lateral_neg)");
   cmd->add_option("--out", o->out_dir, "Output directory (default: results)");
   cmd->add_option("--solver", o->solver,
                   "QP solver for both controllers: ipopt|sparse|dense|pdas|auto (default: auto)");
@@ -439,9 +757,15 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
                   "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md; default: offset)")
       ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
+  AddCriterionOption(cmd, &o->criterion,
+                     "Criterion of the tables and rankings: capture|vrp_feasible|reachable|"
+                     "recovered_strict|all (default: all)");
   cmd->add_option("--capability-tails", o->capability_tails,
                   "IS-MPC tails of the recoverable-push search (default: anticipative, the seed's)")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
+  cmd->add_option("--capability-directions", o->capability_directions,
+                  "Push directions of the recoverable-push search: x, y or degrees from +x "
+                  "(default: x y 270)");
   cmd->add_option("--capability-scenario", o->capability_scenario,
                   "Scenario whose push timing the capability search uses "
                   "(default: seed_push_sagittal.yaml)");
@@ -456,6 +780,7 @@ void AddCompareCommand(CLI::App& app) {
   cmd->callback([o, no_cap, no_fig] {
     o->capability = !*no_cap;
     o->figures = !*no_fig;
+    for (const auto& d : o->capability_directions) CheckDirection(d, "--capability-directions");
     const int rc = RunCompare(*o);
     if (rc != 0) throw ExitStatus(rc, "");
   });
@@ -465,9 +790,11 @@ void AddCapabilityCommand(CLI::App& app) {
   auto o = std::make_shared<CapabilityOptions>();
   CLI::App* cmd = app.add_subcommand(
       "capability",
-      "Largest recoverable push force, to --resolution N by bisection, for a push timed as the\n"
-      "scenario's, in physical plant mode. Writes DIR/capability.json (max_recoverable_force_n\n"
-      "and the runs it tried). Assumes recovery is monotone in the force.");
+      "Largest recoverable push force per criterion, for a push timed as the scenario's, in\n"
+      "physical plant mode: every force 0, step, 2 step, ... --max-force is run (in parallel),\n"
+      "then each criterion's bracket (its largest force with every force below it recovered,\n"
+      "its first failure) is bisected to --resolution. Does not assume recovery is monotone in\n"
+      "the force: reports where it is not. Writes DIR/capability.json (docs/capability.md).");
   cmd->add_option("scenario", o->scenario, "Scenario file (its first push gives the timing)")
       ->required();
   cmd->add_option("--controller", o->controller, "dcm|ismpc")
@@ -481,12 +808,21 @@ void AddCapabilityCommand(CLI::App& app) {
   cmd->add_option("--solver", o->solver, "QP solver: ipopt|sparse|dense|pdas|auto (default: auto)");
   cmd->add_option("--formulation", o->formulation, "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md)")
       ->check(CLI::IsMember({"condensed", "sparse", "offset"}));
-  cmd->add_option("--max-force", o->max_force_n, "Largest force tried [N] (default: 400)");
-  cmd->add_option("--resolution", o->resolution_n, "Bisection resolution [N] (default: 1)");
+  AddCriterionOption(cmd, &o->criterion,
+                     "Criterion searched: capture|vrp_feasible|reachable|recovered_strict|all "
+                     "(default: all; every run records every criterion's verdict)");
+  cmd->add_option("--max-force", o->max_force_n,
+                  "Largest force tried, the coarse sweep's end [N] (default: 400)");
+  cmd->add_option("--coarse-step", o->coarse_step_n,
+                  "Coarse sweep step [N], in (0, --max-force] (default: 10)");
+  cmd->add_option("--resolution", o->resolution_n,
+                  "Bisection resolution [N], in (0, --coarse-step] (default: 1)");
+  cmd->add_option("--jobs,-j", o->jobs, "Parallel runs (default: number of cores)")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--out", o->out_dir, "Output directory DIR")->required();
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   cmd->callback([o] {
-    CheckDirection(o->direction);
+    CheckDirection(o->direction, "--direction");
     RunCapability(*o);
   });
 }

@@ -10,6 +10,8 @@ log.csv / footsteps.csv / summary.json; writes PNGs into RESULTS_DIR/figures/:
   fig2_dcm_eos.png              the step adapter's DCM^eos over time (seed Fig. 2)
   fig3_timing_<push>.png        step-timing change of each step (seed Fig. 3)
   fig4_feasibility_<scen>.png   IS-MPC feasibility region and x_u per tail
+  capability_criteria.png       largest recoverable force per criterion,
+                                controller and direction (capability/*/)
 Prints the files it wrote. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
@@ -92,10 +94,89 @@ def plane_panel(ax, run):
                     xytext=(log["com_x"][i] - 0.15 * px / n, log["com_y"][i] - 0.15 * py / n),
                     arrowprops=dict(arrowstyle="->", color="m", lw=1.5))
     verdict = "recovered" if summ.get("recovered") else ("FELL" if summ.get("fell") else "not settled")
-    ax.set_title("%s, %s\n%s" % (label(run), run["scenario"], verdict), fontsize=8)
+    ax.set_title("%s, %s\n%s%s" % (label(run), run["scenario"], verdict,
+                                    criteria_text(summ)), fontsize=8)
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
     ax.tick_params(labelsize=7)
+
+
+CRITERIA = ("capture", "vrp_feasible", "reachable", "recovered_strict")
+SHORT = {"capture": "capture", "vrp_feasible": "VRP", "reachable": "reach",
+         "recovered_strict": "strict"}
+
+
+def criteria_text(summ):
+    """' (capture yes, VRP no, ...)' from summary.json's criteria, or ''."""
+    crit = summ.get("criteria")
+    if not isinstance(crit, dict):
+        return ""
+    return " (%s)" % ", ".join("%s %s" % (SHORT[c], "yes" if crit[c] else "NO")
+                               for c in CRITERIA if c in crit)
+
+
+def direction_label(d):
+    return {"x": "+x", "y": "+y", "270": "−y (270°)", "180": "−x (180°)"}.get(d, d + "°")
+
+
+def capability_figure(root, entries, figdir):
+    """Grouped bars: largest recoverable force per criterion (groups) and
+    controller (bars), one panel per direction. Hatched: no force tried
+    failed (the bar is a lower bound); '†': not monotone in the force."""
+    caps = []
+    for e in entries:
+        p = os.path.join(root, e["dir"], "capability.json")
+        if e.get("exit_code", 1) == 0 and os.path.exists(p):
+            with open(p) as f:
+                caps.append((e, json.load(f)))
+    if not caps:
+        return None
+    directions = []
+    for e, _ in caps:
+        if e["direction"] not in directions:
+            directions.append(e["direction"])
+    names = []
+    for e, _ in caps:
+        n = label(e)
+        if n not in names:
+            names.append(n)
+    criteria = [c for c in CRITERIA if any(c in j["criteria"] for _, j in caps)]
+    fig, axes = plt.subplots(1, len(directions), figsize=(4.2 * len(directions), 3.6),
+                             squeeze=False, sharey=True)
+    width = 0.8 / max(1, len(names))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for a, d in enumerate(directions):
+        ax = axes[0][a]
+        for k, n in enumerate(names):
+            for i, c in enumerate(criteria):
+                sel = [j for e, j in caps if e["direction"] == d and label(e) == n]
+                if not sel or c not in sel[0]["criteria"]:
+                    continue
+                r = sel[0]["criteria"][c]
+                v = r["max_recoverable_force_n"]
+                x = i + (k - (len(names) - 1) / 2) * width
+                h = 0 if v is None else v
+                ax.bar(x, h, width, color=colors[k % len(colors)],
+                       hatch="//" if not r["bracketed"] else None, edgecolor="k", lw=0.5,
+                       label=n if i == 0 else None)
+                text = ("≥%.0f" if not r["bracketed"] else "%.0f") % h if v is not None else "0 fails"
+                if not r["monotone"]:
+                    text += "†"
+                ax.annotate(text, (x, h), ha="center", va="bottom", fontsize=6)
+        ax.set_xticks(range(len(criteria)))
+        ax.set_xticklabels([SHORT[c] for c in criteria], fontsize=8)
+        ax.set_xlabel("criterion")
+        ax.set_title("push along %s" % direction_label(d), fontsize=9)
+        ax.grid(alpha=0.3, axis="y")
+    axes[0][0].set_ylabel("largest recoverable force [N]")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("Largest push with every force tried up to it recovered "
+                 "(hatched: none failed; †: not monotone)", fontsize=9)
+    fig.tight_layout()
+    p = os.path.join(figdir, "capability_criteria.png")
+    fig.savefig(p, dpi=130)
+    plt.close(fig)
+    return p
 
 
 def main():
@@ -104,7 +185,8 @@ def main():
         return 2
     root = sys.argv[1]
     with open(os.path.join(root, "runs.json")) as f:
-        runs = json.load(f)["runs"]
+        index = json.load(f)
+    runs = index["runs"]
     for r in runs:
         r["dir"] = os.path.join(root, r["dir"])
         sp = os.path.join(r["dir"], "summary.json")
@@ -217,6 +299,10 @@ def main():
         p = os.path.join(figdir, "fig4_feasibility_%s.png" % s)
         fig.savefig(p, dpi=130)
         plt.close(fig)
+        written.append(p)
+
+    p = capability_figure(root, index.get("capability", []), figdir)
+    if p:
         written.append(p)
 
     for p in written:
