@@ -176,9 +176,9 @@ std::string SwingSpeedCell(const json& s) {
 }
 
 // A capability table cell: the largest force with every force tried up to
-// it recovered, "≥" when none failed, "fails at 0 N" when even 0 N fails.
+// it recovered, "≥" when none failed, "fails at 0" when even 0 N fails.
 std::string CapabilityCell(const CriterionCapability& c) {
-  if (!c.max_recoverable_force_n) return "fails at 0 N";
+  if (!c.max_recoverable_force_n) return "fails at 0";
   return (c.bracketed ? "" : "≥ ") + ForceName(*c.max_recoverable_force_n);
 }
 
@@ -672,7 +672,7 @@ int RunCapability(const CapabilityOptions& o) {
   params.resolution_n = o.resolution_n;
   params.criteria = SearchedCriteria(o.criterion);
   if (!o.quiet)
-    std::fprintf(stderr, "steplab capability: coarse sweep 0..%.1f N every %.1f N on %d cores\n",
+    std::fprintf(stderr, "steplab capability: coarse sweep 0..%.1f N every %.1f N, %d run(s) at a time\n",
                  o.max_force_n, o.coarse_step_n, jobs);
   const CapabilitySearchResult found = SearchCapability(params, probe);
 
@@ -702,9 +702,11 @@ int RunCapability(const CapabilityOptions& o) {
       {"runs", runs}};
   WriteFileAtomically(out / "capability.json", result.dump(2) + "\n");
   if (!o.quiet) {
-    for (const auto& [name, c] : found.criteria)
-      std::fprintf(stderr, "steplab capability: %s: %s%s\n", name.c_str(),
+    for (const auto& name : params.criteria) {
+      const CriterionCapability& c = found.criteria.at(name);
+      std::fprintf(stderr, "steplab capability: %s: %s N%s\n", name.c_str(),
                    CapabilityCell(c).c_str(), c.monotone ? "" : " (not monotone in the force)");
+    }
     std::fprintf(stderr, "steplab capability: %zu runs, %s\n", runs.size(),
                  (out / "capability.json").c_str());
   }

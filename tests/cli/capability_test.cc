@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "../../lib/cli/capability_search.h"
-#include "../../lib/cli/process_pool.h"
+#include "../export/run_steplab.h"
 
 namespace steplab::cli {
 namespace {
@@ -42,13 +42,14 @@ struct SyntheticPlant {
   }
 };
 
-CapabilitySearchParams Params(std::vector<std::string> criteria) {
+// The search over 0..400 N, coarse step 10 N, resolution 1 N.
+CapabilitySearchResult Search(SyntheticPlant* plant, std::vector<std::string> criteria) {
   CapabilitySearchParams p;
   p.max_force_n = 400;
   p.coarse_step_n = 10;
   p.resolution_n = 1;
   p.criteria = std::move(criteria);
-  return p;
+  return SearchCapability(p, plant->Probe());
 }
 
 std::vector<double> Range(double from, double to, double step) {
@@ -67,8 +68,7 @@ TEST(CapabilitySearch, MonotoneBisectsEachCriterionInsideItsCoarseBracket) {
   SyntheticPlant plant;
   plant.passes["capture"] = [](double f) { return f <= 157; };
   plant.passes["vrp_feasible"] = [](double f) { return f <= 96; };
-  const CapabilitySearchResult r =
-      SearchCapability(Params({"capture", "vrp_feasible"}), plant.Probe());
+  const CapabilitySearchResult r = Search(&plant, {"capture", "vrp_feasible"});
   const CriterionCapability& capture = r.criteria.at("capture");
   EXPECT_EQ(capture.max_recoverable_force_n, 157.0);
   EXPECT_EQ(capture.first_failure_n, 158.0);
@@ -98,7 +98,7 @@ TEST(CapabilitySearch, WindowOfRecoveryAboveTheFirstFailureIsReportedNotBelieved
   // Bisection over [0, 400] would have reported 395 N.
   SyntheticPlant plant;
   plant.passes["capture"] = [](double f) { return f <= 303 || (f >= 340 && f <= 395); };
-  const CapabilitySearchResult r = SearchCapability(Params({"capture"}), plant.Probe());
+  const CapabilitySearchResult r = Search(&plant, {"capture"});
   const CriterionCapability& c = r.criteria.at("capture");
   EXPECT_EQ(c.max_recoverable_force_n, 303.0);
   EXPECT_EQ(c.first_failure_n, 304.0);
@@ -110,7 +110,7 @@ TEST(CapabilitySearch, WindowOfRecoveryAboveTheFirstFailureIsReportedNotBelieved
 TEST(CapabilitySearch, AllPassIsUnbracketedAtTheMaximum) {
   SyntheticPlant plant;
   for (const auto& name : CapabilityCriteria()) plant.passes[name] = [](double) { return true; };
-  const CapabilitySearchResult r = SearchCapability(Params(CapabilityCriteria()), plant.Probe());
+  const CapabilitySearchResult r = Search(&plant, CapabilityCriteria());
   ASSERT_EQ(r.criteria.size(), 4u);
   for (const auto& [name, c] : r.criteria) {
     EXPECT_EQ(c.max_recoverable_force_n, 400.0) << name;
@@ -126,8 +126,7 @@ TEST(CapabilitySearch, NominalFailureHasNoRecoverableForce) {
   SyntheticPlant plant;
   plant.passes["capture"] = [](double) { return false; };
   plant.passes["reachable"] = [](double f) { return f > 0; };  // fails only unpushed
-  const CapabilitySearchResult r =
-      SearchCapability(Params({"capture", "reachable"}), plant.Probe());
+  const CapabilitySearchResult r = Search(&plant, {"capture", "reachable"});
   const CriterionCapability& never = r.criteria.at("capture");
   EXPECT_FALSE(never.max_recoverable_force_n);
   EXPECT_EQ(never.first_failure_n, 0.0);
@@ -146,7 +145,7 @@ TEST(CapabilitySearch, FailureNarrowerThanTheCoarseStepIsMissed) {
   // forces is not seen.
   SyntheticPlant plant;
   plant.passes["capture"] = [](double f) { return !(f >= 42 && f <= 48); };
-  const CapabilitySearchResult r = SearchCapability(Params({"capture"}), plant.Probe());
+  const CapabilitySearchResult r = Search(&plant, {"capture"});
   const CriterionCapability& c = r.criteria.at("capture");
   EXPECT_EQ(c.max_recoverable_force_n, 400.0);
   EXPECT_FALSE(c.bracketed);
@@ -159,8 +158,7 @@ TEST(CapabilitySearch, EveryForceTriedCountsForEveryCriterion) {
   SyntheticPlant plant;
   plant.passes["capture"] = [](double f) { return !(f > 94.5 && f < 95.5); };
   plant.passes["vrp_feasible"] = [](double f) { return f <= 96; };
-  const CapabilitySearchResult r =
-      SearchCapability(Params({"capture", "vrp_feasible"}), plant.Probe());
+  const CapabilitySearchResult r = Search(&plant, {"capture", "vrp_feasible"});
   const CriterionCapability& c = r.criteria.at("capture");
   EXPECT_EQ(c.max_recoverable_force_n, 94.0);
   EXPECT_EQ(c.first_failure_n, 95.0);
@@ -173,10 +171,8 @@ TEST(CapabilitySearch, EveryForceTriedCountsForEveryCriterion) {
 
 // ---- the command ----
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using test::Result;
+using test::RunSteplab;
 
 class CapabilityCli : public ::testing::Test {
  protected:
@@ -190,24 +186,10 @@ class CapabilityCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Result Run(std::vector<std::string> args) {
-    std::vector<Job> job(1);
-    job[0].argv = {STEPLAB_EXE};
-    job[0].argv.insert(job[0].argv.end(), args.begin(), args.end());
-    job[0].output_file = (dir_ / "output.txt").string();
-    RunJobs(&job, 1, [](const Job&, int) {});
-    std::ifstream f(job[0].output_file);
-    std::stringstream text;
-    text << f.rdbuf();
-    return {job[0].exit_code, text.str()};
-  }
-  std::vector<std::string> Capability(std::vector<std::string> extra) {
-    std::vector<std::string> a{"capability",
-                               std::string(STEPLAB_SOURCE_DIR) +
-                                   "/examples/scenarios/seed_push_sagittal.yaml",
-                               "--controller", "dcm", "--out", out_, "--jobs", "1"};
-    a.insert(a.end(), extra.begin(), extra.end());
-    return a;
+  // `steplab capability` of the DCM controller on the sagittal seed push.
+  Result Capability(const std::string& flags) {
+    return RunSteplab("capability " + test::Scenario("seed_push_sagittal.yaml") +
+                      " --controller dcm --jobs 1 --out " + out_ + " " + flags);
   }
   bool OutputWritten() const { return fs::exists(out_) && !fs::is_empty(out_); }
 
@@ -216,33 +198,35 @@ class CapabilityCli : public ::testing::Test {
 };
 
 TEST_F(CapabilityCli, BadSearchFlagsExitTwoAndWriteNothing) {
-  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--direction", "x", "--criterion", "fell"}, "--criterion"},
-      {{"--direction", "x", "--criterion", ""}, "--criterion"},
-      {{"--direction", "x", "--coarse-step", "0"}, "--coarse-step: expected a force in (0, "},
-      {{"--direction", "x", "--coarse-step", "-10"}, "--coarse-step: expected"},
-      {{"--direction", "x", "--coarse-step", "nan"}, "--coarse-step: expected"},
-      {{"--direction", "x", "--coarse-step", "500"}, "--coarse-step: expected a force in (0, "},
-      {{"--direction", "x", "--coarse-step", "0.1"}, "at most 1000 coarse runs"},
-      {{"--direction", "x", "--coarse-step", "abc"}, "--coarse-step"},
-      {{"--direction", "x", "--resolution", "0"}, "--resolution: expected a force in (0, "},
-      {{"--direction", "x", "--resolution", "20"}, "--resolution: expected a force in (0, "},
-      {{"--direction", "x", "--resolution", "inf"}, "--resolution: expected"},
-      {{"--direction", "x", "--max-force", "-1"}, "--max-force: expected"},
-      {{"--direction", "x", "--jobs", "0"}, "--jobs"},
-      {{"--direction", "up"}, "--direction: expected x, y or an angle"},
+  const std::string cases[][2] = {
+      {"--criterion fell", "--criterion"},
+      {"--criterion ''", "--criterion"},
+      {"--coarse-step 0", "--coarse-step: expected a force in (0, --max-force = 400.0] N"},
+      {"--coarse-step -10", "--coarse-step: expected"},
+      {"--coarse-step nan", "--coarse-step: expected"},
+      {"--coarse-step 500", "--coarse-step: expected a force in (0, --max-force = 400.0] N"},
+      {"--coarse-step 0.1", "(at most 1000 coarse runs)"},
+      {"--coarse-step abc", "--coarse-step"},
+      {"--resolution 0", "--resolution: expected a force in (0, --coarse-step = 10.0] N"},
+      {"--resolution 20", "--resolution: expected a force in (0, --coarse-step = 10.0] N"},
+      {"--resolution inf", "--resolution: expected"},
+      {"--max-force -1", "--max-force: expected"},
+      {"--jobs 0", "--jobs"},
   };
-  for (const auto& [args, message] : cases) {
-    const Result r = Run(Capability(args));
-    const std::string what = args[args.size() - 2] + " " + args.back();
-    EXPECT_EQ(r.status, 2) << what << "\n" << r.output;
-    EXPECT_NE(r.output.find(message), std::string::npos) << what << "\n" << r.output;
-    EXPECT_FALSE(OutputWritten()) << what;
+  for (const auto& c : cases) {
+    const Result r = Capability("--direction x " + c[0]);
+    EXPECT_EQ(r.status, 2) << c[0] << "\n" << r.output;
+    EXPECT_NE(r.output.find(c[1]), std::string::npos) << c[0] << "\n" << r.output;
+    EXPECT_FALSE(OutputWritten()) << c[0];
   }
+  const Result r = Capability("--direction up");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--direction: expected x, y or an angle"), std::string::npos);
+  EXPECT_FALSE(OutputWritten());
 }
 
 TEST_F(CapabilityCli, HelpNamesTheSearchFlagsWithUnits) {
-  const Result r = Run({"capability", "--help"});
+  const Result r = RunSteplab("capability --help");
   EXPECT_EQ(r.status, 0);
   for (const char* needle : {"--criterion", "--coarse-step", "Coarse sweep step [N]",
                              "Bisection resolution [N]", "monotone"})
@@ -252,8 +236,8 @@ TEST_F(CapabilityCli, HelpNamesTheSearchFlagsWithUnits) {
 // A small real search: every criterion present, and every run at or below a
 // criterion's max_recoverable_force_n passed under it.
 TEST_F(CapabilityCli, SmallDcmSearchIsSelfConsistent) {
-  const Result r = Run(Capability(
-      {"--direction", "y", "--max-force", "60", "--coarse-step", "30", "--resolution", "5"}));
+  const Result r =
+      Capability("--direction y --max-force 60 --coarse-step 30 --resolution 5");
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream f(fs::path(out_) / "capability.json");
   const json j = json::parse(f);

@@ -3,13 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "../../lib/cli/capability_search.h"
-#include "../../lib/cli/process_pool.h"
+#include "../export/run_steplab.h"
 
 namespace steplab::cli {
 namespace {
@@ -65,59 +63,31 @@ TEST(RankByCapability, CriteriaCanDisagree) {
   EXPECT_EQ(vrp, "ismpc > dcm");
 }
 
-class CompareCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("steplab_compare_test_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    out_ = (dir_ / "out").string();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Runs `steplab ARGS`; exit status and output.
-  std::pair<int, std::string> Run(std::vector<std::string> args) {
-    std::vector<Job> job(1);
-    job[0].argv = {STEPLAB_EXE};
-    job[0].argv.insert(job[0].argv.end(), args.begin(), args.end());
-    job[0].output_file = (dir_ / "output.txt").string();
-    RunJobs(&job, 1, [](const Job&, int) {});
-    std::stringstream text;
-    text << std::ifstream(job[0].output_file).rdbuf();
-    return {job[0].exit_code, text.str()};
-  }
-  std::pair<int, std::string> Compare(std::vector<std::string> args) {
-    args.insert(args.begin(), {"compare", "--out", out_, "--jobs", "1"});
-    return Run(args);
-  }
-
-  fs::path dir_;
-  std::string out_;
-};
-
-TEST_F(CompareCli, BadFlagsExitTwoAndWriteNothing) {
-  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--criterion", "recovered"}, "--criterion"},
-      {{"--capability-directions", "x", "sideways"},
-       "--capability-directions: expected x, y or an angle"},
-      {{"--max-force", "0"}, "--max-force"},
-      {{"--capability-tails", "none"}, "--capability-tails"},
+// `steplab compare FLAGS --out DIR` for each bad flag: exit 2, the flag
+// named, DIR not created.
+TEST(CompareCli, BadFlagsExitTwoAndWriteNothing) {
+  const fs::path out = fs::temp_directory_path() / "steplab_compare_test_bad_flags";
+  fs::remove_all(out);
+  const std::string cases[][2] = {
+      {"--criterion recovered", "--criterion"},
+      {"--capability-directions x sideways", "--capability-directions: expected x, y or an angle"},
+      {"--max-force 0", "--max-force"},
+      {"--capability-tails none", "--capability-tails"},
   };
-  for (const auto& [args, message] : cases) {
-    const auto [status, output] = Compare(args);
-    EXPECT_EQ(status, 2) << args[0] << "\n" << output;
-    EXPECT_NE(output.find(message), std::string::npos) << args[0] << "\n" << output;
-    EXPECT_FALSE(fs::exists(out_)) << args[0];
+  for (const auto& c : cases) {
+    const test::Result r = test::RunSteplab("compare --jobs 1 --out " + out.string() + " " + c[0]);
+    EXPECT_EQ(r.status, 2) << c[0] << "\n" << r.output;
+    EXPECT_NE(r.output.find(c[1]), std::string::npos) << c[0] << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << c[0];
   }
+  fs::remove_all(out);
 }
 
-TEST_F(CompareCli, HelpNamesTheCriteria) {
-  const auto [status, help] = Run({"compare", "--help"});
-  EXPECT_EQ(status, 0);
+TEST(CompareCli, HelpNamesTheCriteria) {
+  const test::Result r = test::RunSteplab("compare --help");
+  EXPECT_EQ(r.status, 0);
   for (const char* needle : {"--criterion", "vrp_feasible", "--capability-directions", "270"})
-    EXPECT_NE(help.find(needle), std::string::npos) << needle << "\n" << help;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << needle << "\n" << r.output;
 }
 
 }  // namespace
