@@ -35,3 +35,16 @@ target_compile_definitions(steplab PRIVATE STEPLAB_SOURCE_DIR="${PROJECT_SOURCE_
                            STEPLAB_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/steplab")
 install(FILES plot_compare.py DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
+install(FILES plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
+
+# `mpirun -n K steplab sweep ...` runs one shard per rank (lib/cli/sweep_mpi.h,
+# docs/sweeps.md): built in when CMake finds MPI (OpenMPI on Debian 12:
+# libopenmpi-dev, openmpi-bin). Outside mpirun nothing MPI is initialised.
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  target_compile_definitions(steplab PRIVATE STEPLAB_WITH_MPI=1)
+  target_link_libraries(steplab PRIVATE MPI::MPI_C)
+  message(STATUS "steplab sweep: MPI ${MPI_C_VERSION} built in (mpirun -n K steplab sweep ...)")
+else()
+  message(STATUS "steplab sweep: no MPI found, mpirun launches are refused")
+endif()
