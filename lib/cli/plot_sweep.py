@@ -92,12 +92,13 @@ def polar_figure(grid, rows, plant, sets, out_dir):
         ax.set_ylim(0, fmax * 1.05)
         ax.set_rlabel_position(135)
         ax.set_xlabel("push direction from +x [deg]; radius: force [N]", fontsize=8)
-    axes[0].legend(loc="lower left", bbox_to_anchor=(-0.25, -0.3), fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=max(1, len(labels)), fontsize=9)
     title = "Largest force recoverable at every push offset [N], plant %s" % plant
     if sets:
         title += ", " + sets
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     return save(fig, out_dir, "polar__%s%s" % (plant, "__" + safe(sets) if sets else ""))
 
 
