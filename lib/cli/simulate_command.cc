@@ -80,8 +80,18 @@ void RunSimulate(const SimulateOptions& o) {
   if (!o.quiet) {
     std::cerr << "steplab simulate: " << report.controller << ", " << report.result.ticks
               << " ticks in " << report.result.wall_time_s << " s: "
-              << report.result.verdict.detail << "\n"
-              << "steplab simulate: wrote " << o.out << "/{log.csv,footsteps.csv,summary.json}\n";
+              << report.result.verdict.detail << "\n";
+    const sim::Verdict& v = report.result.verdict;
+    auto line = [](const char* name, bool ok, const std::string& why) {
+      std::cerr << "  " << name << ": " << (ok ? "yes" : "no");
+      if (!ok && !why.empty()) std::cerr << " (" << why << ")";
+      std::cerr << "\n";
+    };
+    line("capture", v.capture, v.capture_reason);
+    line("vrp_feasible", v.vrp_feasible, v.vrp_feasible_reason);
+    line("reachable", v.reachable, v.reachable_reason);
+    line("recovered_strict", v.recovered_strict, v.recovered_strict_reason);
+    std::cerr << "steplab simulate: wrote " << o.out << "/{log.csv,footsteps.csv,summary.json}\n";
   }
 }
 
