@@ -54,9 +54,9 @@ struct CriterionCapability {
   // The largest tried force F such that every force tried ≤ F passed; none
   // when the smallest force tried (0 N) fails.
   std::optional<double> max_recoverable_force_n;
-  std::optional<double> first_failure_n;  // smallest failing force tried
-  bool bracketed = false;                 // some force tried failed
-  bool monotone = true;                   // no force above first_failure_n passed
+  std::optional<double> first_failure_n;          // smallest failing force tried
+  bool bracketed = false;                         // some force tried failed
+  bool monotone = true;                           // no force above first_failure_n passed
   std::vector<double> recovered_above_failure_n;  // those that did, ascending
 };
 
@@ -117,8 +117,8 @@ inline std::optional<double> RefinementForce(const CriterionCapability& c, doubl
   return mid;
 }
 
-inline void AddTrials(const std::vector<double>& forces, bool coarse,
-                      const CapabilityProbe& probe, std::vector<CapabilityTrial>* trials) {
+inline void AddTrials(const std::vector<double>& forces, bool coarse, const CapabilityProbe& probe,
+                      std::vector<CapabilityTrial>* trials) {
   const std::vector<CriterionVerdicts> verdicts = probe(forces);
   if (verdicts.size() != forces.size())
     throw std::runtime_error("capability: the probe returned a wrong number of verdicts");
@@ -195,8 +195,10 @@ inline std::string RankingKey(const CapabilityRanking& r) {
   };
   for (size_t i = 0; i < r.order.size(); ++i) {
     tied.push_back(r.order[i].name);
-    if (i + 1 == r.order.size()) flush("");
-    else if (r.strictly_more[i]) flush(" > ");
+    if (i + 1 == r.order.size())
+      flush("");
+    else if (r.strictly_more[i])
+      flush(" > ");
   }
   return key;
 }

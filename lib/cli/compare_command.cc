@@ -190,8 +190,7 @@ CriterionCapability CapabilityFromJson(const json& j) {
     c.first_failure_n = j["first_failure_n"].get<double>();
   c.bracketed = j.value("bracketed", false);
   c.monotone = j.value("monotone", true);
-  c.recovered_above_failure_n =
-      j.value("recovered_above_failure_n", std::vector<double>{});
+  c.recovered_above_failure_n = j.value("recovered_above_failure_n", std::vector<double>{});
   return c;
 }
 
@@ -354,7 +353,8 @@ std::string JoinCriteria(const std::vector<std::string>& names) {
 // The capability table; returns how many searches failed.
 int WriteCapabilityTable(std::ostream& md, const std::vector<Cap>& caps,
                          const CompareOptions& o, const std::vector<std::string>& criteria) {
-  const json search = caps.empty() || !CapOk(caps[0]) ? json() : caps[0].result.value("search", json());
+  const json search =
+      caps.empty() || !CapOk(caps[0]) ? json() : caps[0].result.value("search", json());
   md << "\n## Largest recoverable push (physical plant, push timed as in "
      << Stem(o.capability_scenario) << ")\n\n"
      << "Found by `steplab capability`: every force 0, " << NumberOr(search, "coarse_step_n", 0)
@@ -363,9 +363,10 @@ int WriteCapabilityTable(std::ostream& md, const std::vector<Cap>& caps,
      << " N (docs/capability.md). A cell is the largest force F such that every force tried "
         "≤ F was recovered under that criterion; \"≥\" when no force tried failed; † when a "
         "force above the first failure was recovered again (listed under the table). The "
-        "seed's numbers are where the DCM controller's commanded VRP left the support polygon: "
-        "compare them with vrp_feasible. `capability/<name>/capability.json` lists every "
-        "run.\n\n"
+        "seed's numbers for the DCM controller (≈) are where its commanded VRP left the "
+        "support polygon: compare them with vrp_feasible; for IS-MPC (>) they are the pushes "
+        "the seed recovered, not limits; it gives none along −y. "
+        "`capability/<name>/capability.json` lists every run.\n\n"
      << "| controller | tail | direction |";
   for (const auto& c : criteria) {
     md << " " << CriterionLabel(c) << " [N] |";
@@ -426,8 +427,8 @@ void WriteRankings(std::ostream& md, const std::vector<Cap>& caps, const Compare
       const CapabilityRanking r = RankByCapability(entries);
       md << "\n  - " << name << ": ";
       for (size_t i = 0; i < r.order.size(); ++i) {
-        md << r.order[i].name << " (" << CapabilityCell(r.order[i].capability)
-           << (r.order[i].capability.monotone ? "" : " †") << " N)";
+        md << r.order[i].name << " (" << CapabilityCell(r.order[i].capability) << " N"
+           << (r.order[i].capability.monotone ? "" : " †") << ")";
         if (i + 1 < r.order.size()) md << (r.strictly_more[i] ? " > " : " ≈ ");
       }
       const std::string key = RankingKey(r);
@@ -438,8 +439,8 @@ void WriteRankings(std::ostream& md, const std::vector<Cap>& caps, const Compare
       md << "\n  - The ranking depends on the criterion:";
       for (size_t i = 0; i < order.size(); ++i) {
         const auto& names = by_ranking[order[i]];
-        md << (i ? ";" : "") << " " << JoinCriteria(names) << (names.size() > 1 ? " give " : " gives ")
-           << order[i];
+        md << (i ? ";" : "") << " " << JoinCriteria(names)
+           << (names.size() > 1 ? " give " : " gives ") << order[i];
       }
       md << ".";
     }
@@ -581,7 +582,8 @@ CriterionVerdicts ReadCriteria(const json& summary, const std::string& where) {
 
 void CheckCapabilityOptions(const CapabilityOptions& o) {
   if (!(o.max_force_n > 0) || !std::isfinite(o.max_force_n))
-    throw scenario::InputError("--max-force: expected a force > 0 N, got " + Fixed(o.max_force_n, 3));
+    throw scenario::InputError("--max-force: expected a force > 0 N, got " +
+                               Fixed(o.max_force_n, 3));
   if (!(o.coarse_step_n > 0) || !(o.coarse_step_n <= o.max_force_n))
     throw scenario::InputError("--coarse-step: expected a force in (0, --max-force = " +
                                Fixed(o.max_force_n, 1) + "] N, got " + Fixed(o.coarse_step_n, 3));
@@ -672,7 +674,8 @@ int RunCapability(const CapabilityOptions& o) {
   params.resolution_n = o.resolution_n;
   params.criteria = SearchedCriteria(o.criterion);
   if (!o.quiet)
-    std::fprintf(stderr, "steplab capability: coarse sweep 0..%.1f N every %.1f N, %d run(s) at a time\n",
+    std::fprintf(stderr,
+                 "steplab capability: coarse sweep 0..%.1f N every %.1f N, %d run(s) at a time\n",
                  o.max_force_n, o.coarse_step_n, jobs);
   const CapabilitySearchResult found = SearchCapability(params, probe);
 

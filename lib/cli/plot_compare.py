@@ -106,6 +106,11 @@ SHORT = {"capture": "capture", "vrp_feasible": "VRP", "reachable": "reach",
          "recovered_strict": "strict"}
 
 
+# The seed report's limits for the DCM controller (§4.3.1): where its commanded
+# VRP left the support polygon, i.e. limits under vrp_feasible.
+SEED_DCM_VRP_N = {"x": 95, "y": 70}
+
+
 def criteria_text(summ):
     """' (capture yes, VRP no, ...)' from summary.json's criteria, or ''."""
     crit = summ.get("criteria")
@@ -163,13 +168,20 @@ def capability_figure(root, entries, figdir):
                 if not r["monotone"]:
                     text += "†"
                 ax.annotate(text, (x, h), ha="center", va="bottom", fontsize=6)
+        seed = SEED_DCM_VRP_N.get(d)
+        if seed and "dcm" in [e["controller"] for e, _ in caps] and "vrp_feasible" in criteria:
+            x = criteria.index("vrp_feasible") + (names.index(label({"controller": "dcm"})) -
+                                                  (len(names) - 1) / 2) * width
+            ax.plot([x - width / 2, x + width / 2], [seed, seed], color="k", ls="--", lw=1.2,
+                    label="seed report, DCM VRP limit (≈%d N)" % seed)
+            ax.legend(fontsize=7)
         ax.set_xticks(range(len(criteria)))
         ax.set_xticklabels([SHORT[c] for c in criteria], fontsize=8)
         ax.set_xlabel("criterion")
         ax.set_title("push along %s" % direction_label(d), fontsize=9)
         ax.grid(alpha=0.3, axis="y")
     axes[0][0].set_ylabel("largest recoverable force [N]")
-    axes[0][0].legend(fontsize=7)
+    axes[0][0].legend(fontsize=7)  # the controllers, and the seed's limit if drawn
     fig.suptitle("Largest push with every force tried up to it recovered "
                  "(hatched: none failed; †: not monotone)", fontsize=9)
     fig.tight_layout()

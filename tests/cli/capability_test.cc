@@ -236,8 +236,7 @@ TEST_F(CapabilityCli, HelpNamesTheSearchFlagsWithUnits) {
 // A small real search: every criterion present, and every run at or below a
 // criterion's max_recoverable_force_n passed under it.
 TEST_F(CapabilityCli, SmallDcmSearchIsSelfConsistent) {
-  const Result r =
-      Capability("--direction y --max-force 60 --coarse-step 30 --resolution 5");
+  const Result r = Capability("--direction y --max-force 60 --coarse-step 30 --resolution 5");
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream f(fs::path(out_) / "capability.json");
   const json j = json::parse(f);
@@ -259,22 +258,20 @@ TEST_F(CapabilityCli, SmallDcmSearchIsSelfConsistent) {
       ASSERT_TRUE(run["criteria"][name].is_boolean()) << name;
       const double force = run["force_n"].get<double>();
       const bool ok = run["criteria"][name].get<bool>();
-      if (force <= max_n) EXPECT_TRUE(ok) << name << " at " << force;
-      if (c["first_failure_n"].is_number()) {
-        const double first = c["first_failure_n"].get<double>();
-        if (force == first) EXPECT_FALSE(ok) << name << " at " << force;
-        if (force < first) EXPECT_TRUE(ok) << name << " at " << force;
-        if (force > first && ok) above.push_back(force);
-      } else {
-        EXPECT_TRUE(ok) << name << " at " << force;
-      }
+      EXPECT_TRUE(force > max_n || ok) << name << " at " << force;
+      const bool failed_somewhere = c["first_failure_n"].is_number();
+      const double first = failed_somewhere ? c["first_failure_n"].get<double>() : HUGE_VAL;
+      EXPECT_TRUE(force >= first || ok) << name << " at " << force;
+      EXPECT_TRUE(force != first || !ok) << name << " at " << force;
+      if (force > first && ok) above.push_back(force);
     }
     std::sort(above.begin(), above.end());
     EXPECT_EQ(c["recovered_above_failure_n"].get<std::vector<double>>(), above) << name;
     EXPECT_EQ(c["monotone"].get<bool>(), above.empty()) << name;
     EXPECT_EQ(c["bracketed"].get<bool>(), c["first_failure_n"].is_number()) << name;
-    if (c["bracketed"].get<bool>() && has_max)  // resolved to the resolution
+    if (c["bracketed"].get<bool>() && has_max) {  // resolved to the resolution
       EXPECT_LE(c["first_failure_n"].get<double>() - max_n, 5.0 + 1e-9) << name;
+    }
   }
 }
 

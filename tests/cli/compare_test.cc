@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,8 +25,8 @@ CriterionCapability Limit(std::optional<double> max_n, std::optional<double> fir
 }
 
 TEST(RankByCapability, SeparatedBracketsRankStrictly) {
-  const CapabilityRanking r = RankByCapability(
-      {{"ismpc", Limit(319, 320)}, {"dcm", Limit(400, std::nullopt)}});
+  const CapabilityRanking r =
+      RankByCapability({{"ismpc", Limit(319, 320)}, {"dcm", Limit(400, std::nullopt)}});
   ASSERT_EQ(r.order.size(), 2u);
   EXPECT_EQ(r.order[0].name, "dcm");
   EXPECT_EQ(r.strictly_more, (std::vector<bool>{true}));
@@ -55,10 +57,10 @@ TEST(RankByCapability, NominalFailureRanksLast) {
 TEST(RankByCapability, CriteriaCanDisagree) {
   // The measured situation of issue #16 along x: capture favours the DCM
   // controller, vrp_feasible IS-MPC.
-  const std::string capture = RankingKey(
-      RankByCapability({{"dcm", Limit(400, std::nullopt)}, {"ismpc", Limit(319, 320)}}));
-  const std::string vrp = RankingKey(
-      RankByCapability({{"dcm", Limit(96, 97)}, {"ismpc", Limit(319, 320)}}));
+  const std::string capture =
+      RankingKey(RankByCapability({{"dcm", Limit(400, std::nullopt)}, {"ismpc", Limit(319, 320)}}));
+  const std::string vrp =
+      RankingKey(RankByCapability({{"dcm", Limit(96, 97)}, {"ismpc", Limit(319, 320)}}));
   EXPECT_EQ(capture, "dcm > ismpc");
   EXPECT_EQ(vrp, "ismpc > dcm");
 }
@@ -80,6 +82,50 @@ TEST(CompareCli, BadFlagsExitTwoAndWriteNothing) {
     EXPECT_NE(r.output.find(c[1]), std::string::npos) << c[0] << "\n" << r.output;
     EXPECT_FALSE(fs::exists(out)) << c[0];
   }
+  fs::remove_all(out);
+}
+
+std::string ReadText(const fs::path& p) {
+  std::stringstream text;
+  text << std::ifstream(p).rdbuf();
+  return text.str();
+}
+
+// A small comparison (one scenario, physical plant, one push direction up to
+// 20 N): every criterion has its column in both tables and its ranking line;
+// --criterion keeps one.
+TEST(CompareCli, TablesAndRankingsHaveEveryCriterion) {
+  const fs::path out = fs::temp_directory_path() / "steplab_compare_test_small";
+  fs::remove_all(out);
+  const std::string run =
+      "compare seed_push_sagittal.yaml --controllers dcm ismpc --tails anticipative "
+      "--plants physical --capability-directions x --max-force 20 --no-figures --jobs 1 -q "
+      "--out " +
+      out.string();
+  const test::Result all = test::RunSteplab(run);
+  ASSERT_EQ(all.status, 0) << all.output;
+  const std::string md = ReadText(out / "comparison.md");
+  EXPECT_NE(md.find("| plant | capture | vrp_feasible | reachable | strict | max ZMP"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| capture [N] | vrp_feasible [N] | seed report [N] (VRP in the polygon) | "
+                    "reachable [N] | strict [N] |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| dcm | – | x |"), std::string::npos) << md;
+  const size_t rankings = md.find("## Rankings");
+  ASSERT_NE(rankings, std::string::npos) << md;
+  for (const char* c : {"capture", "vrp_feasible", "reachable", "recovered_strict"})
+    EXPECT_NE(md.find(std::string("  - ") + c + ": ", rankings), std::string::npos) << c;
+
+  fs::remove_all(out);
+  const test::Result one = test::RunSteplab(run + " --criterion reachable");
+  ASSERT_EQ(one.status, 0) << one.output;
+  const std::string md1 = ReadText(out / "comparison.md");
+  EXPECT_NE(md1.find("| plant | reachable | max ZMP"), std::string::npos) << md1;
+  EXPECT_NE(md1.find("| direction | reachable [N] | seed report"), std::string::npos) << md1;
+  EXPECT_EQ(md1.find("vrp_feasible |"), std::string::npos) << md1;
+  EXPECT_EQ(md1.find("  - capture: "), std::string::npos) << md1;
   fs::remove_all(out);
 }
 
