@@ -216,9 +216,10 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
 
   // The QP.
   tick_.zmp = state.zmp;
-  tick_.reach = settings_.swing_reach
-                    ? FirstStepReach(layout_, plan_, state.swing, state.t_s, swing_limits_)
-                    : StepReach();
+  reach_ = settings_.swing_reach
+               ? FirstStepReach(layout_, plan_, state.swing, state.t_s, swing_limits_)
+               : StepReach();
+  tick_.reach = reach_;
   qp_.Update(tick_);
   const int C = settings_.control_samples();
   if (have_previous_) {  // warm start: the previous solution shifted by one sample
@@ -244,7 +245,15 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
   previous_first_adaptable_ = layout_.first_adaptable();
   if (hook_) hook_(*this, qp_.problem());
   const auto t0 = std::chrono::steady_clock::now();
-  const model::SolveStatus status = solver_->Solve(qp_.problem(), &solution_);
+  model::SolveStatus status = solver_->Solve(qp_.problem(), &solution_);
+  if (!model::IsSuccess(status) && tick_.reach.active) {
+    // No reachable footstep satisfies the constraints: the paper's QP
+    // instead (the plant lands the footstep where the swing foot can be).
+    tick_.reach = StepReach();
+    qp_.Update(tick_);
+    status = solver_->Solve(qp_.problem(), &solution_);
+    ++num_reach_releases_;
+  }
   const double solve_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   ++num_solves_;
@@ -297,7 +306,7 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     v[kNextFootY] = has_next ? plan_.steps[next].position.y() : std::nan("");
     v[kAdaptable] = layout_.num_adaptable();
     v[kIterations] = solution_.iterations;
-    v[kReachTau] = tick_.reach.active ? tick_.reach.tau_s : std::nan("");
+    v[kReachTau] = reach_.active ? reach_.tau_s : std::nan("");
   }
 }
 

@@ -7,7 +7,9 @@
 //      margin (step_timing_adaptation.h; then 1–3 again), no shorter than the
 //      swing foot needs (swing_reach, step_reach.h),
 //   5. the swing foot's reach of the first adaptable footstep (swing_reach,
-//      step_reach.h), the QP values (ismpc_problem.h), the user hook, the solve,
+//      step_reach.h), the QP values (ismpc_problem.h), the user hook, the
+//      solve; if it fails with the reach, the solve again without it (the
+//      paper's QP; the plant lands the footstep where the swing foot can be),
 //   6. the command: the ZMP now and the first ZMP velocity ẋ_z^k (the plant
 //      integrates the exact LIP with it); the adapted footsteps go into plan().
 //
@@ -96,8 +98,8 @@ class IsmpcController : public sim::Controller {
   const StabilityConstraint& stability() const { return stability_; }
   const FeasibilityRegion& region() const { return region_; }
   // The reach box of the first adaptable footstep this tick (inactive with
-  // swing_reach off).
-  const StepReach& reach() const { return tick_.reach; }
+  // swing_reach off). Also when the QP was solved again without it.
+  const StepReach& reach() const { return reach_; }
   const model::Solution& solution() const { return solution_; }
   const sim::PlantState& state() const { return state_; }  // of the current tick
   model::Solver& solver() { return *solver_; }
@@ -108,6 +110,8 @@ class IsmpcController : public sim::Controller {
   int num_fallbacks() const { return num_fallbacks_; }
   int num_timing_changes() const { return num_timing_changes_; }
   int num_region_exits() const { return num_region_exits_; }  // ticks with x_u outside
+  // Ticks whose QP with slot 0's reach failed and was solved again without it.
+  int num_reach_releases() const { return num_reach_releases_; }
 
  private:
   void PrepareTick(const sim::PlantState& state);
@@ -131,6 +135,7 @@ class IsmpcController : public sim::Controller {
   FeasibilityRegion region_;
   TailContext tail_context_;
   IsmpcTick tick_;
+  StepReach reach_;  // this tick's, also when released (tick_.reach then inactive)
   model::Solution solution_;
   Eigen::VectorXd ux_, uy_;  // last successful solution
   Eigen::VectorXd guess_x_, guess_y_;
@@ -139,7 +144,7 @@ class IsmpcController : public sim::Controller {
   int previous_age_ = 0;               // ticks since the last successful solve
 
   int num_solves_ = 0, num_failures_ = 0, num_fallbacks_ = 0;
-  int num_timing_changes_ = 0, num_region_exits_ = 0;
+  int num_timing_changes_ = 0, num_region_exits_ = 0, num_reach_releases_ = 0;
 };
 
 }  // namespace steplab::ismpc

@@ -173,9 +173,11 @@ TEST_P(SeedPushDefaults, RecoverWithReachableSteps) {
           timing_change, std::abs(c.plan().steps[j].t_impact_s - run.nominal.steps[j].t_impact_s));
     }
     std::printf("%s swing_reach %d: needed swing speed %.3f m/s (step %d), max step change "
-                "%.4f m, max timing change %.3f s, %d timing changes, qp failures %d, %s\n",
+                "%.4f m, max timing change %.3f s, %d timing changes, qp failures %d, reach "
+                "releases %d, %s\n",
                 GetParam(), reach, needed.speed_mps, needed.step, step_change, timing_change,
-                c.num_timing_changes(), r.qp_failures, r.verdict.detail.c_str());
+                c.num_timing_changes(), r.qp_failures, c.num_reach_releases(),
+                r.verdict.detail.c_str());
     EXPECT_TRUE(r.verdict.recovered) << reach << " " << r.verdict.detail;
     EXPECT_FALSE(r.verdict.fell) << reach;
     EXPECT_EQ(r.qp_failures, 0) << reach;
@@ -188,13 +190,13 @@ TEST_P(SeedPushDefaults, RecoverWithReachableSteps) {
 INSTANTIATE_TEST_SUITE_P(IsmpcPushes, SeedPushDefaults,
                          ::testing::Values("seed_push_sagittal", "seed_push_lateral"));
 
-// A sagittal push of 150 N (1.6 times the seed's): the paper's QP recovers
-// the LIP with a step 6 no swing foot could make (rest to rest over 0.37 m in
-// a 0.21 s single support needs more than A = 20 m/s² allows), while with
-// swing_reach the executed steps stay reachable and the robot falls: the
-// capability the LIP alone overstates. Physical outcomes as measured
-// (docs/ismpc.md), not targets.
-TEST(IsmpcClosedLoop, StrongPushRecoveredOnlyWithUnreachableSteps) {
+// A sagittal push of 150 N (1.6 times the seed's), physical plant with the
+// swing-foot model (sim/swing_foot.h): the paper's QP asks for a step 6 no
+// swing foot could make (rest to rest over > 0.36 m in a shorter single
+// support than A = 20 m/s² allows: +inf), and the robot falls with or
+// without swing_reach. Physical outcomes as measured (docs/ismpc.md), not
+// targets.
+TEST(IsmpcClosedLoop, StrongPushAsksForUnreachableSteps) {
   scenario::Scenario scenario = SeedScenario("seed_push_sagittal");
   ASSERT_EQ(scenario.pushes.size(), 1u);
   scenario.pushes[0].force_n = {150.0, 0.0};
@@ -206,16 +208,17 @@ TEST(IsmpcClosedLoop, StrongPushRecoveredOnlyWithUnreachableSteps) {
     const NeededSwing needed = MaxNeededSwingSpeed(
         run.controller->plan(), run.result.ticks * scenario.timing.control_period_s,
         scenario.robot.max_swing_acceleration_mps2);
-    std::printf("150 N swing_reach %d: needed swing speed %.3f m/s (step %d), qp failures %d, %s\n",
+    std::printf("150 N swing_reach %d: needed swing speed %.3f m/s (step %d), qp failures %d, "
+                "reach releases %d, %s\n",
                 reach, needed.speed_mps, needed.step, run.result.qp_failures,
-                run.result.verdict.detail.c_str());
+                run.controller->num_reach_releases(), run.result.verdict.detail.c_str());
     EXPECT_GE(needed.step, 6) << reach;
+    EXPECT_TRUE(run.result.verdict.fell) << reach << " " << run.result.verdict.detail;
     if (reach) {
-      EXPECT_LE(needed.speed_mps, scenario.robot.max_swing_speed_mps + 1e-6);
-      EXPECT_TRUE(run.result.verdict.fell) << run.result.verdict.detail;
+      EXPECT_GT(run.controller->num_reach_releases(), 0);
     } else {
       EXPECT_GT(needed.speed_mps, scenario.robot.max_swing_speed_mps);
-      EXPECT_TRUE(run.result.verdict.recovered) << run.result.verdict.detail;
+      EXPECT_EQ(run.controller->num_reach_releases(), 0);
     }
   }
 }
