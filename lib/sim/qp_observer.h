@@ -52,6 +52,9 @@ class QpObserver : public Controller {
     ++tick_;
   }
   const walk::FootstepPlan& plan() const override { return inner_.plan(); }
+  void OnFootstepLanded(int step, const Eigen::Vector2d& position) override {
+    inner_.OnFootstepLanded(step, position);
+  }
 
   int ticks() const { return tick_; }  // ticks stepped so far
 

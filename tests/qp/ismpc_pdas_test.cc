@@ -99,7 +99,12 @@ TEST_P(IsmpcPdas, MatchesTheSparseSolverAlongTheSeedPush) {
   EXPECT_GE(checked->compared, 250);
   EXPECT_LE(checked->max_rel_diff, 1e-6);
   if (c.formulation == ismpc::Formulation::kOffset) {
-    EXPECT_EQ(checked->fallbacks, 0);
+    // Before the swing-reach bounds (#16) pdas never fell back here. With the
+    // measured swing foot, slot 0's box shrinks towards a point near each
+    // touch-down and pdas hands 3-4 of ~300 QPs to its interior-point
+    // fallback ("residuals above eps_abs at the repeated set"); the answers
+    // still agree (above). docs/qp-solvers.md, "Known limitations".
+    EXPECT_LE(checked->fallbacks, checked->solves / 50);
   }
 }
 
