@@ -135,10 +135,18 @@ bool SwingFootModel::Update(const walk::FootstepPlan& plan, double t_s, bool tel
       l.t_lift_off_s = t_lift_off_s_;
       l.t_touch_down_s = t_s;
       l.swing_duration_s = t_s - t_lift_off_s_;
+      // The landing tolerance that counts a target as reached also applies
+      // here (per axis), so that a target reached within it never reads as
+      // needing an infinite speed: controllers put the target on the reach
+      // boundary, and the tick-quantised lift-off leaves the foot a little
+      // less time than their continuous-time reach assumed.
       const Eigen::Vector2d d = StanceRotation(plan).transpose() * (l.commanded - lift_off_);
       const double a = limits_.max_acceleration_mps2;
-      l.needed_speed_mps = std::max(walk::RestToRestPeakSpeed(d.x(), l.swing_duration_s, a),
-                                    walk::RestToRestPeakSpeed(d.y(), l.swing_duration_s, a));
+      auto needed = [&](double di) {
+        return walk::RestToRestPeakSpeed(std::max(0.0, std::abs(di) - kReachedTolerance_m),
+                                         l.swing_duration_s, a);
+      };
+      l.needed_speed_mps = std::max(needed(d.x()), needed(d.y()));
       landed_[k] = l.landed;
       has_landed_[k] = 1;
       touched_down = true;

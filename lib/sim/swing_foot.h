@@ -56,8 +56,8 @@ struct LandedFootstep {
   Eigen::Vector2d landed = Eigen::Vector2d::Zero();     // where the footstep is [m]
   bool reached = false;  // |foot − commanded| ≤ kReachedTolerance_m
   double t_lift_off_s = 0, t_touch_down_s = 0, swing_duration_s = 0;
-  // max over the stance-frame axes of walk::RestToRestPeakSpeed(commanded −
-  // lift-off position, swing duration, A): the smallest peak speed any
+  // max over the stance-frame axes of walk::RestToRestPeakSpeed(|commanded −
+  // lift-off position| − kReachedTolerance_m, swing duration, A): the smallest peak speed any
   // rest-to-rest motion to the target needs [m/s] (a lower bound; +inf when
   // even bang–bang at A cannot make it).
   double needed_speed_mps = 0;

@@ -74,7 +74,9 @@ double TimeToRest(const Eigen::Vector2d& d, const Eigen::Vector2d& v0, const Swi
 double RestToRestPeakSpeed(double d, double T, double A) {
   d = std::abs(d);
   if (d == 0.0) return 0.0;
-  const double disc = A * A * T * T - 4.0 * A * d;
+  double disc = A * A * T * T - 4.0 * A * d;
+  // A distance on the bang-bang boundary (A·T² = 4d) up to rounding.
+  if (disc < 0.0 && disc > -1e-12 * A * A * T * T) disc = 0.0;
   if (!(T > 0.0) || disc < 0.0) return kInf;
   return 0.5 * (A * T - std::sqrt(disc));
 }

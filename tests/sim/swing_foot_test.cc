@@ -127,7 +127,10 @@ TEST(SwingFootModel, AReachableTargetIsReachedAtRest) {
   EXPECT_NEAR(l.t_lift_off_s, 0.62, 0.01 + 1e-9);
   EXPECT_NEAR(l.t_touch_down_s, 0.98, 0.01 + 1e-9);
   EXPECT_NEAR(l.swing_duration_s, l.t_touch_down_s - l.t_lift_off_s, 1e-15);
-  EXPECT_NEAR(l.needed_speed_mps, walk::RestToRestPeakSpeed(0.3, l.swing_duration_s, 20.0), 1e-15);
+  // Less the landing tolerance (swing_foot.h).
+  EXPECT_NEAR(l.needed_speed_mps,
+              walk::RestToRestPeakSpeed(0.3 - kReachedTolerance_m, l.swing_duration_s, 20.0),
+              1e-15);
   // Lifts off at rest from footstep 0; at rest on the target before touch-down.
   const SwingFootState* first = nullptr;
   const SwingFootState* last = nullptr;
@@ -202,7 +205,8 @@ TEST(SwingFootModel, NeededSpeedIsMeasuredInTheStanceFrame) {
   const SwingRun run = RunModel(plan, false, 1.0);
   ASSERT_EQ(run.landings.size(), 1u);
   const LandedFootstep& l = run.landings[0];
-  EXPECT_NEAR(l.needed_speed_mps, walk::RestToRestPeakSpeed(d, l.swing_duration_s, 20.0), 1e-12);
+  EXPECT_NEAR(l.needed_speed_mps,
+              walk::RestToRestPeakSpeed(d - kReachedTolerance_m, l.swing_duration_s, 20.0), 1e-12);
   EXPECT_GT(l.needed_speed_mps,
             walk::RestToRestPeakSpeed(d / std::sqrt(2.0), l.swing_duration_s, 20.0) + 0.1);
   EXPECT_TRUE(l.reached);
