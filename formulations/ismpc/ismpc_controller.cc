@@ -213,6 +213,33 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
       PrepareTick(state);
     }
   }
+  // A touch-down the swing foot can no longer make (it cannot be at rest on
+  // the target by then, e.g. because the target moved on after an earlier
+  // timing change) is postponed to the earliest one it can make: the later
+  // impacts shift with it. [TIMING] only shortens steps; this only lengthens
+  // them, and only as far as the swing foot needs (docs/ismpc.md).
+  double postponed_s = 0.0;
+  if (settings_.swing_reach) {
+    const walk::SupportPhase phase = walk::PhaseAt(plan_, state.t_s);
+    const int next = phase.stance + 1;
+    if (!phase.double_support && next < plan_.size()) {
+      const double earliest =
+          EarliestReachableImpact(plan_, next, state.swing, state.t_s, swing_limits_);
+      const double current = plan_.steps[next].t_impact_s;
+      if (std::isfinite(earliest) && earliest > current + timing_.min_change_s) {
+        TimingDecision later;
+        later.change = true;
+        later.step = next;
+        later.new_impact_s = earliest;
+        later.shift_s = earliest - current;
+        later.reach_limited = true;
+        ApplyStepTiming(later, &plan_);
+        postponed_s = later.shift_s;
+        ++num_reach_postponements_;
+        PrepareTick(state);
+      }
+    }
+  }
 
   // The QP.
   tick_.zmp = state.zmp;
@@ -297,7 +324,7 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     v[kXuMinY] = region_.min.y();
     v[kXuMaxY] = region_.max.y();
     v[kRegionInside] = inside ? 1.0 : 0.0;
-    v[kTimingShift] = timing.change ? timing.shift_s : 0.0;
+    v[kTimingShift] = (timing.change ? timing.shift_s : 0.0) + postponed_s;
     v[kTimingStep] = timing.change ? timing.step : -1;
     const int next = layout_.first_adaptable();
     const bool has_next = next < plan_.size();

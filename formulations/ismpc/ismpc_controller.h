@@ -110,6 +110,8 @@ class IsmpcController : public sim::Controller {
   int num_fallbacks() const { return num_fallbacks_; }
   int num_timing_changes() const { return num_timing_changes_; }
   int num_region_exits() const { return num_region_exits_; }  // ticks with x_u outside
+  // Ticks that postponed a touch-down the swing foot could no longer make.
+  int num_reach_postponements() const { return num_reach_postponements_; }
   // Ticks whose QP with slot 0's reach failed and was solved again without it.
   int num_reach_releases() const { return num_reach_releases_; }
 
@@ -145,6 +147,7 @@ class IsmpcController : public sim::Controller {
 
   int num_solves_ = 0, num_failures_ = 0, num_fallbacks_ = 0;
   int num_timing_changes_ = 0, num_region_exits_ = 0, num_reach_releases_ = 0;
+  int num_reach_postponements_ = 0;
 };
 
 }  // namespace steplab::ismpc
