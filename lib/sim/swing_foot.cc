@@ -122,6 +122,15 @@ bool SwingFootModel::Update(const walk::FootstepPlan& plan, double t_s, bool tel
   }
   const walk::SupportPhase phase = walk::PhaseAt(plan, t_s);
   bool touched_down = false;
+  if (state_.active && (phase.double_support || phase.stance != stance_) &&
+      t_s <= t_lift_off_s_) {
+    // The single support ended on the tick it began (a controller moved its
+    // times within the tick): the foot never left the ground. No landing;
+    // it lifts off when that single support begins again.
+    state_ = SwingFootState();
+    last_swung_stance_ = stance_ - 1;
+    stance_ = -1;
+  }
   if (state_.active && (phase.double_support || phase.stance != stance_)) {
     const int k = state_.target_step;
     if (k < plan.size()) {

@@ -212,6 +212,27 @@ TEST(SwingFootModel, NeededSpeedIsMeasuredInTheStanceFrame) {
   EXPECT_TRUE(l.reached);
 }
 
+// A single support that a controller ends on the tick it began (its timing
+// moved within the tick) was no swing: the foot never left the ground, no
+// footstep lands, and the foot lifts off when the single support begins again.
+TEST(SwingFootModel, ASwingEndedOnItsFirstTickIsNoLanding) {
+  const walk::FootstepPlan plan = Walk(0.3);
+  SwingFootModel model(walk::SwingLimits{3.0, 20.0}, 8);
+  model.Reset(plan);
+  LandedFootstep landing;
+  EXPECT_FALSE(model.Update(plan, 0.62, false, &landing));
+  ASSERT_TRUE(model.state().active);  // lifted off at the single support's start
+  walk::FootstepPlan moved = plan;
+  moved.steps[2].t_impact_s = 0.6;  // now in the double support around impact 2
+  EXPECT_FALSE(model.Update(moved, 0.62, false, &landing));
+  EXPECT_FALSE(model.state().active);
+  EXPECT_FALSE(model.HasLanded(2));
+  EXPECT_FALSE(model.Update(plan, 0.63, false, &landing));  // single support again
+  EXPECT_TRUE(model.state().active);
+  EXPECT_EQ(model.state().target_step, 2);
+  EXPECT_EQ(model.state().position, plan.steps[0].position);
+}
+
 TEST(SwingFootModel, RejectsBadLimits) {
   EXPECT_THROW(SwingFootModel({0.0, 20.0}, 4), std::invalid_argument);
   EXPECT_THROW(SwingFootModel({3.0, kInf}, 4), std::invalid_argument);
