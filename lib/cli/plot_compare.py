@@ -150,6 +150,7 @@ def capability_figure(root, entries, figdir):
                              squeeze=False, sharey=True)
     width = 0.8 / max(1, len(names))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    seed_drawn = False
     for a, d in enumerate(directions):
         ax = axes[0][a]
         for k, n in enumerate(names):
@@ -173,18 +174,27 @@ def capability_figure(root, entries, figdir):
             x = criteria.index("vrp_feasible") + (names.index(label({"controller": "dcm"})) -
                                                   (len(names) - 1) / 2) * width
             ax.plot([x - width / 2, x + width / 2], [seed, seed], color="k", ls="--", lw=1.2,
-                    label="seed report, DCM VRP limit (≈%d N)" % seed)
-            ax.legend(fontsize=7)
+                    label="seed report, DCM VRP limit" if not seed_drawn else None)
+            ax.annotate("seed ≈%d" % seed, (x, seed), ha="center", va="bottom", fontsize=6)
+            seed_drawn = True
         ax.set_xticks(range(len(criteria)))
         ax.set_xticklabels([SHORT[c] for c in criteria], fontsize=8)
         ax.set_xlabel("criterion")
         ax.set_title("push along %s" % direction_label(d), fontsize=9)
         ax.grid(alpha=0.3, axis="y")
     axes[0][0].set_ylabel("largest recoverable force [N]")
-    axes[0][0].legend(fontsize=7)  # the controllers, and the seed's limit if drawn
+    # One legend for all panels, below them (off the data): the controllers and
+    # the seed's limit if drawn.
+    handles, labels = [], []
+    for ax in axes[0]:
+        for h, l in zip(*ax.get_legend_handles_labels()):
+            if l not in labels:
+                handles.append(h)
+                labels.append(l)
     fig.suptitle("Largest push with every force tried up to it recovered "
                  "(hatched: none failed; †: not monotone)", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=7, frameon=False)
     p = os.path.join(figdir, "capability_criteria.png")
     fig.savefig(p, dpi=130)
     plt.close(fig)
