@@ -22,19 +22,13 @@
 
 #include "cli/capability_search.h"
 #include "cli/command_registry.h"
+#include "cli/plot_script.h"
 #include "cli/process_pool.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-#ifndef STEPLAB_SOURCE_DIR
-#define STEPLAB_SOURCE_DIR "."
-#endif
-#ifndef STEPLAB_DATA_DIR
-#define STEPLAB_DATA_DIR "."
-#endif
 
 namespace steplab::cli {
 
@@ -194,16 +188,7 @@ CriterionCapability CapabilityFromJson(const json& j) {
   return c;
 }
 
-bool MatplotlibAvailable() {
-  return access("/usr/bin/python3", X_OK) == 0 &&
-         std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0;
-}
-
-std::string PlotScript() {
-  const fs::path in_tree = fs::path(STEPLAB_SOURCE_DIR) / "lib/cli/plot_compare.py";
-  if (fs::exists(in_tree)) return in_tree.string();
-  return (fs::path(STEPLAB_DATA_DIR) / "plot_compare.py").string();
-}
+std::string PlotScript() { return PlotScriptPath("plot_compare.py"); }
 
 std::vector<std::string> SearchedCriteria(const std::string& criterion) {
   if (criterion == "all") return CapabilityCriteria();
@@ -450,7 +435,7 @@ void WriteRankings(std::ostream& md, const std::vector<Cap>& caps, const Compare
 
 // Runs the figure script; returns 1 when it failed.
 int MakeFigures(const CompareOptions& o, const fs::path& out) {
-  if (!MatplotlibAvailable()) {
+  if (!MatplotlibFound()) {
     std::fprintf(stderr,
                  "steplab compare: matplotlib not found, no figures. Install it "
                  "(apt-get install python3-matplotlib) and run\n  /usr/bin/python3 %s %s\n",

@@ -27,7 +27,7 @@
 #include "cli/process_pool.h"
 #include "cli/sweep_grid.h"
 #include "cli/sweep_mpi.h"
-#include "cli/sweep_plot.h"
+#include "cli/plot_script.h"
 #include "cli/sweep_table.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"

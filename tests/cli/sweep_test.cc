@@ -84,16 +84,20 @@ bool SanitizerBuild() {
 
 class SteplabSweep : public ::testing::Test {
  protected:
-  static fs::path Root() { return fs::temp_directory_path() / "steplab_sweep_test"; }
-  static void SetUpTestSuite() {
+  // One directory per test and process: ctest runs the tests of this suite
+  // in parallel processes, so none may remove another's files.
+  static fs::path Root() {
+    return fs::temp_directory_path() /
+           ("steplab_sweep_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
+  }
+  void SetUp() override {
     fs::remove_all(Root());
     fs::create_directories(Root());
   }
-  static void TearDownTestSuite() { fs::remove_all(Root()); }
-  fs::path Dir(const std::string& name) const {
-    return Root() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-                     "_" + name);
-  }
+  void TearDown() override { fs::remove_all(Root()); }
+  fs::path Dir(const std::string& name) const { return Root() / name; }
 };
 
 // The DCM grid of the brief: 36 directions x 5 offsets x 1 force.

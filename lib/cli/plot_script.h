@@ -1,10 +1,8 @@
 // Finding the figure scripts of the steplab commands: /usr/bin/python3 with
 // matplotlib, and a script of lib/cli/ in the source tree or, once installed,
-// in share/steplab. Written for `steplab sweep`; generic, so that `steplab
-// compare` (whose plot_compare.py lookup is the same) can use it too.
-// Header-only.
-#ifndef STEPLAB_CLI_SWEEP_PLOT_H_
-#define STEPLAB_CLI_SWEEP_PLOT_H_
+// in share/steplab (`steplab compare` and `steplab sweep`). Header-only.
+#ifndef STEPLAB_CLI_PLOT_SCRIPT_H_
+#define STEPLAB_CLI_PLOT_SCRIPT_H_
 
 #include <unistd.h>
 
@@ -37,4 +35,4 @@ inline std::string PlotScriptPath(const std::string& name) {
 
 }  // namespace steplab::cli
 
-#endif  // STEPLAB_CLI_SWEEP_PLOT_H_
+#endif  // STEPLAB_CLI_PLOT_SCRIPT_H_
