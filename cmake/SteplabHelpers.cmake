@@ -51,6 +51,14 @@ function(steplab_add_test)
                        DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${A_LABELS}")
 endfunction()
 
+# steplab_wrap_malloc(<test target>): counts allocations with
+# tests/common/counting_malloc.h (malloc/calloc/realloc wrapped by the linker).
+function(steplab_wrap_malloc target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+  target_link_options(${target} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
+                      -Wl,--wrap=realloc)
+endfunction()
+
 function(steplab_install_package)
   include(CMakePackageConfigHelpers)
   install(EXPORT steplabTargets NAMESPACE steplab::

@@ -5,8 +5,7 @@ steplab_add_test(NAME test_dcm_replanning_rule SOURCES replanning_rule_test.cc D
 steplab_add_test(NAME test_dcm_settings SOURCES dcm_settings_test.cc DEPS steplab::dcm)
 steplab_add_test(NAME test_dcm_controller SOURCES dcm_controller_test.cc
                  DEPS steplab::dcm steplab::footsteps steplab::sim steplab::solvers)
-# Its own executable: it wraps malloc to count allocations (as tests/qp).
+# Counts allocations (tests/common/counting_malloc.h): its own executable.
 steplab_add_test(NAME test_dcm_step_adapter_allocation SOURCES step_adapter_allocation_test.cc
                  DEPS steplab::dcm steplab::solvers)
-target_link_options(test_dcm_step_adapter_allocation PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
-                    -Wl,--wrap=realloc)
+steplab_wrap_malloc(test_dcm_step_adapter_allocation)

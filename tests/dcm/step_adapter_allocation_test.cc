@@ -2,38 +2,11 @@
 // back-end, the swing reach's re-solves included (Ipopt allocates per solve).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "dcm/step_adapter.h"
+#include "counting_malloc.h"
 #include "solvers/registry.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counted: the global operator new and malloc / calloc / realloc from
-// steplab's static libraries and this test (Eigen allocates with malloc),
-// wrapped by the linker (tests/dcm/CMakeLists.txt), as tests/qp does.
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t n, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  ++g_allocations;
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t n, std::size_t size) {
-  ++g_allocations;
-  return __real_calloc(n, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  ++g_allocations;
-  return __real_realloc(p, size);
-}
-}
 
 namespace steplab::dcm {
 namespace {
@@ -57,11 +30,11 @@ TEST(StepAdapterAllocation, SolvesWithTheSwingReachAllocateNothing) {
     return adapter.Solve(in).solves;
   };
   tick(0);  // first solve: the back-end's workspace
-  const long before = g_allocations.load();
+  const long before = test_support::AllocationCount();
   ASSERT_GT(before, 0);  // the counter counts (building the problem allocates)
   int solves = 0;
   for (int i = 1; i <= 100; ++i) solves += tick(i);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_support::AllocationCount() - before, 0);
   EXPECT_GT(solves, 100);  // the reach did re-solve
 }
 

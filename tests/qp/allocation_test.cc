@@ -1,12 +1,7 @@
 // Real-time habit: after the first solve of a structure, a solve allocates no
-// heap memory. Counted: the global operator new (replaced here) and malloc /
-// calloc / realloc called from steplab's static libraries and this test (Eigen
-// allocates with malloc), wrapped by the linker (-Wl,--wrap, CMakeLists.txt).
+// heap memory (counted by tests/common/counting_malloc.h).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "model/problem.h"
@@ -15,55 +10,14 @@
 #include "qp/qp_problem.h"
 #include "qp/qp_solvers.h"
 #include "qp/sparse_ipm_solver.h"
+#include "counting_malloc.h"
 #include "test_problems.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t n, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  ++g_allocations;
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t n, std::size_t size) {
-  ++g_allocations;
-  return __real_calloc(n, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  ++g_allocations;
-  return __real_realloc(p, size);
-}
-}
-
-// The replacements pair malloc with free; GCC cannot see that they replace
-// the global operators and warns about a mismatch.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace steplab::qp {
 namespace {
 
-// Allocations made by f().
-template <typename F>
-long CountAllocations(F&& f) {
-  const long before = g_allocations.load();
-  f();
-  return g_allocations.load() - before;
-}
+using test_support::CountAllocations;
 
 TEST(Allocation, CounterSeesAllocations) {
   [[maybe_unused]] static volatile double sink = 0;

@@ -338,9 +338,9 @@ TEST(DenseWarmStart, FeasibleDegenerateLpsAreNotReportedInfeasible) {
   for (const char* name :
        {"QADLITTL.mat", "degenerate_lp/QBRANDY.mat", "degenerate_lp/QE226.mat"}) {
     const model::QpData qp = ReadQpMat(dir + name);
-    DenseActiveSetSettings s;
-    s.time_limit_s = 60;
-    DenseActiveSetSolver solver(s);
+    // Bounded by the iteration limit (the default), never by wall-clock time:
+    // this test also runs under the sanitizers on a loaded machine.
+    DenseActiveSetSolver solver;
     solver.Setup(qp);
     QpResult r;
     const SolveStatus status = solver.Solve(qp, &r);
