@@ -53,7 +53,60 @@ void ShiftGroups(Eigen::VectorXd* v, int offset, int stride, int count, int shif
   }
 }
 
+// Pairs (v[x0 + i], v[y0 + i]), i < count, mapped by f (a 2-vector map).
+template <typename F>
+void MapPairs(Eigen::VectorXd* v, int x0, int y0, int count, F f) {
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector2d p = f(Eigen::Vector2d((*v)[x0 + i], (*v)[y0 + i]));
+    (*v)[x0 + i] = p.x();
+    (*v)[y0 + i] = p.y();
+  }
+}
+
+// The world-axis bounding box of a region given in a frame's axes.
+FeasibilityRegion RegionInWorld(const FeasibilityRegion& local, const SupportFrame& frame) {
+  const Eigen::Vector2d centre = frame.PointToWorld(0.5 * (local.min + local.max));
+  const Eigen::Vector2d h = 0.5 * (local.max - local.min);
+  const double c = std::abs(frame.cos), s = std::abs(frame.sin);
+  const Eigen::Vector2d half(c * h.x() + s * h.y(), s * h.x() + c * h.y());
+  FeasibilityRegion world;
+  world.min = centre - half;
+  world.max = centre + half;
+  return world;
+}
+
 }  // namespace
+
+void ChangeSolutionFrame(const IsmpcProblem& qp, const FrameChange& change,
+                         model::Solution* solution) {
+  const model::Problem& p = qp.problem();
+  const int n = p.num_variables();
+  const bool primal = solution->x.size() == n;
+  const bool duals = solution->y_rows.size() == p.num_linear_rows() &&
+                     solution->y_bounds.size() == n;
+  const int C = qp.config().control_samples, F = qp.config().max_footsteps;
+  const IsmpcBlocks& b = qp.blocks();
+  auto point = [&](const Eigen::Vector2d& q) { return change.Point(q); };
+  auto vector = [&](const Eigen::Vector2d& v) { return change.Vector(v); };
+  auto offset = [&](model::BlockId block) { return p.block(block).offset; };
+  if (primal) {
+    MapPairs(&solution->x, offset(b.footstep_x), offset(b.footstep_y), F, point);
+    if (b.zmp_velocity_x >= 0)
+      MapPairs(&solution->x, offset(b.zmp_velocity_x), offset(b.zmp_velocity_y), C, vector);
+    if (b.zmp_x >= 0) MapPairs(&solution->x, offset(b.zmp_x), offset(b.zmp_y), C, point);
+  }
+  if (!duals || !change.rotates()) return;  // a translation leaves every dual as it is
+  const int st = p.linear_row_offset("stability");
+  MapPairs(&solution->y_rows, st, st + 1, 1, vector);
+  if (b.zmp_x >= 0) {
+    const int dyn = p.linear_row_offset("zmp_dynamics");
+    MapPairs(&solution->y_rows, dyn, dyn + C, C, vector);
+    MapPairs(&solution->y_bounds, offset(b.zmp_x), offset(b.zmp_y), C, vector);
+  }
+  MapPairs(&solution->y_bounds, offset(b.footstep_x), offset(b.footstep_y), F, vector);
+  if (b.zmp_velocity_x >= 0)
+    MapPairs(&solution->y_bounds, offset(b.zmp_velocity_x), offset(b.zmp_velocity_y), C, vector);
+}
 
 void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Solution* solution) {
   const model::Problem& p = qp.problem();
@@ -134,6 +187,8 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
       robot_(robot),
       nominal_(CheckedPlan(nominal)),
       plan_(nominal),
+      local_nominal_(nominal_),
+      local_plan_(nominal_),
       solver_(std::move(solver)),
       layout_(settings_.control_samples(), settings_.preview_samples(),
               MaxAdaptableFootsteps(settings_.horizon_s, robot.t_min_s, nominal),
@@ -160,11 +215,11 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
   guess_x_ = Eigen::VectorXd::Zero(C);
   guess_y_ = Eigen::VectorXd::Zero(C);
   tail_context_.layout = &layout_;
-  tail_context_.plan = &plan_;
+  tail_context_.plan = &local_plan_;
   tail_context_.eta = robot.eta();
   tick_.layout = &layout_;
-  tick_.plan = &plan_;
-  tick_.nominal = &nominal_;
+  tick_.plan = &local_plan_;
+  tick_.nominal = &local_nominal_;
   tick_.stability = &stability_;
 }
 
@@ -174,6 +229,8 @@ void IsmpcController::OnFootstepLanded(int step, const Eigen::Vector2d& position
                             " is not in the plan (" + std::to_string(plan_.size()) + " steps)");
   }
   plan_.steps[step].position = position;
+  // In the tick's frame; if the support foot moved, the next tick's frame moves with it.
+  local_plan_.steps[step].position = frame_.PointToLocal(position);
 }
 
 std::vector<std::string> IsmpcController::LogColumns() const {
@@ -183,34 +240,62 @@ std::vector<std::string> IsmpcController::LogColumns() const {
           "adaptable_footsteps", "qp_iterations", "reach_tau_s"};
 }
 
-void IsmpcController::PrepareTick(const sim::PlantState& state) {
-  layout_.Update(plan_, state.t_s);
-  tail_context_.zmp = state.zmp;
-  stability_.Update(tail_context_, state.dcm);
-  region_ = ComputeFeasibilityRegion(layout_, plan_, stability_, state.zmp);
+void IsmpcController::UpdateFrame(double t_s) {
+  const SupportFrame frame = SupportFrame::Of(plan_.steps[SupportFrame::SupportFoot(plan_, t_s)]);
+  if (have_frame_ && frame == frame_) return;
+  if (have_frame_) {  // the warm start follows: the last solution and its ZMP velocities
+    const FrameChange change = FrameChange::Between(frame_, frame);
+    ChangeSolutionFrame(qp_, change, &solution_);
+    if (change.rotates()) {
+      for (int i = 0; i < ux_.size(); ++i) {
+        const Eigen::Vector2d u = change.Vector({ux_[i], uy_[i]});
+        ux_[i] = u.x();
+        uy_[i] = u.y();
+      }
+    }
+  }
+  frame_ = frame;
+  have_frame_ = true;
+  PlanToLocal(frame_, plan_, &local_plan_);
+  PlanToLocal(frame_, nominal_, &local_nominal_);
+}
+
+void IsmpcController::PrepareTick() {
+  layout_.Update(local_plan_, local_state_.t_s);
+  tail_context_.zmp = local_state_.zmp;
+  stability_.Update(tail_context_, local_state_.dcm);
+  region_ = ComputeFeasibilityRegion(layout_, local_plan_, stability_, local_state_.zmp);
+}
+
+void IsmpcController::ApplyTiming(const TimingDecision& decision) {
+  ApplyStepTiming(decision, &plan_);
+  ApplyStepTiming(decision, &local_plan_);
 }
 
 void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* command,
                            double* log_values) {
   state_ = state;
-  const Eigen::Vector2d x_u = state.dcm;
-  PrepareTick(state);
+  UpdateFrame(state.t_s);
+  local_state_ = StateToLocal(frame_, state);
+  const sim::PlantState& local = local_state_;
+  const Eigen::Vector2d x_u = local.dcm;
+  PrepareTick();
   const bool inside = region_.Contains(x_u);
   if (!inside) ++num_region_exits_;
 
   // [TIMING]: shorten the current step if x_u left (or nears) the region.
   TimingDecision timing;
   if (settings_.timing_adaptation) {
-    const int next = walk::PhaseAt(plan_, state.t_s).stance + 1;  // single support only
+    const int next = walk::PhaseAt(local_plan_, state.t_s).stance + 1;  // single support only
     const double earliest =
         settings_.swing_reach
-            ? EarliestReachableImpact(plan_, next, state.swing, state.t_s, swing_limits_)
+            ? EarliestReachableImpact(local_plan_, next, local.swing, state.t_s, swing_limits_)
             : -std::numeric_limits<double>::infinity();
-    timing = DecideStepTiming(timing_, plan_, state.t_s, x_u, region_, earliest);
+    timing = DecideStepTiming(timing_, local_plan_, state.t_s, x_u, region_, earliest);
     if (timing.change) {
-      ApplyStepTiming(timing, &plan_);
+      ApplyTiming(timing);
       ++num_timing_changes_;
-      PrepareTick(state);
+      PrepareTick();
     }
   }
   // A touch-down the swing foot can no longer make (it cannot be at rest on
@@ -220,12 +305,12 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
   // them, and only as far as the swing foot needs (docs/ismpc.md).
   double postponed_s = 0.0;
   if (settings_.swing_reach) {
-    const walk::SupportPhase phase = walk::PhaseAt(plan_, state.t_s);
+    const walk::SupportPhase phase = walk::PhaseAt(local_plan_, state.t_s);
     const int next = phase.stance + 1;
-    if (!phase.double_support && next < plan_.size()) {
+    if (!phase.double_support && next < local_plan_.size()) {
       const double earliest =
-          EarliestReachableImpact(plan_, next, state.swing, state.t_s, swing_limits_);
-      const double current = plan_.steps[next].t_impact_s;
+          EarliestReachableImpact(local_plan_, next, local.swing, state.t_s, swing_limits_);
+      const double current = local_plan_.steps[next].t_impact_s;
       if (std::isfinite(earliest) && earliest > current + timing_.min_change_s) {
         TimingDecision later;
         later.change = true;
@@ -233,18 +318,18 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
         later.new_impact_s = earliest;
         later.shift_s = earliest - current;
         later.reach_limited = true;
-        ApplyStepTiming(later, &plan_);
+        ApplyTiming(later);
         postponed_s = later.shift_s;
         ++num_reach_postponements_;
-        PrepareTick(state);
+        PrepareTick();
       }
     }
   }
 
   // The QP.
-  tick_.zmp = state.zmp;
+  tick_.zmp = local.zmp;
   reach_ = settings_.swing_reach
-               ? FirstStepReach(layout_, plan_, state.swing, state.t_s, swing_limits_)
+               ? FirstStepReach(layout_, local_plan_, local.swing, state.t_s, swing_limits_)
                : StepReach();
   tick_.reach = reach_;
   qp_.Update(tick_);
@@ -296,33 +381,36 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     qp_.ZmpVelocities(solution_, tick_, &ux_, &uy_);
     const int fx = p.block(b.footstep_x).offset, fy = p.block(b.footstep_y).offset;
     for (int s = 0; s < layout_.num_adaptable(); ++s) {
-      plan_.steps[layout_.first_adaptable() + s].position = {solution_.x[fx + s],
-                                                             solution_.x[fy + s]};
+      const int j = layout_.first_adaptable() + s;
+      local_plan_.steps[j].position = {solution_.x[fx + s], solution_.x[fy + s]};
+      plan_.steps[j].position = frame_.PointToWorld(local_plan_.steps[j].position);
     }
     have_previous_ = true;
     previous_age_ = 0;
-    command->zmp_velocity = {ux_[0], uy_[0]};
+    command->zmp_velocity = frame_.VectorToWorld({ux_[0], uy_[0]});
   } else {
     ++num_failures_;
     ++num_fallbacks_;
     command->fallback = true;
     if (have_previous_ && previous_age_ + 1 < C) {
       ++previous_age_;
-      command->zmp_velocity = {ux_[previous_age_], uy_[previous_age_]};
+      command->zmp_velocity = frame_.VectorToWorld({ux_[previous_age_], uy_[previous_age_]});
     } else {
-      const Eigen::Vector2d target = SupportCentre(plan_, layout_.sample(1));
-      command->zmp_velocity = (target - state.zmp) / settings_.sampling_s;
+      const Eigen::Vector2d target = SupportCentre(local_plan_, layout_.sample(1));
+      command->zmp_velocity =
+          frame_.VectorToWorld((target - local.zmp) / settings_.sampling_s);
     }
   }
 
   if (log_values) {
     double* v = log_values;
-    v[kXuX] = x_u.x();
-    v[kXuY] = x_u.y();
-    v[kXuMinX] = region_.min.x();
-    v[kXuMaxX] = region_.max.x();
-    v[kXuMinY] = region_.min.y();
-    v[kXuMaxY] = region_.max.y();
+    const FeasibilityRegion world = RegionInWorld(region_, frame_);
+    v[kXuX] = state.dcm.x();
+    v[kXuY] = state.dcm.y();
+    v[kXuMinX] = world.min.x();
+    v[kXuMaxX] = world.max.x();
+    v[kXuMinY] = world.min.y();
+    v[kXuMaxY] = world.max.y();
     v[kRegionInside] = inside ? 1.0 : 0.0;
     v[kTimingShift] = (timing.change ? timing.shift_s : 0.0) + postponed_s;
     v[kTimingStep] = timing.change ? timing.step : -1;

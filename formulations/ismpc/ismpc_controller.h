@@ -1,5 +1,7 @@
 // The IS-MPC gait generator as a closed-loop controller (sim/controller.h):
-// every control tick, from the measured CoM, CoM velocity and ZMP,
+// every control tick, from the measured CoM, CoM velocity and ZMP, all in
+// the frame of the current support foot (support_frame.h: the plan, the
+// nominal plan and the state are expressed in it, the result mapped back),
 //   1. the horizon layout at t_k from the current plan (horizon.h),
 //   2. the tail and the stability constraint (stability_constraint.h),
 //   3. the feasibility region x_u^m, x_u^M (feasibility_region.h, logged),
@@ -12,6 +14,11 @@
 //      paper's QP; the plant lands the footstep where the swing foot can be),
 //   6. the command: the ZMP now and the first ZMP velocity ẋ_z^k (the plant
 //      integrates the exact LIP with it); the adapted footsteps go into plan().
+//
+//   7. (every tick first) the frame: when the support foot changes (or moves:
+//      OnFootstepLanded), the plans are expressed in the new one and the
+//      warm start (the last solution, its duals, its ZMP velocities) is
+//      re-expressed in it (ChangeSolutionFrame).
 //
 // Fallback when the solve fails (status logged, command.fallback = true):
 // the previous successful solution's next velocity (shifted by the number of
@@ -34,6 +41,7 @@
 #include "ismpc/stability_constraint.h"
 #include "ismpc/step_reach.h"
 #include "ismpc/step_timing_adaptation.h"
+#include "ismpc/support_frame.h"
 #include "model/solver.h"
 #include "sim/controller.h"
 #include "walk/footstep_plan.h"
@@ -52,6 +60,17 @@ namespace steplab::ismpc {
 // stability rows keep theirs. A solution not sized for qp is left alone.
 // In place, no allocation.
 void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Solution* solution);
+
+// A solution of qp re-expressed in another frame (support_frame.h), for the
+// warm start when the support foot changes: the footsteps and ZMP samples
+// (sparse) as points, the ZMP velocities as vectors, the duals of the rows
+// and bounds that come in x, y pairs (stability, zmp_dynamics sample i, the
+// footstep, ZMP velocity and ZMP bounds of one slot / sample) rotated like
+// vectors (y′ = R y keeps yᵀ(Ax − b)). The zmp_box and kinematic rows and
+// the offsets are in their own box / foot frames: unchanged. A solution not
+// sized for qp is left alone. In place, no allocation.
+void ChangeSolutionFrame(const IsmpcProblem& qp, const FrameChange& change,
+                         model::Solution* solution);
 
 // The same shift as maps, for a solver that keeps its own factorisation
 // across solves (model::Solver::SetWarmStartShift, which IsmpcController
@@ -88,6 +107,12 @@ class IsmpcController : public sim::Controller {
   void OnFootstepLanded(int step, const Eigen::Vector2d& position) override;
 
   // ---- for users and tests ------------------------------------------------
+  // plan(), nominal() and state() are in the world; the tick's objects below
+  // (qp(), solution(), layout(), stability(), region(), reach()) are in the
+  // tick's support frame frame(), as are local_plan() and local_state().
+  const SupportFrame& frame() const { return frame_; }
+  const walk::FootstepPlan& local_plan() const { return local_plan_; }
+  const sim::PlantState& local_state() const { return local_state_; }
   IsmpcProblem& qp() { return qp_; }
   const IsmpcProblem& qp() const { return qp_; }
   void SetTickHook(TickHook hook) { hook_ = std::move(hook); }
@@ -96,12 +121,14 @@ class IsmpcController : public sim::Controller {
   const walk::FootstepPlan& nominal() const { return nominal_; }
   const HorizonLayout& layout() const { return layout_; }
   const StabilityConstraint& stability() const { return stability_; }
+  // The region in the support frame's axes (the log has its world-axis
+  // bounding box, the same for a support yaw of 0).
   const FeasibilityRegion& region() const { return region_; }
   // The reach box of the first adaptable footstep this tick (inactive with
   // swing_reach off). Also when the QP was solved again without it.
   const StepReach& reach() const { return reach_; }
   const model::Solution& solution() const { return solution_; }
-  const sim::PlantState& state() const { return state_; }  // of the current tick
+  const sim::PlantState& state() const { return state_; }  // of the current tick, world
   model::Solver& solver() { return *solver_; }
 
   // Counters over the run.
@@ -116,11 +143,21 @@ class IsmpcController : public sim::Controller {
   int num_reach_releases() const { return num_reach_releases_; }
 
  private:
-  void PrepareTick(const sim::PlantState& state);
+  // The tick's support frame; on a change, the plans and the warm start follow.
+  void UpdateFrame(double t_s);
+  void PrepareTick();
+  void ApplyTiming(const TimingDecision& decision);  // to plan_ and local_plan_
 
   IsmpcSettings settings_;
   walk::RobotParams robot_;
   walk::FootstepPlan nominal_, plan_;
+  // The support frame of the tick and the plans in it (same sizes as the
+  // world ones: no allocation). local_plan_ follows plan_ (footsteps,
+  // landings, timings) and is rewritten from it when the frame changes.
+  SupportFrame frame_;
+  bool have_frame_ = false;
+  walk::FootstepPlan local_nominal_, local_plan_;
+  sim::PlantState local_state_;
   std::unique_ptr<model::Solver> solver_;
   HorizonLayout layout_;
   StabilityConstraint stability_;
@@ -139,7 +176,7 @@ class IsmpcController : public sim::Controller {
   IsmpcTick tick_;
   StepReach reach_;  // this tick's, also when released (tick_.reach then inactive)
   model::Solution solution_;
-  Eigen::VectorXd ux_, uy_;  // last successful solution
+  Eigen::VectorXd ux_, uy_;  // last successful solution, in frame_
   Eigen::VectorXd guess_x_, guess_y_;
   bool have_previous_ = false;
   int previous_first_adaptable_ = -1;  // the layout's, at the last solve

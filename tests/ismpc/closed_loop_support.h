@@ -26,14 +26,15 @@ struct ClosedLoop {
   sim::SimulationResult result;
 };
 
-// Runs `settings` on the scenario for `duration_s` (<= 0: the scenario's),
-// in the given plant mode.
-inline ClosedLoop RunIsmpc(const scenario::Scenario& scenario_in, const IsmpcSettings& settings,
-                           scenario::PlantMode plant, double duration_s) {
+// Runs `settings` on the scenario from the nominal plan `nominal` for
+// `duration_s` (<= 0: the scenario's), in the given plant mode.
+inline ClosedLoop RunIsmpcOnPlan(const scenario::Scenario& scenario_in,
+                                 const IsmpcSettings& settings, scenario::PlantMode plant,
+                                 double duration_s, const walk::FootstepPlan& nominal) {
   scenario::Scenario scenario = scenario_in;
   scenario.plant = plant;
   ClosedLoop out;
-  out.nominal = footsteps::PlanScenario(scenario).plan;
+  out.nominal = nominal;
   out.controller = std::make_unique<IsmpcController>(
       settings, scenario.robot, out.nominal,
       solvers::MakeSolver(settings.solver, settings.solver_options));
@@ -47,6 +48,14 @@ inline ClosedLoop RunIsmpc(const scenario::Scenario& scenario_in, const IsmpcSet
   config.verdict = scenario.verdict;
   out.result = sim::Simulate(config, out.nominal, *out.controller);
   return out;
+}
+
+// Runs `settings` on the scenario for `duration_s` (<= 0: the scenario's),
+// in the given plant mode, from the scenario's planned walk.
+inline ClosedLoop RunIsmpc(const scenario::Scenario& scenario, const IsmpcSettings& settings,
+                           scenario::PlantMode plant, double duration_s) {
+  return RunIsmpcOnPlan(scenario, settings, plant, duration_s,
+                        footsteps::PlanScenario(scenario).plan);
 }
 
 }  // namespace steplab::ismpc::testing

@@ -266,6 +266,8 @@ sim::PlantState StandingOn(const Eigen::Vector2d& foot, double t_s) {
 
 // OnFootstepLanded writes the landed position into plan(): the next tick's
 // kinematic rows are centred on it, and the reach from rest starts there.
+// The QP is in the support foot's frame (yaw 0 here: world = local + origin),
+// which moves with the landed stance foot.
 TEST(IsmpcStepReach, OnFootstepLandedMovesThePlan) {
   const walk::FootstepPlan nominal = testing::SeedPlan();
   const walk::RobotParams robot = walk::RobotPreset("hrp4_seed");
@@ -281,6 +283,8 @@ TEST(IsmpcStepReach, OnFootstepLandedMovesThePlan) {
   const model::LinearConstraint& kin = c.qp().problem().linear_constraint("kinematic");
   const Eigen::VectorXd lo = kin.lower(), hi = kin.upper();
   const StepReach before = c.reach();
+  const Eigen::Vector2d origin_before = c.frame().origin_m;
+  EXPECT_EQ(origin_before, nominal.steps[stance].position);
   ASSERT_TRUE(before.active);
   EXPECT_FALSE(before.measured);
 
@@ -292,15 +296,20 @@ TEST(IsmpcStepReach, OnFootstepLandedMovesThePlan) {
             nominal.steps[stance - 1].position + moved_lift_off);
   c.Step(state, &command, nullptr);
   const StepReach after = c.reach();
-  EXPECT_LT((after.lo_m - before.lo_m - moved_lift_off).norm(), 1e-12);  // yaw 0
-  EXPECT_LT((after.hi_m - before.hi_m - moved_lift_off).norm(), 1e-12);
+  const Eigen::Vector2d origin_after = c.frame().origin_m;
+  EXPECT_LT((origin_after - origin_before - moved_stance).norm(), 1e-15);
+  const Eigen::Vector2d frame_moved = origin_after - origin_before;  // yaw 0
+  EXPECT_LT((after.lo_m + frame_moved - before.lo_m - moved_lift_off).norm(), 1e-12);
+  EXPECT_LT((after.hi_m + frame_moved - before.hi_m - moved_lift_off).norm(), 1e-12);
   // Slot 0's kinematic box is centred on the landed stance foot (the reach
   // from rest over a whole single support does not cut it here).
   for (int axis = 0; axis < 2; ++axis) {
     ASSERT_LT(after.lo_m[axis], kin.lower()[axis]) << axis;
     ASSERT_GT(after.hi_m[axis], kin.upper()[axis]) << axis;
-    EXPECT_NEAR(kin.lower()[axis] - lo[axis], moved_stance[axis], 1e-12) << axis;
-    EXPECT_NEAR(kin.upper()[axis] - hi[axis], moved_stance[axis], 1e-12) << axis;
+    EXPECT_NEAR(kin.lower()[axis] + frame_moved[axis] - lo[axis], moved_stance[axis], 1e-12)
+        << axis;
+    EXPECT_NEAR(kin.upper()[axis] + frame_moved[axis] - hi[axis], moved_stance[axis], 1e-12)
+        << axis;
   }
   EXPECT_THROW(c.OnFootstepLanded(nominal.size(), Eigen::Vector2d::Zero()), std::out_of_range);
   EXPECT_THROW(c.OnFootstepLanded(-1, Eigen::Vector2d::Zero()), std::out_of_range);
@@ -328,8 +337,10 @@ TEST(IsmpcStepReach, ControllerUsesTheMeasuredSwingFootOnlyWhenOn) {
     EXPECT_EQ(c.reach().active, on);
     if (!on) continue;
     EXPECT_TRUE(c.reach().measured);
-    const StepReach expected =
-        FirstStepReach(c.layout(), c.plan(), state.swing, t_k, walk::SwingLimitsOf(robot));
+    // In the tick's support frame, from the swing foot expressed there.
+    const StepReach expected = FirstStepReach(c.layout(), c.local_plan(), c.local_state().swing,
+                                              t_k, walk::SwingLimitsOf(robot));
+    EXPECT_EQ(c.local_state().swing.position, c.frame().PointToLocal(state.swing.position));
     EXPECT_EQ(c.reach().lo_m, expected.lo_m);
     EXPECT_EQ(c.reach().hi_m, expected.hi_m);
   }
