@@ -15,3 +15,5 @@ steplab_add_test(NAME test_ismpc_incremental SOURCES incremental_update_test.cc
   DEPS steplab::ismpc steplab::footsteps)
 steplab_add_test(NAME test_ismpc_step_reach SOURCES step_reach_test.cc
   DEPS steplab::ismpc steplab::footsteps steplab::solvers)
+steplab_add_test(NAME test_ismpc_frame_invariance SOURCES frame_invariance_test.cc LABELS slow
+  DEPS ${ISMPC_TEST_DEPS})
