@@ -10,8 +10,10 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -24,8 +26,10 @@
 #include "cli/command_registry.h"
 #include "cli/plot_script.h"
 #include "cli/process_pool.h"
+#include "cli/result_set.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
+#include "solvers/registry.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -88,6 +92,8 @@ const char* kSeedScenarios[] = {"seed_nominal.yaml", "seed_push_sagittal.yaml",
 // At most this many coarse forces per search.
 constexpr int kMaxCoarseForces = 1000;
 
+void CheckCapabilityOptions(const CapabilityOptions& o);
+
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 
 json ReadJson(const fs::path& p) {
@@ -100,14 +106,43 @@ json ReadJson(const fs::path& p) {
   }
 }
 
-void WriteFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+// Writes a file of the result set being made (result_set.h: the set, not
+// each file, is swapped into place).
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+  f.flush();
+  if (!f) throw std::runtime_error(path.string() + ": write failed (" + std::strerror(errno) + ")");
+}
+
+// JSON text; a string that is not UTF-8 gets U+FFFD (paths are checked
+// before any work, CheckUtf8Path).
+std::string JsonText(const json& j) {
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+// --solver: one of the registry's names (checked here, before any child runs).
+void CheckSolverName(const std::string& solver) {
+  std::string names;
+  for (const std::string& n : solvers::SolverNames()) {
+    if (n == solver) return;
+    names += (names.empty() ? "" : "|") + n;
   }
-  fs::rename(tmp, path);
+  throw scenario::InputError("command line: --solver: expected one of " + names + ", got '" +
+                             solver + "'");
+}
+
+// The scenario whose first push times the capability search must have one.
+void CheckHasPush(const std::string& flag, const std::string& path) {
+  const scenario::Scenario s = scenario::LoadScenario(path);  // throws InputError
+  if (s.pushes.empty())
+    throw scenario::InputError(flag + path + ": pushes: expected at least one push (its timing is "
+                               "the capability search's), got none");
+}
+
+const std::vector<std::string>& CompareLegacyFiles() {
+  static const std::vector<std::string> f{"comparison.md", "runs.json"};
+  return f;
 }
 
 std::string Fixed(double v, int digits) {
@@ -442,16 +477,14 @@ int MakeFigures(const CompareOptions& o, const fs::path& out) {
                  PlotScript().c_str(), out.c_str());
     return 0;
   }
-  const std::string cmd = "/usr/bin/python3 '" + PlotScript() + "' '" + out.string() + "' > '" +
-                          (out / "figures.txt").string() + "' 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "steplab compare: the figure script failed, see %s\n",
-                 (out / "figures.txt").c_str());
+  if (RunFigureScript(PlotScript(), out.string(), (out / "figures.txt").string()) != 0) {
+    std::fprintf(stderr, "steplab compare: the figure script failed, see %s/figures.txt\n",
+                 o.out_dir.c_str());
     return 1;
   }
   if (!o.quiet)
-    std::fprintf(stderr, "steplab compare: figures in %s/ (list in %s)\n",
-                 (out / "figures").c_str(), (out / "figures.txt").c_str());
+    std::fprintf(stderr, "steplab compare: figures in %s/figures/ (list in figures.txt)\n",
+                 o.out_dir.c_str());
   return 0;
 }
 
@@ -474,15 +507,41 @@ int RunCompare(const CompareOptions& in) {
   if (o.capability_scenario.empty()) o.capability_scenario = "seed_push_sagittal.yaml";
   o.capability_scenario = ResolveScenarioPath(o.capability_scenario);
   // Validate every input before any output exists.
-  for (const auto& s : o.scenarios) scenario::LoadScenario(s);
-  if (o.capability) scenario::LoadScenario(o.capability_scenario);
+  CheckSolverName(o.solver);
+  std::map<std::string, std::string> by_stem;
+  for (const auto& s : o.scenarios) {
+    CheckUtf8Path("command line: scenario", s);
+    scenario::LoadScenario(s);
+    const auto [it, fresh] = by_stem.emplace(Stem(s), s);
+    if (!fresh)
+      throw scenario::InputError(
+          "command line: scenarios: expected files with distinct names (runs/ is named by the "
+          "file's stem), got '" + it->second + "' and '" + s + "' (both '" + it->first + "')");
+  }
+  if (o.capability) {
+    CheckUtf8Path("command line: --capability-scenario", o.capability_scenario);
+    CheckHasPush("command line: --capability-scenario: ", o.capability_scenario);
+    // Each search steps 10 N (capability's default) and runs at most
+    // kMaxCoarseForces coarse forces.
+    const double most_n = 10.0 * kMaxCoarseForces;
+    if (!(o.capability_max_force_n >= 1 && o.capability_max_force_n <= most_n))
+      throw scenario::InputError("command line: --max-force: expected a force in [1, " +
+                                 Fixed(most_n, 0) + "] N (the searches step 10 N, at most " +
+                                 std::to_string(kMaxCoarseForces) + " coarse runs), got " +
+                                 Fixed(o.capability_max_force_n, 3));
+    CapabilityOptions child;  // what each search gets
+    child.max_force_n = std::stod(Fixed(o.capability_max_force_n, 1));
+    CheckCapabilityOptions(child);
+  }
   const int jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
   const std::string self = SelfExecutable();
   const std::vector<std::string> criteria = SearchedCriteria(o.criterion);
 
   std::vector<Run> runs = PlanRuns(o);
   std::vector<Cap> caps = PlanCaps(o);
-  const fs::path out(o.out_dir);
+  // The whole result set is made in a temporary directory and swapped in.
+  ResultSet set(o.out_dir, {"--out", "compare", CompareLegacyFiles(), {}});
+  const fs::path out = set.dir();
   fs::create_directories(out / "runs");
   if (o.capability) fs::create_directories(out / "capability");
 
@@ -523,7 +582,7 @@ int RunCompare(const CompareOptions& in) {
     index["capability"].push_back({{"controller", c.controller}, {"tail", c.tail},
                                    {"direction", c.direction}, {"dir", c.dir},
                                    {"exit_code", c.exit_code}});
-  WriteFileAtomically(out / "runs.json", index.dump(2) + "\n");
+  WriteText(out / "runs.json", JsonText(index));
 
   std::ostringstream md;
   md << "# Push-recovery comparison\n\n"
@@ -538,12 +597,16 @@ int RunCompare(const CompareOptions& in) {
     failures += WriteCapabilityTable(md, caps, o, criteria);
     WriteRankings(md, caps, o, criteria);
   }
-  WriteFileAtomically(out / "comparison.md", md.str());
-  if (!o.quiet) std::fprintf(stderr, "steplab compare: table in %s\n", (out / "comparison.md").c_str());
+  WriteText(out / "comparison.md", md.str());
   if (o.figures) failures += MakeFigures(o, out);
+  // Runs that failed are errors in the tables: the set is complete, so it
+  // replaces the previous one (exit 1 says that some run failed).
+  set.Commit();
+  if (!o.quiet)
+    std::fprintf(stderr, "steplab compare: table in %s/comparison.md\n", o.out_dir.c_str());
   if (failures > 0) {
     std::fprintf(stderr, "steplab compare: %d run(s) failed; see the *.stderr.txt files in %s\n",
-                 failures, out.c_str());
+                 failures, o.out_dir.c_str());
     return 1;
   }
   return 0;
@@ -566,8 +629,9 @@ CriterionVerdicts ReadCriteria(const json& summary, const std::string& where) {
 }
 
 void CheckCapabilityOptions(const CapabilityOptions& o) {
-  if (!(o.max_force_n > 0) || !std::isfinite(o.max_force_n))
-    throw scenario::InputError("--max-force: expected a force > 0 N, got " +
+  // The largest push `steplab simulate --push-force` takes is 1e5 N.
+  if (!(o.max_force_n > 0) || !(o.max_force_n <= 1e5))
+    throw scenario::InputError("command line: --max-force: expected a force in (0, 1e5] N, got " +
                                Fixed(o.max_force_n, 3));
   if (!(o.coarse_step_n > 0) || !(o.coarse_step_n <= o.max_force_n))
     throw scenario::InputError("--coarse-step: expected a force in (0, --max-force = " +
@@ -603,9 +667,12 @@ std::string VerdictLine(const CriterionVerdicts& v) {
 
 int RunCapability(const CapabilityOptions& o) {
   CheckCapabilityOptions(o);
+  CheckSolverName(o.solver);
   const std::string scen = ResolveScenarioPath(o.scenario);
-  scenario::LoadScenario(scen);  // validates; throws InputError
-  const fs::path out(o.out_dir);
+  CheckUtf8Path("command line: scenario", scen);
+  CheckHasPush("", scen);  // validates; throws InputError
+  ResultSet set(o.out_dir, {"--out", "capability", {"capability.json"}, {}});
+  const fs::path out = set.dir();
   fs::create_directories(out / "runs");
   const std::string self = SelfExecutable();
   const int jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
@@ -688,15 +755,16 @@ int RunCapability(const CapabilityOptions& o) {
         {"criteria", params.criteria}}},
       {"criteria", criteria},
       {"runs", runs}};
-  WriteFileAtomically(out / "capability.json", result.dump(2) + "\n");
+  WriteText(out / "capability.json", JsonText(result));
+  set.Commit();
   if (!o.quiet) {
     for (const auto& name : params.criteria) {
       const CriterionCapability& c = found.criteria.at(name);
       std::fprintf(stderr, "steplab capability: %s: %s N%s\n", name.c_str(),
                    CapabilityCell(c).c_str(), c.monotone ? "" : " (not monotone in the force)");
     }
-    std::fprintf(stderr, "steplab capability: %zu runs, %s\n", runs.size(),
-                 (out / "capability.json").c_str());
+    std::fprintf(stderr, "steplab capability: %zu runs, %s/capability.json\n", runs.size(),
+                 o.out_dir.c_str());
   }
   return 0;
 }

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "cli/command_registry.h"
+#include "cli/result_set.h"
 #include "ismpc/ismpc_controller.h"
 #include "ismpc/ismpc_settings.h"
 #include "model/qp_data.h"
@@ -113,15 +114,12 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+// A file of the result set being made (the set is swapped in as a whole).
 void WriteText(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw scenario::InputError(path.string() + ": expected a writable file");
-    out << text;
-    if (!out) throw scenario::InputError(path.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
 }
 
 nlohmann::json SolutionJson(const ExportedQp& e, const std::string& controller,
@@ -160,11 +158,7 @@ void RunExport(const ExportOptions& o) {
   // controller comes from the `steplab simulate` factory (flags checked there).
   const scenario::Scenario s = scenario::LoadScenario(o.scenario);
   const TickRange range = ParseTicks(o.ticks, s.timing.ticks());
-  std::error_code ec;
-  if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec)) {
-    throw scenario::InputError("command line: --out: expected a directory, got the file '" +
-                               o.out + "'");
-  }
+  CheckUtf8Path("command line: scenario", o.scenario);  // written into export.json
   const sim::SimulateOverrides flags = OverridesOf(o);
   const walk::FootstepPlan nominal = sim::NominalPlan(s);
   sim::BuiltController built = sim::BuildController(o.controller, s, nominal, flags);
@@ -178,6 +172,8 @@ void RunExport(const ExportOptions& o) {
                                built.qp.solver->name() + "'");
   }
   const std::string solver_name = built.qp.solver->name();
+  // Taking the output directory is the first write (result_set.h).
+  ResultSet set(o.out, {"--out", "export-qp", {"export.json"}, {}});
 
   // 2. The closed loop, stopped after tick B, keeping the QPs of A..B.
   std::vector<ExportedQp> exported;
@@ -204,8 +200,7 @@ void RunExport(const ExportOptions& o) {
                             " ticks; the DCM step adapter solves only in single support)");
   }
 
-  // 3. The files.
-  std::filesystem::create_directories(o.out);
+  // 3. The files, into the temporary directory swapped in as a whole.
   nlohmann::json manifest;
   manifest["scenario"] = o.scenario;
   manifest["controller"] = o.controller;
@@ -225,18 +220,20 @@ void RunExport(const ExportOptions& o) {
   for (const ExportedQp& e : exported) {
     char base[32];
     std::snprintf(base, sizeof(base), "tick_%06d", e.tick);
-    const std::filesystem::path dir(o.out);
-    const std::filesystem::path mat_tmp = dir / (std::string(base) + ".mat.tmp");
-    qp::WriteQpMat(mat_tmp.string(), e.qp);
-    std::filesystem::rename(mat_tmp, dir / (std::string(base) + ".mat"));
+    const std::filesystem::path dir = set.dir();
+    qp::WriteQpMat((dir / (std::string(base) + ".mat")).string(), e.qp);
     WriteText(dir / (std::string(base) + ".solution.json"),
-              SolutionJson(e, o.controller, solver_name, o.scenario).dump(2) + "\n");
+              SolutionJson(e, o.controller, solver_name, o.scenario)
+                      .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                  "\n");
     manifest["files"].push_back({{"tick", e.tick},
                                  {"qp", std::string(base) + ".mat"},
                                  {"solution", std::string(base) + ".solution.json"},
                                  {"status", model::ToString(e.solution.status)}});
   }
-  WriteText(std::filesystem::path(o.out) / "export.json", manifest.dump(2) + "\n");
+  WriteText(set.dir() / "export.json",
+            manifest.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  set.Commit();
   if (!o.quiet) {
     std::cerr << "steplab export-qp: " << exported.size() << " QPs of ticks " << range.first
               << ":" << range.last << " (" << o.controller << ", " << solver_name

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli/command_registry.h"
+#include "cli/result_set.h"
 #include "footsteps/plan_output.h"
 #include "footsteps/scenario_planning.h"
 #include "scenario/input_error.h"
@@ -36,20 +37,19 @@ void RunPlan(const PlanOptions& o) {
   // Everything is validated (and planned: an infeasible planner setting is an
   // input error) before anything is written.
   const scenario::Scenario s = scenario::LoadScenario(o.scenario);
-  std::error_code ec;
-  if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec)) {
-    throw scenario::InputError("command line: --out: expected a directory, got the file '" + o.out +
-                               "'");
-  }
+  CheckUtf8Path("command line: scenario", o.scenario);  // written into plan.json
+  ResultSet set(o.out, {"--out", "plan", {"plan.json"}, {}});  // the first write
   footsteps::PlanResult result =
       o.o_timing->count() > 0 ? footsteps::PlanScenario(s, footsteps::ParseTimingMethod(o.timing))
                               : footsteps::PlanScenario(s);
-  std::filesystem::create_directories(o.out, ec);
-  if (ec) throw std::runtime_error("steplab plan: cannot create '" + o.out + "': " + ec.message());
-  sim::WriteFileAtomically(o.out + "/plan.csv", footsteps::PlanCsv(result.plan));
+  const std::string dir = set.dir().string();
+  sim::WriteFileAtomically(dir + "/plan.csv", footsteps::PlanCsv(result.plan));
   nlohmann::ordered_json json = footsteps::PlanJson(result);
   json["scenario"] = o.scenario;
-  sim::WriteFileAtomically(o.out + "/plan.json", json.dump(2) + "\n");
+  sim::WriteFileAtomically(
+      dir + "/plan.json",
+      json.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+  set.Commit();
   if (!o.quiet) {
     std::cerr << "steplab plan: " << footsteps::ToString(result.method) << ", "
               << result.plan.size() << " footsteps, cost " << result.cost << " (greedy "
@@ -73,7 +73,7 @@ void AddPlanCommand(CLI::App& app) {
                                 "impact times optimised jointly from the greedy plan); default: "
                                 "the scenario's planner.timing, else greedy")
                     ->check(CLI::IsMember({"greedy", "ceres", "ipopt"}));
-  cmd->add_option("--out", o->out, "Output directory DIR (created; files replaced atomically)")
+  cmd->add_option("--out", o->out, "Output directory DIR (created or replaced as a whole, docs/file-formats.md)")
       ->required();
   cmd->add_flag("--quiet,-q", o->quiet, "No summary on stderr");
   cmd->callback([o] { RunPlan(*o); });

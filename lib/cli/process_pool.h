@@ -3,11 +3,16 @@
 // and `steplab capability` so that runs share nothing (Ipopt/MUMPS are not
 // thread-safe) and use every core. Header-only (the steplab executable is
 // built from main.cc and *_command.cc files).
+//
+// Children do not outlive the parent: each is started by fork + exec with
+// PR_SET_PDEATHSIG = SIGKILL (the kernel kills it when the parent dies, even
+// by SIGKILL), and is recorded for the SIGINT/SIGTERM handler of interrupt.h,
+// which sends it SIGTERM and waits for it before the parent exits 130/143.
 #ifndef STEPLAB_CLI_PROCESS_POOL_H_
 #define STEPLAB_CLI_PROCESS_POOL_H_
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,6 +27,8 @@
 #include <thread>
 #include <vector>
 
+#include "cli/interrupt.h"
+
 extern char** environ;
 
 namespace steplab::cli {
@@ -30,6 +37,7 @@ struct Job {
   std::vector<std::string> argv;  // argv[0] is the program
   std::string output_file;        // stdout and stderr of the child
   std::string label;              // for the progress line
+  std::string working_dir;        // "" = the parent's
   int exit_code = -1;             // filled in: exit status, or 128 + signal
   double wall_time_s = 0;
 };
@@ -60,6 +68,47 @@ class Progress {
 
 // ---- implementation ----
 
+// fork + exec of job.argv with its output file, /dev/null as stdin, and
+// PR_SET_PDEATHSIG; returns the pid (recorded for interrupt.h), or -1. The
+// child runs only async-signal-safe calls before exec (the parent may have
+// threads); everything it needs is prepared here.
+inline pid_t StartChild(const Job& job) {
+  std::vector<std::string> args = job.argv;
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const char* out = job.output_file.c_str();
+  const char* cwd = job.working_dir.empty() ? nullptr : job.working_dir.c_str();
+  const pid_t parent = getpid();
+  InterruptsBlocked blocked;  // the child must not run the parent's handler
+  const pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(137);  // the parent died before prctl
+    const int in = open("/dev/null", O_RDONLY);
+    const int fd = open(out, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (in < 0 || fd < 0) _exit(127);
+    dup2(in, STDIN_FILENO);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    if (cwd != nullptr && chdir(cwd) != 0) _exit(127);
+    execve(argv[0], argv.data(), environ);
+    _exit(127);
+  }
+  if (pid < 0) return -1;
+  if (!RegisterChild(pid)) {  // more children than the table holds: not run
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    return -1;
+  }
+  return pid;
+}
+
 
 inline std::string SelfExecutable() {
   char buf[4096];
@@ -83,19 +132,8 @@ inline void RunJobs(std::vector<Job>* jobs, int max_parallel,
   while (next < jobs->size() || !running.empty()) {
     while (next < jobs->size() && static_cast<int>(running.size()) < max_parallel) {
       Job& job = (*jobs)[next];
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, job.output_file.c_str(),
-                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-      posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-      std::vector<char*> argv;
-      for (auto& a : job.argv) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
-      if (rc != 0) {
+      const pid_t pid = StartChild(job);
+      if (pid < 0) {
         job.exit_code = 127;
         on_done(job, ++finished);
       } else {
@@ -117,6 +155,10 @@ inline void RunJobs(std::vector<Job>* jobs, int max_parallel,
     job.exit_code = WIFEXITED(status) ? WEXITSTATUS(status)
                                       : (WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 255);
     running.erase(it);
+    {
+      InterruptsBlocked blocked;
+      UnregisterChild(pid);
+    }
     on_done(job, ++finished);
   }
 }

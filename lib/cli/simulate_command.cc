@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/command_registry.h"
+#include "cli/result_set.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 #include "sim/controller_registry.h"
@@ -59,11 +60,8 @@ void RunSimulate(const SimulateOptions& o) {
   scenario::Scenario s = scenario::LoadScenario(o.scenario);
   const sim::SimulateOverrides flags = Overrides(o);
   sim::ApplyOverrides(flags, &s);
-  std::error_code ec;
-  if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec)) {
-    throw scenario::InputError("command line: --out: expected a directory, got the file '" +
-                               o.out + "'");
-  }
+  // The output directory last: taking it is the first write (result_set.h).
+  ResultSet set(o.out, {"--out", "simulate", {"summary.json"}, {}});
   // 2. The run (nominal plan, controller, closed loop).
   const bool show_progress = !o.quiet && ::isatty(::fileno(stderr));
   sim::ProgressFn progress;
@@ -75,8 +73,9 @@ void RunSimulate(const SimulateOptions& o) {
   }
   const sim::RunReport report = sim::RunSimulation(s, flags, progress);
   if (show_progress) std::fprintf(stderr, "\n");
-  // 3. Outputs, each file written atomically.
-  sim::WriteRunOutputs(o.out, report);
+  // 3. Outputs: the three files into the temporary directory, swapped in as one.
+  sim::WriteRunOutputs(set.dir().string(), report);
+  set.Commit();
   if (!o.quiet) {
     std::cerr << "steplab simulate: " << report.controller << ", " << report.result.ticks
               << " ticks in " << report.result.wall_time_s << " s: "
@@ -142,7 +141,7 @@ void AddSimulateCommand(CLI::App& app) {
                                 "Push start after footstep K-1 lands [s]");
   o->o_duration = cmd->add_option("--push-duration", o->push_duration_s,
                                   "Push duration [s]");
-  cmd->add_option("--out", o->out, "Output directory DIR (created; files replaced atomically)")
+  cmd->add_option("--out", o->out, "Output directory DIR (created or replaced as a whole, docs/file-formats.md)")
       ->required();
   cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary on stderr");
   cmd->callback([o] { RunSimulate(*o); });

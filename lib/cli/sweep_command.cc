@@ -25,6 +25,7 @@
 
 #include "cli/command_registry.h"
 #include "cli/process_pool.h"
+#include "cli/result_set.h"
 #include "cli/sweep_grid.h"
 #include "cli/sweep_mpi.h"
 #include "cli/plot_script.h"
@@ -253,13 +254,13 @@ std::string Lines(const std::string& header, const std::vector<std::string>& lin
   return text;
 }
 
-void CheckOutDir(const std::string& out) {
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
-    throw scenario::InputError("command line: --out: expected a directory, got the file '" + out +
-                               "'");
-  }
+std::string JsonText(const nlohmann::ordered_json& j) {
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
+
+// The result sets of `steplab sweep` (result_set.h): a whole sweep, one shard.
+ResultSetSpec SweepSpec() { return {"--out", "sweep", {"grid.json", "sweep.csv"}, {}}; }
+ResultSetSpec ShardSpec() { return {"--out", "sweep-shard", {"shard.json"}, {}}; }
 
 void MakeDir(const fs::path& dir) {
   std::error_code ec;
@@ -287,7 +288,7 @@ void WriteShard(const fs::path& dir, const GridSpec& g, const ShardRows& s) {
   sim::WriteFileAtomically((dir / "rows.csv").string(), Lines(sweep::RowHeader(g), s.rows));
   sim::WriteFileAtomically((dir / "timing.csv").string(), Lines(sweep::TimingHeader(), s.timing));
   // Last: a shard.json means the shard finished.
-  sim::WriteFileAtomically((dir / "shard.json").string(), j.dump(2) + "\n");
+  sim::WriteFileAtomically((dir / "shard.json").string(), JsonText(j));
 }
 
 std::vector<std::string> DataLines(const fs::path& file, const std::string& header,
@@ -343,40 +344,39 @@ bool MakeFigures(const fs::path& out, bool quiet) {
                  PlotScriptPath("plot_sweep.py").c_str(), out.c_str());
     return true;
   }
-  const std::string cmd = "/usr/bin/python3 '" + PlotScriptPath("plot_sweep.py") + "' '" + out.string() +
-                          "' > '" + (out / "figures.txt").string() + "' 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "steplab sweep: the figure script failed, see %s\n",
-                 (out / "figures.txt").c_str());
+  if (RunFigureScript(PlotScriptPath("plot_sweep.py"), out.string(),
+                      (out / "figures.txt").string()) != 0) {
+    std::fprintf(stderr, "steplab sweep: the figure script failed, see figures.txt\n");
     return false;
   }
-  if (!quiet) {
-    std::fprintf(stderr, "steplab sweep: figures in %s/ (list in %s)\n",
-                 (out / "figures").c_str(), (out / "figures.txt").c_str());
-  }
+  if (!quiet) std::fprintf(stderr, "steplab sweep: figures in figures/ (list in figures.txt)\n");
   return true;
 }
 
 // Merges the shards into DIR/{grid.json,sweep.csv,sweep_timing.csv,
-// capability_map.csv} and the figures. Every check before any file.
-void WriteSweep(const fs::path& out, const GridSpec& g, const std::vector<ShardRows>& shards,
+// capability_map.csv} and the figures, made in the set's temporary directory
+// and swapped in. Every check before any file. A failed figure script: the
+// set is still swapped in (its data are complete), then exit 1.
+void WriteSweep(ResultSet& set, const GridSpec& g, const std::vector<ShardRows>& shards,
                 bool figures, bool quiet) {
   const auto [rows, timing] = sweep::MergeShards(g, shards);
   const std::vector<std::string> map = sweep::CapabilityMap(g, rows);
-  MakeDir(out);
-  sim::WriteFileAtomically((out / "grid.json").string(), GridFile(g).dump(2) + "\n");
+  const fs::path out = set.dir();
+  sim::WriteFileAtomically((out / "grid.json").string(), JsonText(GridFile(g)));
   sim::WriteFileAtomically((out / "sweep.csv").string(), Lines(sweep::RowHeader(g), rows));
   sim::WriteFileAtomically((out / "sweep_timing.csv").string(),
                            Lines(sweep::TimingHeader(), timing));
   sim::WriteFileAtomically((out / "capability_map.csv").string(),
                            Lines(sweep::MapHeader(g), map));
+  const bool figures_ok = !figures || MakeFigures(out, quiet);
+  set.Commit();
   if (!quiet) {
     std::fprintf(stderr,
                  "steplab sweep: %zu runs; wrote %s/{sweep.csv,sweep_timing.csv,"
                  "capability_map.csv,grid.json}\n",
-                 rows.size(), out.c_str());
+                 rows.size(), set.out().c_str());
   }
-  if (figures && !MakeFigures(out, quiet)) throw ExitStatus(1, "");
+  if (!figures_ok) throw ExitStatus(1, "");
 }
 
 // ---- local parallel run: one child process per shard ----
@@ -408,6 +408,7 @@ class ShardMonitor {
   ShardMonitor(const std::vector<Job>* jobs, int total, bool quiet)
       : jobs_(jobs), progress_(total, quiet) {
     if (quiet) return;
+    InterruptsBlocked blocked;  // inherited: SIGINT/SIGTERM go to the main thread
     thread_ = std::thread([this] { Loop(); });
   }
   ~ShardMonitor() { Stop(); }
@@ -454,8 +455,7 @@ std::string Tail(const std::string& file) {
   return last;
 }
 
-void RunLocal(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache) {
-  const fs::path out(o.out);
+void RunLocal(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache, ResultSet& set) {
   const size_t wanted = static_cast<size_t>(o.jobs > 0 ? o.jobs : DefaultJobs());
   const int jobs = static_cast<int>(std::min(wanted, g.size()));
   if (!o.quiet) {
@@ -463,21 +463,20 @@ void RunLocal(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache) {
                  jobs == 1 ? "" : "es");
   }
   if (jobs <= 1) {
-    WriteSweep(out, g, {RunShard(g, cache, 0, 1, !o.quiet)}, o.figures, o.quiet);
+    WriteSweep(set, g, {RunShard(g, cache, 0, 1, !o.quiet)}, o.figures, o.quiet);
     return;
   }
-  const fs::path shards_dir = out / "shards";
-  std::error_code ec;
-  fs::remove_all(shards_dir, ec);
+  // DIR/shards/I (each a shard's result set) and DIR/shards/I.log.txt.
+  const fs::path shards_dir = set.dir() / "shards";
+  MakeDir(shards_dir);
   std::vector<Job> children;
   for (int i = 0; i < jobs; ++i) {
     const fs::path dir = shards_dir / std::to_string(i);
-    MakeDir(dir);
     Job j;
     j.argv = ChildArgs(o);
     j.argv.insert(j.argv.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs),
                                  "--out", dir.string()});
-    j.output_file = (dir / "log.txt").string();
+    j.output_file = (shards_dir / (std::to_string(i) + ".log.txt")).string();
     j.label = "shard " + std::to_string(i);
     children.push_back(j);
   }
@@ -495,7 +494,7 @@ void RunLocal(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache) {
   if (!failed.empty()) throw ExitStatus(1, "sweep: a shard failed:" + failed);
   std::vector<ShardRows> shards;
   for (int i = 0; i < jobs; ++i) shards.push_back(ReadShard(shards_dir / std::to_string(i)).second);
-  WriteSweep(out, g, shards, o.figures, o.quiet);
+  WriteSweep(set, g, shards, o.figures, o.quiet);
 }
 
 // ---- under mpirun: shard rank/K per rank, gathered on rank 0 ----
@@ -515,7 +514,8 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   return text;
 }
 
-void RunMpi(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache) {
+// `set` is rank 0's (taken before MPI starts; null on the other ranks).
+void RunMpi(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache, ResultSet* set) {
   std::exception_ptr failure;
   {
     sweep::MpiSession mpi;
@@ -548,7 +548,8 @@ void RunMpi(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache) {
           s.timing = SplitLines(timing[r]);
           shards.push_back(std::move(s));
         }
-        WriteSweep(o.out, g, shards, o.figures, o.quiet);
+        if (set == nullptr) throw std::runtime_error("sweep: rank 0 has no output directory");
+        WriteSweep(*set, g, shards, o.figures, o.quiet);
       } catch (...) {
         failure = std::current_exception();
       }
@@ -559,6 +560,14 @@ void RunMpi(const SweepOptions& o, const GridSpec& g, ScenarioCache* cache) {
 #endif
 
 // ---- the commands ----
+
+// Rank 0 of an MPI launch, from the launcher's environment (before MPI_Init).
+bool MpiRankZero() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    if (const char* r = std::getenv(v)) return std::string(r) == "0";
+  }
+  return true;
+}
 
 void RunSweep(const SweepOptions& o) {
   // 1. Every flag and every grid point's scenario, before any work or output.
@@ -577,13 +586,18 @@ void RunSweep(const SweepOptions& o) {
     sweep::detail::FlagError("--jobs", "no --jobs under mpirun (each rank runs one shard)",
                              std::to_string(o.jobs));
   }
-  CheckOutDir(o.out);
+  CheckUtf8Path("command line: scenario", o.scenario);  // written into grid.json
   ScenarioCache cache(g, text);
   ValidateGrid(g, &cache);
+  // The output directory last: taking it is the first write (under mpirun,
+  // rank 0's; a refusal there ends the job before MPI starts).
+  std::unique_ptr<ResultSet> set;
+  if (!mpi || MpiRankZero()) set = std::make_unique<ResultSet>(o.out, shard ? ShardSpec() : SweepSpec());
   // 2. The runs.
   if (shard) {
     ShardRows rows = RunShard(g, &cache, shard->first, shard->second, !o.quiet);
-    WriteShard(o.out, g, rows);
+    WriteShard(set->dir(), g, rows);
+    set->Commit();
     if (!o.quiet) {
       std::fprintf(stderr, "steplab sweep: shard %s, %zu runs; wrote %s/{rows.csv,timing.csv,"
                    "shard.json}\n", o.shard.c_str(), rows.rows.size(), o.out.c_str());
@@ -592,16 +606,15 @@ void RunSweep(const SweepOptions& o) {
   }
 #ifdef STEPLAB_WITH_MPI
   if (mpi) {
-    RunMpi(o, g, &cache);
+    RunMpi(o, g, &cache, set.get());
     return;
   }
 #endif
-  RunLocal(o, g, &cache);
+  RunLocal(o, g, &cache, *set);
 }
 
 void RunSweepMerge(const std::string& out, const std::vector<std::string>& dirs, bool figures,
                    bool quiet) {
-  CheckOutDir(out);
   std::vector<ShardRows> shards;
   std::optional<GridSpec> grid;
   for (const std::string& d : dirs) {
@@ -610,7 +623,12 @@ void RunSweepMerge(const std::string& out, const std::vector<std::string>& dirs,
     shards.push_back(std::move(s));
   }
   if (!grid) throw scenario::InputError("sweep-merge: expected shard directories, got none");
-  WriteSweep(out, *grid, shards, figures, quiet);
+  // Shard directories under DIR (DIR/shards/I) are carried into the new set.
+  ResultSetSpec spec = SweepSpec();
+  spec.flag = "dir";
+  for (const std::string& d : dirs) spec.keep.push_back(d);
+  ResultSet set(out, spec);
+  WriteSweep(set, *grid, shards, figures, quiet);
 }
 
 void AddSweepCommand(CLI::App& app) {
