@@ -14,6 +14,12 @@ if(TARGET steplab)
     SOURCES cli_bad_input_test.cc
     DEPS)
   add_dependencies(test_robustness_cli_bad_input steplab)
+  # Output directories as result sets: late bad input, interrupted and
+  # concurrent runs, reruns (issue 17; lib/cli/result_set.h).
+  steplab_add_test(NAME test_robustness_cli_results
+    SOURCES cli_results_test.cc
+    DEPS)
+  add_dependencies(test_robustness_cli_results steplab)
 endif()
 if(TARGET steplab)
   # Eight to sixteen closed-loop runs: labelled slow (skipped under the sanitizers).
