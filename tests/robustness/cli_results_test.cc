@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -303,11 +304,32 @@ TEST(ResultSet, RefusesToReplaceAForeignDirectory) {
 
 // ---- interrupted runs ---------------------------------------------------------
 
+enum class Command { kCompare, kCapability, kSweep };
+
 struct InterruptCase {
   const char* name;
-  bool compare;  // else capability
+  Command command;
   int signal;
 };
+
+std::vector<std::string> Sweep(const std::string& out, const std::string& forces) {
+  return {"sweep", kPushed, "--controllers", "dcm", "--directions", "0:360:90", "--offsets",
+          "0.15", "--forces", forces, "--jobs", "2", "--no-figures", "-q", "--out", out};
+}
+
+// A short complete run of the command (the previous result).
+std::vector<std::string> ShortRun(Command c, const std::string& out) {
+  if (c == Command::kCompare) return SmallCompare(out);
+  if (c == Command::kCapability) return Capability(out, "20");
+  return Sweep(out, "0:20:20");
+}
+
+// A run with children still running when it is signalled.
+std::vector<std::string> LongRun(Command c, const std::string& out) {
+  if (c == Command::kCompare) return LongCompare(out);
+  if (c == Command::kCapability) return Capability(out, "400");
+  return Sweep(out, "0:400:10");
+}
 
 void PrintTo(const InterruptCase& c, std::ostream* os) { *os << c.name; }
 
@@ -318,17 +340,17 @@ TEST_P(Interrupted, LeavesThePreviousResultAndNoChildren) {
   const std::string dir = FreshDir(c.name);
   const std::string out = dir + "/out";
   // The previous result: a short complete run of the same command.
-  const ProcessResult first =
-      RunSteplab(c.compare ? SmallCompare(out) : Capability(out, "20"), dir);
+  const ProcessResult first = RunSteplab(ShortRun(c.command, out), dir);
   ASSERT_EQ(first.exit_status, 0) << first.err;
   const auto previous = Snapshot(out);
   ASSERT_FALSE(previous.empty());
 
   // The long run, signalled while its children (and, for compare, theirs) run.
-  const pid_t pid = Start(c.compare ? LongCompare(out) : Capability(out, "400"), dir);
+  const pid_t pid = Start(LongRun(c.command, out), dir);
   ASSERT_GT(pid, 0);
   std::set<pid_t> family;
-  const size_t depth_wanted = c.compare ? 2 : 1;  // compare → capability → simulate
+  // compare → capability → simulate; capability → simulate; sweep → shards.
+  const size_t depth_wanted = c.command == Command::kCompare ? 2 : 1;
   ASSERT_TRUE(WaitUntil([&] {
     family = Descendants(pid);
     if (family.empty()) return false;
@@ -354,8 +376,7 @@ TEST_P(Interrupted, LeavesThePreviousResultAndNoChildren) {
 
   if (c.signal == SIGKILL) {
     // The next run on the directory removes what the killed one left.
-    const ProcessResult next =
-        RunSteplab(c.compare ? SmallCompare(out) : Capability(out, "20"), dir);
+    const ProcessResult next = RunSteplab(ShortRun(c.command, out), dir);
     ASSERT_EQ(next.exit_status, 0) << next.err;
     EXPECT_TRUE(Temporaries(out).empty()) << Joined(Temporaries(out));
     EXPECT_TRUE(fs::exists(out + "/.steplab-result"));
@@ -364,13 +385,46 @@ TEST_P(Interrupted, LeavesThePreviousResultAndNoChildren) {
 
 INSTANTIATE_TEST_SUITE_P(
     Signals, Interrupted,
-    ::testing::Values(InterruptCase{"compare_sigint", true, SIGINT},
-                      InterruptCase{"compare_sigterm", true, SIGTERM},
-                      InterruptCase{"compare_sigkill", true, SIGKILL},
-                      InterruptCase{"capability_sigint", false, SIGINT},
-                      InterruptCase{"capability_sigterm", false, SIGTERM},
-                      InterruptCase{"capability_sigkill", false, SIGKILL}),
+    ::testing::Values(InterruptCase{"compare_sigint", Command::kCompare, SIGINT},
+                      InterruptCase{"compare_sigterm", Command::kCompare, SIGTERM},
+                      InterruptCase{"compare_sigkill", Command::kCompare, SIGKILL},
+                      InterruptCase{"capability_sigint", Command::kCapability, SIGINT},
+                      InterruptCase{"capability_sigterm", Command::kCapability, SIGTERM},
+                      InterruptCase{"capability_sigkill", Command::kCapability, SIGKILL},
+                      InterruptCase{"sweep_sigint", Command::kSweep, SIGINT},
+                      InterruptCase{"sweep_sigkill", Command::kSweep, SIGKILL}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// Ctrl-C while compare's figure script runs: the script and compare stop
+// (exit 130), the previous result stays. Skipped without matplotlib.
+TEST(Interrupt, CtrlCDuringTheFigureStepStopsEverything) {
+  const std::string dir = FreshDir("figures");
+  const std::string out = dir + "/out";
+  const ProcessResult first = RunSteplab(SmallCompare(out), dir);
+  ASSERT_EQ(first.exit_status, 0) << first.err;
+  const auto previous = Snapshot(out);
+  std::vector<std::string> args = SmallCompare(out);
+  args.erase(std::find(args.begin(), args.end(), "--no-figures"));
+  const pid_t pid = Start(args, dir);
+  ASSERT_GT(pid, 0);
+  pid_t script = 0;
+  int raw = 0;
+  bool exited = false;
+  ASSERT_TRUE(WaitUntil([&] {
+    for (pid_t p : Descendants(pid))
+      if (Slurp("/proc/" + std::to_string(p) + "/cmdline").find("plot_compare.py") !=
+          std::string::npos)
+        script = p;
+    exited = script == 0 && waitpid(pid, &raw, WNOHANG) == pid;
+    return script != 0 || exited;
+  }));
+  if (exited) GTEST_SKIP() << "no figure script ran (matplotlib missing?)";
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  EXPECT_EQ(Wait(pid), 130);
+  EXPECT_FALSE(Alive(script)) << "the figure script outlived steplab";
+  EXPECT_TRUE(Snapshot(out) == previous) << "the previous result changed";
+  EXPECT_TRUE(Temporaries(out).empty()) << Joined(Temporaries(out));
+}
 
 // ---- concurrent runs and reruns -------------------------------------------------
 
