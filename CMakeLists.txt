@@ -44,6 +44,19 @@ foreach(dir lib/model lib/walk lib/lip lib/sim lib/scenario solvers/ipopt solver
   endif()
 endforeach()
 
+# `steplab --version`: the project version and, when the source is a git
+# checkout, its commit at configure time (only main.cc sees the define).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE STEPLAB_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE _steplab_git_result)
+if(NOT _steplab_git_result EQUAL 0)
+  set(STEPLAB_GIT_COMMIT "")
+endif()
+if(TARGET steplab)
+  set_source_files_properties(lib/cli/main.cc DIRECTORY lib/cli PROPERTIES COMPILE_DEFINITIONS
+      "STEPLAB_VERSION=\"${PROJECT_VERSION}\";STEPLAB_GIT_COMMIT=\"${STEPLAB_GIT_COMMIT}\"")
+endif()
+
 if(STEPLAB_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -6,8 +6,8 @@ PlannerSettings ParsePlannerSettings(scenario::YamlReader& r, const walk::RobotP
   PlannerSettings s = DefaultPlannerSettings(robot);
   s.k_t = r.Double("k_t", s.k_t, 0, 1e6, /*open_min=*/true);
   s.k_x = r.Double("k_x", s.k_x, 0, 1e6, true);
-  s.t_min_s = r.Double("t_min", s.t_min_s, 0, 10.0, true);
-  s.t_max_s = r.Double("t_max", s.t_max_s, 0, 10.0, true);
+  s.t_min_s = r.Double("t_min", s.t_min_s, 0.05, 10.0);
+  s.t_max_s = r.Double("t_max", s.t_max_s, 0.05, 10.0);
   s.d_max_m = r.Double("d_max", s.d_max_m, 0, 10.0, true);
   s.theta_max_rad = r.Double("theta_max", s.theta_max_rad, 0, M_PI, true);
   s.sample_time_s = r.Double("sample_time", s.sample_time_s, 0, 1.0, true);

@@ -58,8 +58,21 @@ UnicycleTrajectory UnicycleTrajectory::Simulate(const Eigen::Vector2d& start, do
   traj.dt_s_ = settings.sample_time_s;
   const double dt = traj.dt_s_;
   const double t_stop_s = t0_s + loop.length_m / loop.speed_mps;
-  const int arrival = static_cast<int>(std::ceil((t_stop_s - t0_s) / dt - 1e-9));
-  const int padding = static_cast<int>(std::ceil(padding_s / dt)) + 2;
+  // Counted in double first: a crawl or a tiny dT overflows an int.
+  const double arrival_samples = std::ceil((t_stop_s - t0_s) / dt - 1e-9);
+  const double padding_samples = std::ceil(padding_s / dt) + 2;
+  if (!(arrival_samples + padding_samples + 1 <= kMaxTrajectorySamples)) {
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "planner: expected a unicycle trajectory of at most " << kMaxTrajectorySamples
+        << " samples ((walk length / cruise_speed + padding) / sample_time), got "
+        << arrival_samples + padding_samples + 1 << " (a " << loop.length_m << " m walk at "
+        << "cruise_speed " << loop.speed_mps << " m/s sampled every sample_time " << dt
+        << " s); raise planner.cruise_speed or planner.sample_time";
+    throw scenario::InputError(msg.str());
+  }
+  const int arrival = static_cast<int>(arrival_samples);
+  const int padding = static_cast<int>(padding_samples);
   const int total = arrival + padding + 1;
   traj.pose_.reserve(total);
   traj.rate_.reserve(total);

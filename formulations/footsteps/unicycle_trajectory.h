@@ -21,9 +21,19 @@
 
 namespace steplab::footsteps {
 
+// The most samples a trajectory may have: (walk length / cruise_speed +
+// padding) / sample_time. A run lasts at most 3600 s (timing.duration_s) and
+// the walk it follows at most that long; at the default dT of 0.01 s that is
+// 360 000 samples, so 1e6 (the control loop's own cap of 1e6 ticks, 48 MB of
+// poses and rates) covers every walk a run can execute. Beyond it the
+// settings (a crawl of 1e-6 m/s, a dT of 1e-7 s) would take minutes and
+// gigabytes before the first footstep is chosen: they are refused instead.
+inline constexpr double kMaxTrajectorySamples = 1e6;
+
 class UnicycleTrajectory {
  public:
-  // Throws scenario::InputError when the goal is (within 1 mm) the start.
+  // Throws scenario::InputError when the goal is (within 1 mm) the start, or
+  // when the trajectory would need more than kMaxTrajectorySamples samples.
   // `padding_s`: how long the final pose is held after arrival.
   static UnicycleTrajectory Simulate(const Eigen::Vector2d& start, double start_yaw_rad,
                                      double t0_s, const Eigen::Vector2d& goal,

@@ -4,9 +4,29 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "cli/command_registry.h"
 #include "scenario/input_error.h"
+
+// Set by the top-level CMakeLists.txt (the project version; the git commit
+// at configure time, "" outside a checkout).
+#ifndef STEPLAB_VERSION
+#define STEPLAB_VERSION "unknown"
+#endif
+#ifndef STEPLAB_GIT_COMMIT
+#define STEPLAB_GIT_COMMIT ""
+#endif
+
+namespace {
+
+std::string VersionText() {
+  const std::string commit = STEPLAB_GIT_COMMIT;
+  return std::string("steplab ") + STEPLAB_VERSION +
+         (commit.empty() ? std::string() : " (git " + commit + ")");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,6 +34,8 @@ int main(int argc, char** argv) {
       "QP/NLP formulations, run on a linear-inverted-pendulum plant.\n"
       "Units: lengths in m, times in s, forces in N, angles in degrees unless stated.",
       "steplab"};
+  // --version prints and exits 0 (CLI11 throws CallForVersion, handled below).
+  app.set_version_flag("--version", VersionText(), "Print the steplab version and git commit");
   app.require_subcommand(1);
   std::vector<steplab::cli::CommandRegistration> commands = steplab::cli::CommandRegistry();
   std::sort(commands.begin(), commands.end(),

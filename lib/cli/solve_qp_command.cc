@@ -119,6 +119,19 @@ Row SolveOne(const std::string& file, const model::QpData& qp, const std::string
   return row;
 }
 
+// The file's QP, checked as every solver checks it (model::ValidateQpData:
+// e.g. a row with l = u = +inf) so that a bad problem is bad input for all
+// solvers alike, before any is run.
+model::QpData ReadValidQp(const std::string& file) {
+  model::QpData qp = qp::ReadQpMat(file);
+  try {
+    model::ValidateQpData(qp, file);
+  } catch (const std::invalid_argument& e) {
+    throw scenario::InputError(e.what());
+  }
+  return qp;
+}
+
 void AddSolveQpCommand(CLI::App& app) {
   struct Args {
     std::string path, solver = "sparse", json;
@@ -150,7 +163,7 @@ void AddSolveQpCommand(CLI::App& app) {
     if (single_file) {
       // One file: anything wrong with it is bad input (exit 2 via InputError),
       // detected before any output is written.
-      const model::QpData qp = qp::ReadQpMat(files.front());
+      const model::QpData qp = ReadValidQp(files.front());
       Row r = SolveOne(files.front(), qp, args->solver, args->time_limit_s, args->eps);
       if (!r.rejected.empty())
         throw scenario::InputError(files.front() + ": expected a valid convex QP, got: " +
@@ -176,7 +189,7 @@ void AddSolveQpCommand(CLI::App& app) {
       for (const std::string& f : files) {
         Row r;
         try {
-          const model::QpData qp = qp::ReadQpMat(f);
+          const model::QpData qp = ReadValidQp(f);
           r = SolveOne(f, qp, args->solver, args->time_limit_s, args->eps);
           if (!r.rejected.empty()) std::fprintf(stderr, "steplab: %s: %s\n", f.c_str(), r.rejected.c_str());
         } catch (const scenario::InputError& e) {

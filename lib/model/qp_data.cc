@@ -61,6 +61,19 @@ void ValidateQpData(const QpData& qp, const std::string& what) {
       s << "l(" << i << ") or u(" << i << ") is NaN";
       Fail(what, s.str());
     }
+    // l = +inf (A x ≥ +inf) or u = -inf (A x ≤ -inf) admits no x: no finite
+    // value of a row meets it. Such a row (e.g. l = u = +inf, "equal to
+    // infinity") is refused here, so that no solver reports it solved.
+    if (IsInfiniteBound(qp.l[i]) && qp.l[i] > 0) {
+      s << "l(" << i << ") = " << qp.l[i] << ", expected a lower bound below +" << kInfinity
+        << " (-inf for none): a lower bound of +infinity admits no x";
+      Fail(what, s.str());
+    }
+    if (IsInfiniteBound(qp.u[i]) && qp.u[i] < 0) {
+      s << "u(" << i << ") = " << qp.u[i] << ", expected an upper bound above -" << kInfinity
+        << " (+inf for none): an upper bound of -infinity admits no x";
+      Fail(what, s.str());
+    }
     if (qp.l[i] > qp.u[i]) {
       s << "l(" << i << ") = " << qp.l[i] << " > u(" << i << ") = " << qp.u[i]
         << ", expected l ≤ u";

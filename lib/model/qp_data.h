@@ -36,7 +36,9 @@ struct QpData {
 };
 
 // Checks dimensions, that every value is finite (bounds may be ±inf), that P
-// is stored as an upper triangle and that l ≤ u. Throws std::invalid_argument
+// is stored as an upper triangle, that l ≤ u, and that no lower bound is
+// +inf nor any upper bound −inf (such a row, e.g. l = u = +inf, has no
+// feasible point). Throws std::invalid_argument
 // with a message naming `what` (e.g. a file name) on the first problem found.
 void ValidateQpData(const QpData& qp, const std::string& what = "QP");
 

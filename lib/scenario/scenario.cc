@@ -1,6 +1,8 @@
 #include "scenario/scenario.h"
 
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -24,16 +26,20 @@ std::string Num(double v) {
   throw InputError(source + ": " + key + ": expected " + expected + ", got " + got);
 }
 
+// The robot's ranges are those of a humanoid walking as a LIP, each with its
+// reason in docs/plant-and-scenarios.md ("Robot ranges"); outside them the
+// model's numbers overflow (a push of 1e5 N on 1e-300 kg) or describe no
+// robot (gravity 1e-6 m/s² makes the capture distance kilometres).
 walk::RobotParams ReadRobot(YamlReader r) {
   const std::string preset = r.RequiredString("preset", walk::RobotPresetNames());
   walk::RobotParams p = walk::RobotPreset(preset);
   const walk::RobotParams base = p;
-  p.mass_kg = r.Double("mass_kg", p.mass_kg, 0.0, 1e4, true);
-  p.com_height_m = r.Double("com_height_m", p.com_height_m, 0.0, 10.0, true);
-  p.gravity_mps2 = r.Double("gravity_mps2", p.gravity_mps2, 0.0, 100.0, true);
-  p.t_min_s = r.Double("t_min_s", p.t_min_s, 0.0, 10.0, true);
-  p.t_max_s = r.Double("t_max_s", p.t_max_s, 0.0, 10.0, true);
-  p.ell_m = r.Double("ell_m", p.ell_m, 0.0, 2.0);
+  p.mass_kg = r.Double("mass_kg", p.mass_kg, 1.0, 500.0);
+  p.com_height_m = r.Double("com_height_m", p.com_height_m, 0.1, 3.0);
+  p.gravity_mps2 = r.Double("gravity_mps2", p.gravity_mps2, 1.0, 30.0);
+  p.t_min_s = r.Double("t_min_s", p.t_min_s, 0.05, 10.0);
+  p.t_max_s = r.Double("t_max_s", p.t_max_s, 0.05, 10.0);
+  p.ell_m = r.Double("ell_m", p.ell_m, 0.0, 1.0, true);
   p.d_ax_m = r.Double("d_ax_m", p.d_ax_m, 0.0, 2.0);
   p.d_ay_m = r.Double("d_ay_m", p.d_ay_m, 0.0, 2.0);
   p.d_zx_m = r.Double("d_zx_m", p.d_zx_m, 0.0, 1.0);
@@ -98,15 +104,15 @@ lip::Push ReadPush(YamlReader r) {
   }
   if (has_step) {
     p.start = lip::Push::Start::kStepOffset;
-    p.step = r.RequiredInt("step", 2, 100000);
-    p.offset_s = r.Double("offset_s", 0.0, 0.0, 100.0);
+    p.step = r.RequiredInt("step", 2, kMaxPushStep);
+    p.offset_s = r.Double("offset_s", 0.0, 0.0, kMaxPushOffsetS);
   } else {
     if (r.Has("offset_s")) r.Fail("offset_s", "offset_s only with step", "t_start_s");
     p.start = lip::Push::Start::kAbsolute;
     p.t_start_s = r.RequiredDouble("t_start_s", 0.0, 3600.0);
   }
-  p.duration_s = r.RequiredDouble("duration_s", 0.0, 100.0, true);
-  const std::vector<double> f = r.Vector("force_n", {}, 2, -1e5, 1e5);
+  p.duration_s = r.RequiredDouble("duration_s", 0.0, kMaxPushDurationS, true);
+  const std::vector<double> f = r.Vector("force_n", {}, 2, -kMaxPushForceN, kMaxPushForceN);
   if (f.empty()) r.Fail("force_n", "a list [f_x_n, f_y_n]", "nothing (the key is missing)");
   p.force_n = {f[0], f[1]};
   r.Finish();
@@ -187,17 +193,30 @@ void ValidateScenario(const Scenario& s, const std::string& source) {
     if (!p.force_n.allFinite() || !std::isfinite(p.duration_s) || p.duration_s <= 0) {
       Fail(source, key, "a finite force and a duration > 0", "an invalid push");
     }
+    if (p.duration_s > kMaxPushDurationS) {
+      Fail(source, key + ".duration_s",
+           "a number in (0, " + Num(kMaxPushDurationS) + "] s", Num(p.duration_s));
+    }
   }
 }
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file_name) {
-  YAML::Node root;
+  // Every document is parsed, so that a syntax error anywhere is reported,
+  // and a second document is an error rather than silently ignored.
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(yaml_text);
+    documents = YAML::LoadAll(yaml_text);
   } catch (const YAML::Exception& e) {
     throw InputError(file_name + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
+  if (documents.size() > 1) {
+    const YAML::Mark second = documents[1].Mark();
+    throw InputError(file_name + ": <document>: expected one YAML document, got " +
+                     std::to_string(documents.size()) + " (the second starts at line " +
+                     std::to_string(second.line + 1) + ")");
+  }
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
   if (!root.IsMap()) {
     throw InputError(file_name + ": <document>: expected a mapping of sections (robot, walk, "
                      "timing, ...), got " + (root.IsDefined() ? Describe(root) : "nothing"));
@@ -243,11 +262,28 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file_nam
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::ifstream in(path);
+  const std::string too_big = path + ": expected a scenario file of at most " +
+                              std::to_string(kMaxScenarioFileBytes) + " bytes, got ";
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path + ": expected a scenario file, got a directory");
+  }
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > static_cast<std::uintmax_t>(kMaxScenarioFileBytes)) {
+      throw InputError(too_big + std::to_string(size) + " bytes");
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseScenario(text.str(), path);
+  // Read at most one byte past the cap: a device or pipe has no size to check.
+  std::string text(static_cast<size_t>(kMaxScenarioFileBytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (static_cast<long long>(text.size()) > kMaxScenarioFileBytes) {
+    throw InputError(too_big + "more (reading stopped there)");
+  }
+  return ParseScenario(text, path);
 }
 
 }  // namespace steplab::scenario

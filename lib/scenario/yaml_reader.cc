@@ -47,6 +47,17 @@ std::string ChoicesText(const std::vector<std::string>& choices) {
   return s;
 }
 
+// "010", "-07", "00.5": YAML 1.1 (and yaml-cpp, for integers) reads a
+// leading zero as octal, YAML 1.2 as decimal; either reading may be what the
+// author meant, so such a number is refused rather than guessed.
+bool HasLeadingZero(const std::string& text) {
+  size_t i = 0;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+  return i + 1 < text.size() && text[i] == '0' && text[i + 1] >= '0' && text[i + 1] <= '9';
+}
+
+constexpr const char* kLeadingZero = " (without leading zeros: YAML 1.1 reads 010 as octal 8)";
+
 bool ParseFinite(const YAML::Node& n, double* value) {
   if (!n.IsScalar()) return false;
   try {
@@ -107,6 +118,7 @@ double YamlReader::RequiredDouble(const std::string& key, double min, double max
   if (!Has(key)) Fail(key, range, "nothing (the key is missing)");
   const YAML::Node n = static_cast<const YAML::Node&>(node_)[key];
   double v = 0;
+  if (n.IsScalar() && HasLeadingZero(n.Scalar())) Fail(key, range + kLeadingZero, Describe(n));
   if (!ParseFinite(n, &v)) Fail(key, range, Describe(n));
   if (!std::isfinite(v)) Fail(key, range, Describe(n));
   const bool below = open_min ? !(v > min) : !(v >= min);
@@ -128,6 +140,7 @@ int YamlReader::RequiredInt(const std::string& key, int min, int max) {
   if (!Has(key)) Fail(key, range, "nothing (the key is missing)");
   const YAML::Node n = static_cast<const YAML::Node&>(node_)[key];
   long long v = 0;
+  if (n.IsScalar() && HasLeadingZero(n.Scalar())) Fail(key, range + kLeadingZero, Describe(n));
   bool ok = n.IsScalar();
   if (ok) {
     try {
@@ -197,6 +210,10 @@ std::vector<double> YamlReader::Vector(const std::string& key,
   for (int i = 0; i < size; ++i) {
     double v = 0;
     const YAML::Node e = n[i];
+    if (e.IsScalar() && HasLeadingZero(e.Scalar())) {
+      Fail(key + "[" + std::to_string(i) + "]",
+           RangeText(min, max, false, false) + kLeadingZero, Describe(e));
+    }
     if (!ParseFinite(e, &v) || !std::isfinite(v)) {
       Fail(key + "[" + std::to_string(i) + "]", RangeText(min, max, false, false), Describe(e));
     }

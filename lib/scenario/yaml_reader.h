@@ -3,7 +3,8 @@
 // message of the form
 //   "<file>: <path.to.key>: expected <what>, got <value>"
 // Unknown keys are errors too: call Finish() after reading a mapping, and
-// every key not asked for is reported. Formulations parse their own sections
+// every key not asked for is reported. A number written with a leading zero
+// (010: octal 8 in YAML 1.1, decimal 10 in YAML 1.2) is refused as ambiguous. Formulations parse their own sections
 // (planner:, controller.dcm:, controller.ismpc:) with it.
 //
 //   YamlReader r(node, "examples/scenarios/seed_nominal.yaml", "controller.dcm");

@@ -87,7 +87,13 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
   }
   CheckPositiveSeconds(flags.horizon_s, "--horizon");
   CheckPositiveSeconds(flags.preview_s, "--preview");
-  CheckPositiveSeconds(flags.push_duration_s, "--push-duration");
+  if (flags.push_duration_s &&
+      !(std::isfinite(*flags.push_duration_s) && *flags.push_duration_s > 0 &&
+        *flags.push_duration_s <= scenario::kMaxPushDurationS)) {
+    FlagError("--push-duration",
+              "a number of seconds in (0, " + Num(scenario::kMaxPushDurationS) + "]",
+              Num(*flags.push_duration_s));
+  }
 
   const bool any_push = flags.push_force_n || flags.push_direction || flags.push_step ||
                         flags.push_offset_s || flags.push_duration_s;
@@ -98,16 +104,20 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
     // Each given flag is checked first, then what is missing.
     std::optional<double> direction_deg;
     if (flags.push_direction) direction_deg = ParseDirectionDegrees(*flags.push_direction);
+    const std::string offset_range =
+        "a number of seconds in [0, " + Num(scenario::kMaxPushOffsetS) + "]";
     if (flags.push_offset_s &&
         !(std::isfinite(*flags.push_offset_s) && *flags.push_offset_s >= 0 &&
-          *flags.push_offset_s <= 100)) {
-      FlagError("--push-offset", "a number of seconds in [0, 100]", Num(*flags.push_offset_s));
+          *flags.push_offset_s <= scenario::kMaxPushOffsetS)) {
+      FlagError("--push-offset", offset_range, Num(*flags.push_offset_s));
     }
     double magnitude = 0;
     if (flags.push_force_n) {
       magnitude = *flags.push_force_n;
-      if (!(std::isfinite(magnitude) && magnitude >= 0 && magnitude <= 1e5)) {
-        FlagError("--push-force", "a force magnitude in [0, 1e5] N", Num(magnitude));
+      if (!(std::isfinite(magnitude) && magnitude >= 0 && magnitude <= scenario::kMaxPushForceN)) {
+        FlagError("--push-force",
+                  "a force magnitude in [0, " + Num(scenario::kMaxPushForceN) + "] N",
+                  Num(magnitude));
       }
     } else if (base) {
       magnitude = base->force_n.norm();
@@ -124,7 +134,7 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
 
     if (flags.push_step) {
       const int k = *flags.push_step;
-      const int last = s->walk.steps > 0 ? s->walk.steps + 1 : 1000000;
+      const int last = s->walk.steps > 0 ? s->walk.steps + 1 : scenario::kMaxPushStep;
       if (k < 2 || k > last) {
         FlagError("--push-step",
                   "a footstep of the walk, in [2, " +
@@ -152,15 +162,16 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
       FlagError("--push-step", "a footstep index K >= 2", none);
     }
     if (p.start == lip::Push::Start::kStepOffset &&
-        !(std::isfinite(p.offset_s) && p.offset_s >= 0 && p.offset_s <= 100)) {
-      FlagError("--push-offset", "a number of seconds in [0, 100]", Num(p.offset_s));
+        !(std::isfinite(p.offset_s) && p.offset_s >= 0 && p.offset_s <= scenario::kMaxPushOffsetS)) {
+      FlagError("--push-offset", offset_range, Num(p.offset_s));
     }
     if (flags.push_duration_s) {
       p.duration_s = *flags.push_duration_s;
     } else if (base) {
       p.duration_s = base->duration_s;
     } else {
-      FlagError("--push-duration", "a number of seconds > 0", none);
+      FlagError("--push-duration",
+                "a number of seconds in (0, " + Num(scenario::kMaxPushDurationS) + "]", none);
     }
     s->pushes = {p};
   }
@@ -168,17 +179,46 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
 }
 
 std::vector<lip::TimedPush> ResolvePushes(const scenario::Scenario& s,
-                                          const walk::FootstepPlan& nominal) {
+                                          const walk::FootstepPlan& nominal,
+                                          const SimulateOverrides& flags) {
+  // Who set a push's start: a flag names itself, else the file's key.
+  const bool from_flags = flags.push_force_n || flags.push_direction || flags.push_step ||
+                          flags.push_offset_s || flags.push_duration_s;
+  const auto error = [&](size_t i, const std::string& field, const char* flag,
+                         const std::string& expected, const std::string& got) {
+    const bool flag_set = flag == std::string("--push-step") ? flags.push_step.has_value()
+                                                             : flags.push_offset_s.has_value();
+    if (from_flags && flag_set) {
+      throw scenario::InputError("command line (with " + s.file + "): " + flag + ": expected " +
+                                 expected + ", got " + got);
+    }
+    throw scenario::InputError(s.file + ": pushes[" + std::to_string(i) + "]." + field +
+                               ": expected " + expected + ", got " + got);
+  };
+  // The run: from the first footstep's impact for timing.ticks() periods.
+  const double t_run_begin_s = nominal.size() > 0 ? nominal.steps[0].t_impact_s : 0.0;
+  const double t_run_end_s = t_run_begin_s + s.timing.ticks() * s.timing.control_period_s;
   std::vector<lip::TimedPush> timed;
   for (size_t i = 0; i < s.pushes.size(); ++i) {
     const lip::Push& p = s.pushes[i];
     if (p.start == lip::Push::Start::kStepOffset && (p.step < 2 || p.step >= nominal.size())) {
-      throw scenario::InputError(s.file + ": pushes[" + std::to_string(i) +
-                                 "].step: expected a footstep of the nominal plan, in [2, " +
-                                 std::to_string(nominal.size() - 1) + "], got " +
-                                 std::to_string(p.step));
+      error(i, "step", "--push-step",
+            "a footstep of the nominal plan, in [2, " + std::to_string(nominal.size() - 1) + "]",
+            std::to_string(p.step));
     }
     timed.push_back(lip::ResolvePush(p, nominal));
+    // A push that starts after the run is never applied: crediting it (the
+    // summary, a verdict, a capability) would claim what was not tested.
+    if (p.start == lip::Push::Start::kStepOffset && !(timed.back().t_begin_s < t_run_end_s)) {
+      const double landed_s = nominal.steps[p.step - 1].t_impact_s;
+      const bool offset_named = flags.push_offset_s.has_value() || !flags.push_step;
+      error(i, offset_named ? "offset_s" : "step", offset_named ? "--push-offset" : "--push-step",
+            "a push that starts before the end of the run at t = " + Num(t_run_end_s) +
+                " s (footstep " + std::to_string(p.step - 1) + " lands at t = " +
+                Num(landed_s) + " s, so offset_s < " + Num(t_run_end_s - landed_s) + " s)",
+            "step " + std::to_string(p.step) + " + offset " + Num(p.offset_s) +
+                " s = t " + Num(timed.back().t_begin_s) + " s");
+    }
   }
   return timed;
 }
@@ -198,7 +238,7 @@ RunReport RunWithController(const scenario::Scenario& s, const walk::FootstepPla
   config.plant = s.plant;
   config.control_period_s = s.timing.control_period_s;
   config.ticks = s.timing.ticks();
-  config.pushes = ResolvePushes(s, nominal);
+  config.pushes = ResolvePushes(s, nominal, flags);
   config.verdict = s.verdict;
   config.progress = progress;
 
@@ -241,7 +281,7 @@ RunReport RunSimulation(const scenario::Scenario& s, const SimulateOverrides& fl
     MakeController(f.controller, s, walk::FootstepPlan(), f);
   }
   const walk::FootstepPlan nominal = NominalPlan(s);
-  ResolvePushes(s, nominal);  // input errors before the controller is built
+  ResolvePushes(s, nominal, f);  // input errors before the controller is built
   BuiltController built = BuildController(f.controller, s, nominal, f);
   if (!built.qp.available()) {
     RunReport report = RunWithController(s, nominal, *built.controller, f, progress);

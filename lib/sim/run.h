@@ -46,9 +46,13 @@ struct RunReport {
 void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* scenario);
 
 // Resolves the scenario's pushes against the nominal plan; InputError when a
-// push names a footstep the plan does not have.
+// push names a footstep the plan does not have, or starts (step-relative) at
+// or after the end of the run (nominal.steps[0] + timing.ticks() periods), as
+// an absolute start after the run already is (ValidateScenario). With push
+// flags in `flags` the message names the flag that set the start.
 std::vector<lip::TimedPush> ResolvePushes(const scenario::Scenario& scenario,
-                                          const walk::FootstepPlan& nominal);
+                                          const walk::FootstepPlan& nominal,
+                                          const SimulateOverrides& flags = {});
 
 // "x", "y" or the angle from +x in degrees.
 std::string DirectionName(const Eigen::Vector2d& force_n);

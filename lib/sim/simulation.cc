@@ -61,6 +61,7 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
     }
   };
   double fell_at = std::numeric_limits<double>::quiet_NaN();
+  walk::ConvexPolygon last_support;  // of the last simulated tick
   const auto wall_start = std::chrono::steady_clock::now();
   ControlCommand command;
   for (int k = 0; k < config.ticks; ++k) {
@@ -115,7 +116,10 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
       if (!model::IsSuccess(command.status)) ++result.qp_failures;
     }
     if (command.fallback) ++result.fallback_ticks;
-    if (judge.Falls(state.dcm, support)) {
+    last_support = support;
+    const bool finite =
+        state.com.allFinite() && state.com_velocity.allFinite() && state.dcm.allFinite();
+    if (!finite || judge.Falls(state.dcm, support)) {
       fell_at = state.t_s;
       break;
     }
@@ -127,11 +131,24 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (config.progress) config.progress(plant.state().t_s, t_end);
 
+  // The state after the last tick is judged like every tick's: a push in the
+  // final tick, or a state that diverges in it, is not invisible.
+  EndState end;
+  end.t_s = plant.state().t_s;
+  end.com = plant.state().com;
+  end.com_velocity = plant.state().com_velocity;
+  end.dcm = plant.state().dcm;
+  if (std::isnan(fell_at) && result.ticks > 0 &&
+      (!end.finite() || judge.Falls(end.dcm, last_support))) {
+    fell_at = end.t_s;
+  }
+
   result.executed = controller.plan();
   for (const LandedFootstep& l : result.landings) {
     if (l.index < result.executed.size()) result.executed.steps[l.index].position = l.landed;
   }
-  result.verdict = judge.Judge(result.log, result.executed, fell_at, result.landings);
+  result.verdict =
+      judge.Judge(result.log, result.executed, fell_at, result.landings, result.ticks > 0 ? &end : nullptr);
   result.plan_change = ComparePlans(nominal, result.executed);
   result.solve_time = ComputeSolveTimeStats(solve_times_us);
   return result;

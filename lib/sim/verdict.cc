@@ -29,9 +29,10 @@ bool RecoveryJudge::Falls(const Eigen::Vector2d& dcm, const walk::ConvexPolygon&
 }
 
 Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan& executed,
-                             double fell_at_s, const std::vector<LandedFootstep>& landings) const {
+                             double fell_at_s, const std::vector<LandedFootstep>& landings,
+                             const EndState* end) const {
   Verdict v;
-  const bool judged = JudgeCapture(log, executed, fell_at_s, &v);
+  const bool judged = JudgeCapture(log, executed, fell_at_s, end, &v);
   v.capture = v.recovered;
   v.capture_reason = v.recovered ? "" : v.detail;
   if (!judged) {  // fallen or undecided: no criterion holds, for the same reason
@@ -73,14 +74,30 @@ Verdict RecoveryJudge::Judge(const SimulationLog& log, const walk::FootstepPlan&
 }
 
 bool RecoveryJudge::JudgeCapture(const SimulationLog& log, const walk::FootstepPlan& executed,
-                                 double fell_at_s, Verdict* out) const {
+                                 double fell_at_s, const EndState* end, Verdict* out) const {
   Verdict& v = *out;
   std::ostringstream why;
+  // A non-finite state is a fall whatever the caller saw (Simulate stops at
+  // it; a log judged on its own may not have).
+  if (std::isnan(fell_at_s)) {
+    for (int r = 0; r < log.rows(); ++r) {
+      bool finite = true;
+      for (int c : {SimulationLog::kComX, SimulationLog::kComY, SimulationLog::kComdotX,
+                    SimulationLog::kComdotY, SimulationLog::kDcmX, SimulationLog::kDcmY}) {
+        finite = finite && std::isfinite(log.value(r, c));
+      }
+      if (!finite) {
+        fell_at_s = log.value(r, SimulationLog::kT);
+        break;
+      }
+    }
+    if (std::isnan(fell_at_s) && end != nullptr && !end->finite()) fell_at_s = end->t_s;
+  }
   if (!std::isnan(fell_at_s)) {
     v.fell = true;
     v.t_fell_s = fell_at_s;
     why << "fell at t = " << fell_at_s << " s: the DCM left the capture region (farther than "
-        << capture_distance_m_ << " m from the support polygon)";
+        << capture_distance_m_ << " m from the support polygon, or not finite)";
     v.detail = why.str();
     return false;
   }
@@ -91,8 +108,9 @@ bool RecoveryJudge::JudgeCapture(const SimulationLog& log, const walk::FootstepP
   const double t_last = executed.steps.back().t_impact_s;
   const double t_settled = t_last + spec_.settle_time_s;
   const int last = log.rows() - 1;
-  if (log.value(last, SimulationLog::kT) < t_settled - 1e-9) {
-    why << "undecided: the run ends at t = " << log.value(last, SimulationLog::kT)
+  const double t_end = end != nullptr ? end->t_s : log.value(last, SimulationLog::kT);
+  if (t_end < t_settled - 1e-9) {
+    why << "undecided: the run ends at t = " << t_end
         << " s, before the last impact + settling time (" << t_last << " + "
         << spec_.settle_time_s << " s)";
     v.detail = why.str();
@@ -113,7 +131,18 @@ bool RecoveryJudge::JudgeCapture(const SimulationLog& log, const walk::FootstepP
       return true;
     }
   }
-  const double speed = std::hypot(log.value(last, SimulationLog::kComdotX),
+  if (end != nullptr) {
+    const double d = walk::SignedDistance(final_support, end->dcm);
+    if (!(d <= 1e-9)) {
+      why << "not recovered: at the end of the run (t = " << end->t_s << " s) the DCM is " << d
+          << " m outside the final support polygon";
+      v.detail = why.str();
+      return true;
+    }
+  }
+  const double speed =
+      end != nullptr ? end->com_velocity.norm()
+                     : std::hypot(log.value(last, SimulationLog::kComdotX),
                                   log.value(last, SimulationLog::kComdotY));
   if (!(speed < spec_.max_com_speed_mps)) {
     why << "not recovered: the CoM still moves at " << speed << " m/s at the end (limit "

@@ -11,8 +11,11 @@
 //   centre the kinematic box allows: ‖(d_a,x/2, ℓ + d_a,y/2)‖.
 // recovered: not fallen, the run lasts at least until the last impact of
 //   the executed plan plus settle_time_s, the DCM stays inside the final
-//   support polygon (both last feet) at every tick from then on, and the
-//   CoM speed at the last tick is below max_com_speed_mps.
+//   support polygon (both last feet) at every tick from then on and at the
+//   end of the last tick, and the CoM speed at the end of the run is below
+//   max_com_speed_mps. The state at the end of the last tick counts like
+//   any tick's (a push in the final tick is judged), and a non-finite CoM,
+//   velocity or DCM at any tick is a fall, never a recovery.
 //
 // Side by side (docs/plant-and-scenarios.md, "The verdicts"), a run is
 // "judged" when it did not fall and lasts until the last impact plus
@@ -45,6 +48,17 @@ double MaxStepReach(const walk::RobotParams& robot);
 // d_N [m]; n_steps = 0 means N = ∞.
 double CaptureDistance(const walk::RobotParams& robot, int n_steps);
 
+// The plant state at the end of the last simulated tick: the log's rows hold
+// the state at the start of each tick, so without it the last tick's effect
+// would go unjudged.
+struct EndState {
+  double t_s = 0.0;
+  Eigen::Vector2d com = Eigen::Vector2d::Zero();
+  Eigen::Vector2d com_velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();
+  bool finite() const { return com.allFinite() && com_velocity.allFinite() && dcm.allFinite(); }
+};
+
 struct Verdict {
   bool recovered = false;
   bool fell = false;
@@ -63,13 +77,17 @@ class RecoveryJudge {
   RecoveryJudge(const walk::RobotParams& robot, const scenario::VerdictSpec& spec);
 
   double capture_distance_m() const { return capture_distance_m_; }
-  // Per tick: true when the DCM is beyond the capture distance of `support`.
+  // Per tick: true when the DCM is beyond the capture distance of `support`
+  // (a non-finite DCM falls too).
   bool Falls(const Eigen::Vector2d& dcm, const walk::ConvexPolygon& support) const;
   // After the run: the verdict from the log, the executed plan and the
   // footsteps that landed. `fell_at` is the time of the first falling tick,
-  // or NaN if none.
+  // or NaN if none. `end`, when given, is the state after the last tick
+  // (Simulate gives it): the run then lasts until end->t_s, and the DCM and
+  // CoM speed at the end are judged too.
   Verdict Judge(const SimulationLog& log, const walk::FootstepPlan& executed, double fell_at_s,
-                const std::vector<LandedFootstep>& landings = {}) const;
+                const std::vector<LandedFootstep>& landings = {},
+                const EndState* end = nullptr) const;
 
  private:
   walk::RobotParams robot_;
@@ -78,7 +96,7 @@ class RecoveryJudge {
 
   // recovered / fell and detail; returns whether the run is judged.
   bool JudgeCapture(const SimulationLog& log, const walk::FootstepPlan& executed,
-                    double fell_at_s, Verdict* v) const;
+                    double fell_at_s, const EndState* end, Verdict* v) const;
 };
 
 }  // namespace steplab::sim

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <typeinfo>
 
@@ -78,6 +80,66 @@ TEST(BadInputCorpus, MissingFilesAreInputErrors) {
   EXPECT_THROW(scenario::LoadScenario(missing), InputError);
   EXPECT_THROW(qp::ReadQpMat(BadInputsDir() + "/no_such_file.mat"), InputError);
   EXPECT_THROW(qp::ReadQpMat(BadInputsDir()), InputError);  // a directory
+}
+
+// A scenario file is read with a bounded reader (kMaxScenarioFileBytes):
+// /dev/zero has no size and used to grow memory until bad_alloc.
+TEST(BadInputCorpus, ScenarioFileWithoutEndIsRefusedAtTheCap) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  ExpectRejected("/dev/zero", [] { scenario::LoadScenario("/dev/zero"); });
+  try {
+    scenario::LoadScenario("/dev/zero");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a scenario file of at most 1048576 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// At the cap a valid file (padded with a comment) loads; one byte more is
+// refused from its size, before it is read.
+TEST(BadInputCorpus, ScenarioFileSizeIsCappedAt1MiB) {
+  const std::string seed =
+      ReadText(STEPLAB_SOURCE_DIR "/examples/scenarios/seed_push_sagittal.yaml");
+  ASSERT_FALSE(seed.empty());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "steplab_scenario_size_cap";
+  std::filesystem::create_directories(dir);
+  const std::string at_cap = (dir / "at_cap.yaml").string();
+  const std::string over = (dir / "over_cap.yaml").string();
+  const size_t pad = static_cast<size_t>(scenario::kMaxScenarioFileBytes) - seed.size() - 2;
+  const std::string padded = seed + "#" + std::string(pad, 'x') + "\n";
+  ASSERT_EQ(padded.size(), static_cast<size_t>(scenario::kMaxScenarioFileBytes));
+  { std::ofstream(at_cap, std::ios::binary) << padded; }
+  { std::ofstream(over, std::ios::binary) << padded << "\n"; }
+  EXPECT_NO_THROW(scenario::LoadScenario(at_cap));
+  ExpectRejected(over, [&] { scenario::LoadScenario(over); });
+  try {
+    scenario::LoadScenario(over);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 1048576 bytes, got 1048577 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Every shipped scenario and every scenario fixture of the tests still loads
+// under the tightened ranges (robot, leading zeros, one document).
+TEST(BadInputCorpus, EveryShippedScenarioStillLoads) {
+  int loaded = 0;
+  for (const char* folder : {"/examples/scenarios", "/examples/scenarios/seed_limits",
+                             "/tests/robustness/scenarios"}) {
+    const std::filesystem::path dir = std::string(STEPLAB_SOURCE_DIR) + folder;
+    if (!std::filesystem::is_directory(dir)) continue;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      SCOPED_TRACE(e.path().string());
+      EXPECT_NO_THROW(scenario::LoadScenario(e.path().string()));
+      ++loaded;
+    }
+  }
+  EXPECT_GE(loaded, 8);
 }
 
 }  // namespace

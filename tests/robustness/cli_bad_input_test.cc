@@ -52,6 +52,18 @@ TEST(SteplabBinary, Exists) {
   ASSERT_TRUE(std::filesystem::exists(SteplabBinary())) << SteplabBinary();
 }
 
+// `steplab --version`: the CMake project version (and the git commit when
+// configured from a checkout), exit status 0, on stdout.
+TEST(SteplabBinary, VersionPrintsTheProjectVersion) {
+  const std::string dir = FreshDir("version");
+  const ProcessResult r = RunSteplab({"--version"}, dir);
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("steplab ", 0), 0u) << r.out;
+  ASSERT_GT(r.out.size(), 9u) << r.out;
+  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(r.out[8]))) << r.out;  // "steplab 0.1.0"
+  EXPECT_EQ(r.out.find("unknown"), std::string::npos) << r.out;
+}
+
 // ---- flags -----------------------------------------------------------------
 
 struct FlagCase {
@@ -80,7 +92,7 @@ const std::vector<FlagCase>& FlagCases() {
       {"solver_nope", Simulate({"--controller", "dcm", "--solver", "nope"}),
        {"--solver", "nope"}},
       {"push_force_negative", Simulate({"--controller", "dcm", "--push-force", "-5"}),
-       {"--push-force", "a force magnitude in [0, 1e5] N", "-5"}},
+       {"--push-force", "a force magnitude in [0, 100000] N", "-5"}},
       {"push_force_inf", Simulate({"--controller", "dcm", "--push-force", "inf"}),
        {"--push-force"}},
       {"push_force_nan", Simulate({"--controller", "dcm", "--push-force", "nan"}),
@@ -94,9 +106,22 @@ const std::vector<FlagCase>& FlagCases() {
       {"push_offset_negative", Simulate({"--controller", "dcm", "--push-offset", "-0.1"}),
        {"--push-offset", "[0, 100]", "-0.1"}},
       {"push_duration_zero", Simulate({"--controller", "dcm", "--push-duration", "0"}),
-       {"--push-duration", "> 0"}},
+       {"--push-duration", "(0, 100]"}},
       {"push_duration_nan", Simulate({"--controller", "dcm", "--push-duration", "nan"}),
        {"--push-duration"}},
+      // The YAML's range (0, 100] s, shared by flag and file.
+      {"push_duration_huge", Simulate({"--controller", "dcm", "--push-duration", "1e9"}),
+       {"--push-duration", "(0, 100]", "1000000000"}},
+      // In range, but the push would start after the 8 s run: never applied.
+      {"push_offset_after_run", Simulate({"--controller", "dcm", "--push-offset", "100"}),
+       {"--push-offset", "expected a push that starts before the end of the run at t = 8 s"}},
+      {"push_step_offset_after_run",
+       Simulate({"--controller", "dcm", "--push-step", "10", "--push-offset", "7.5"}),
+       {"--push-offset", "before the end of the run"}},
+      // A scenario without an end: refused at the 1 MiB cap, not read into memory.
+      {"scenario_dev_zero",
+       {"simulate", "/dev/zero", "--controller", "dcm", "--out", "{out}"},
+       {"/dev/zero", "expected a scenario file of at most 1048576 bytes"}},
       {"controller_nope", Simulate({"--controller", "nope"}), {"--controller", "nope"}},
       {"tail_sideways", Simulate({"--controller", "dcm", "--tail", "sideways"}),
        {"--tail", "sideways"}},

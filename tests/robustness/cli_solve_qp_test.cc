@@ -120,6 +120,11 @@ const std::vector<BadMatCase>& BadMatCases() {
       {"P_not_symmetric", {"P: expected a symmetric matrix"},
        [](MatQp& qp) { qp.P = {"P", 2, 2, {0, 1, 0, 1}, {0, 2, 4}, {1, 0.5, -0.5, 1}}; }},
       {"l_above_u", {"expected l <= u"}, [](MatQp& qp) { qp.l.values[1] = 60; }},
+      // l = u = ±inf: "equal to infinity" has no feasible x (ValidateQpData).
+      {"l_u_plus_inf", {"l(1) = 1e+20", "a lower bound of +infinity admits no x"},
+       [](MatQp& qp) { qp.l.values[1] = qp.u.values[1] = 1e20; }},
+      {"l_u_minus_inf", {"u(1) = -1e+20", "an upper bound of -infinity admits no x"},
+       [](MatQp& qp) { qp.l.values[1] = qp.u.values[1] = -1e20; }},
       {"row_index_out_of_range", {"A: expected row indices below 3"},
        [](MatQp& qp) { qp.A.ir = {0, 7, 0, 2}; }},
   };
@@ -186,6 +191,24 @@ TEST_P(SolveQpBadMat, ExitsWithStatus2NamingFileAndVariable) {
 
 INSTANTIATE_TEST_SUITE_P(Table, SolveQpBadMat, testing::ValuesIn(BadMatCases()),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// The row l = u = +inf was "solved" by sparse and pdas: every solver refuses
+// it now, before running.
+class SolveQpInfiniteEquality : public testing::TestWithParam<std::string> {};
+
+TEST_P(SolveQpInfiniteEquality, EverySolverRefusesIt) {
+  const std::string dir = FreshDir("solve_qp_inf_eq_" + GetParam());
+  const std::string file = dir + "/INFEQ.mat";
+  MatQp qp;
+  qp.l.values[1] = qp.u.values[1] = 1e20;
+  WriteMatQp(file, qp);
+  ExpectSolveQpRejects(file, {"--solver", GetParam()},
+                       {file, "l(1) = 1e+20", "lower bound of +infinity"}, dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, SolveQpInfiniteEquality,
+                         testing::Values("sparse", "dense", "pdas", "ipopt"),
+                         [](const auto& info) { return std::string(info.param); });
 
 // The corrupt and truncated files of tests/data/bad_inputs/mat/.
 class SolveQpCorruptFile : public testing::TestWithParam<std::string> {};

@@ -199,6 +199,9 @@ TEST(QpData, InconsistentOrNonFiniteDataIsRejected) {
       {"NaN in l", [](QpData& qp) { qp.l[0] = kNaN; }},
       {"NaN in r", [](QpData& qp) { qp.r = kNaN; }},
       {"l > u", [](QpData& qp) { qp.l[0] = 2; }},
+      {"l = u = +inf", [](QpData& qp) { qp.l[0] = qp.u[0] = kInf; }},
+      {"l = u = +1e20", [](QpData& qp) { qp.l[0] = qp.u[0] = kInfinity; }},
+      {"l = u = -inf", [](QpData& qp) { qp.l[0] = qp.u[0] = -kInf; }},
       {"P lower triangle", [](QpData& qp) { qp.P = Dense(2, 2, 1.0); }},
   };
   for (const auto& [name, change] : cases) {

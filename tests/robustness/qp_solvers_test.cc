@@ -14,6 +14,7 @@
 #include "model/qp_data.h"
 #include "model/solution.h"
 #include "qp/dense_active_set_solver.h"
+#include "qp/primal_dual_active_set_solver.h"
 #include "qp/qp_result.h"
 #include "qp/qp_solvers.h"
 #include "qp/sparse_ipm_solver.h"
@@ -155,6 +156,18 @@ void ExpectSetupRejectsInconsistentData() {
     qp.l = Vec({2});
     bad.emplace_back("l > u", qp);
   }
+  {
+    model::QpData qp = SmallQp();
+    qp.l = Vec({model::kInfinity});
+    qp.u = Vec({model::kInfinity});
+    bad.emplace_back("l = u = +inf", qp);
+  }
+  {
+    model::QpData qp = SmallQp();
+    qp.l = Vec({-std::numeric_limits<double>::infinity()});
+    qp.u = Vec({-std::numeric_limits<double>::infinity()});
+    bad.emplace_back("l = u = -inf", qp);
+  }
   for (const auto& [name, qp] : bad) {
     SCOPED_TRACE(name);
     Solver solver;
@@ -176,6 +189,9 @@ TEST(SparseIpmSolver, RejectsInconsistentData) {
 }
 TEST(DenseActiveSetSolver, RejectsInconsistentData) {
   ExpectSetupRejectsInconsistentData<qp::DenseActiveSetSolver>();
+}
+TEST(PrimalDualActiveSetSolver, RejectsInconsistentData) {
+  ExpectSetupRejectsInconsistentData<qp::PrimalDualActiveSetSolver>();
 }
 
 }  // namespace

@@ -121,7 +121,7 @@ timing: {duration_s: 4}
 
 TEST(Scenario, BrokenFilesNameFileKeyAndExpectation) {
   const BrokenCase cases[] = {
-      {Broken("mass_kg: 40", "mass_kg: -40"), "b.yaml: robot.mass_kg: expected a number in (0"},
+      {Broken("mass_kg: 40", "mass_kg: -40"), "b.yaml: robot.mass_kg: expected a number in [1, 500]"},
       {Broken("mass_kg: 40", "mass_kg: .nan"), "robot.mass_kg: expected"},
       {Broken("mass_kg: 40", "mass_kg: heavy"), "got 'heavy'"},
       {Broken("mass_kg: 40", "t_min_s: 0.7"), "robot.t_min_s: expected a value <= robot.t_max_s"},

@@ -83,6 +83,8 @@ TEST(ApplyOverrides, BadFlagsNameTheFlag) {
                                                       "walk, in [2, 4]"},
       {[](SimulateOverrides& f) { f.push_offset_s = -0.1; }, "--push-offset: expected"},
       {[](SimulateOverrides& f) { f.push_duration_s = 0; }, "--push-duration: expected"},
+      {[](SimulateOverrides& f) { f.push_duration_s = 1e9; },
+       "--push-duration: expected a number of seconds in (0, 100], got 1000000000"},
       {[](SimulateOverrides& f) { f.plant = "real"; }, "--plant: expected ideal|physical"},
       {[](SimulateOverrides& f) { f.horizon_s = INFINITY; }, "--horizon: expected"},
   };
@@ -117,6 +119,24 @@ TEST(RunWithController, ResolvesPushesAndSummarises) {
   EXPECT_DOUBLE_EQ(*r.push.t_start_s, 1.0 + 0.15);  // footstep 2 lands at 1.0
   EXPECT_EQ(r.result.ticks, 400);
   EXPECT_FALSE(r.result.verdict.fell) << r.result.verdict.detail;
+
+  // A step-relative push that would start after the 4 s run is refused (it
+  // was credited in the summary though never applied), naming the key...
+  scenario::Scenario late = s;
+  late.pushes[0].offset_s = 3.5;  // 1.0 + 3.5 s > 4 s
+  EXPECT_NE(InputMessage([&] { RunWithController(late, plan, controller, f); })
+                .find("s.yaml: pushes[0].offset_s: expected a push that starts before the end "
+                      "of the run at t = 4 s (footstep 2 lands at t = 1 s, so offset_s < 3 s)"),
+            std::string::npos);
+  // ... or the flag that set it.
+  scenario::Scenario flagged = s;
+  SimulateOverrides late_flag = f;
+  late_flag.push_offset_s = 3.0;  // exactly the end: never applied either
+  ApplyOverrides(late_flag, &flagged);
+  EXPECT_NE(InputMessage([&] { RunWithController(flagged, plan, controller, late_flag); })
+                .find("command line (with s.yaml): --push-offset: expected a push that starts "
+                      "before the end of the run"),
+            std::string::npos);
 
   scenario::Scenario bad = s;
   bad.pushes[0].step = 7;  // the plan has footsteps 0..4

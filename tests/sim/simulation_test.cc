@@ -65,6 +65,35 @@ TEST(Simulate, LargePushFallsAndStopsTheRun) {
   EXPECT_GT(r.max_zmp_violation_m, 0.0);  // the controller asked for the impossible
 }
 
+// The log's rows hold each tick's start; the state at the end of the last
+// tick is judged too, so a push in the final tick is not invisible.
+TEST(Simulate, APushInTheFinalTickThatFellsIsAFall) {
+  // 10 kN over the last 10 ms: Δċ ≈ 2.6 m/s, the DCM ≈ 0.7 m beyond the feet,
+  // past the 0.32 m capture distance.
+  CapturePointController controller(StandingPlan(), kSeed.eta(), 3.0, 0.08, 0.08);
+  const SimulationResult r =
+      Simulate(Config(300, {{2.99, 3.0, {1e4, 0.0}}}), StandingPlan(), controller);
+  EXPECT_EQ(r.ticks, 300);
+  EXPECT_TRUE(r.verdict.fell) << r.verdict.detail;
+  EXPECT_FALSE(r.verdict.recovered);
+  EXPECT_NEAR(r.verdict.t_fell_s, 3.0, 1e-9);
+}
+
+TEST(Simulate, APushInTheFinalTickThatMovesTheDcmOffTheFeetIsNotRecovered) {
+  // 1 kN over the last 10 ms: the DCM ends ≈ 7 cm ahead, off the 4 cm half
+  // foot but well inside the capture distance: not fallen, not recovered.
+  CapturePointController controller(StandingPlan(), kSeed.eta(), 3.0, 0.08, 0.08);
+  const SimulationResult r =
+      Simulate(Config(300, {{2.99, 3.0, {1e3, 0.0}}}), StandingPlan(), controller);
+  EXPECT_FALSE(r.verdict.fell) << r.verdict.detail;
+  EXPECT_FALSE(r.verdict.recovered) << r.verdict.detail;
+  EXPECT_NE(r.verdict.detail.find("at the end of the run"), std::string::npos)
+      << r.verdict.detail;
+  // The same run without the push recovers (the push is what is judged).
+  CapturePointController quiet(StandingPlan(), kSeed.eta(), 3.0, 0.08, 0.08);
+  EXPECT_TRUE(Simulate(Config(300, {}), StandingPlan(), quiet).verdict.recovered);
+}
+
 TEST(Simulate, IdealPlantAppliesWhatThePhysicalOneCannot) {
   // 150 N for 0.2 s with a stiff gain: the ideal plant applies the ZMP far
   // outside the foot and catches the DCM; the physical one saturates and falls.

@@ -63,6 +63,51 @@ TEST(RecoveryJudge, FallsBeyondTheCaptureDistance) {
   EXPECT_TRUE(judge.Falls({NAN, 0.0}, foot));
 }
 
+// A non-finite state is a fall, never a recovery, in the log or at the end.
+TEST(RecoveryJudge, ANonFiniteStateIsAFall) {
+  const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});
+  std::vector<Eigen::Vector4d> rows(30, Eigen::Vector4d::Zero());
+  const Verdict clean = judge.Judge(MakeLog(rows), TwoFeet(1.0), kNoFall);
+  ASSERT_TRUE(clean.recovered) << clean.detail;
+  rows[5](2) = std::numeric_limits<double>::infinity();  // CoM velocity before settling
+  const Verdict v = judge.Judge(MakeLog(rows), TwoFeet(1.0), kNoFall);
+  EXPECT_TRUE(v.fell) << v.detail;
+  EXPECT_FALSE(v.recovered);
+  EXPECT_NEAR(v.t_fell_s, 0.5, 1e-12);
+  // Clean rows, a NaN DCM after the last tick.
+  rows[5](2) = 0.0;
+  EndState end;
+  end.t_s = 3.0;
+  end.dcm = {std::nan(""), 0.0};
+  const Verdict at_end = judge.Judge(MakeLog(rows), TwoFeet(1.0), kNoFall, {}, &end);
+  EXPECT_TRUE(at_end.fell) << at_end.detail;
+  EXPECT_FALSE(at_end.recovered);
+  EXPECT_DOUBLE_EQ(at_end.t_fell_s, 3.0);
+}
+
+// The end state is judged: a DCM off the final feet, or a CoM still moving,
+// after the last tick is no recovery even when every logged tick was fine.
+TEST(RecoveryJudge, TheStateAfterTheLastTickIsJudged) {
+  const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});
+  const std::vector<Eigen::Vector4d> rows(30, Eigen::Vector4d::Zero());
+  EndState end;
+  end.t_s = 3.0;
+  EXPECT_TRUE(judge.Judge(MakeLog(rows), TwoFeet(1.0), kNoFall, {}, &end).recovered);
+  end.dcm = {0.1, 0.0};  // 6 cm ahead of the 4 cm half foot
+  const Verdict off = judge.Judge(MakeLog(rows), TwoFeet(1.0), kNoFall, {}, &end);
+  EXPECT_FALSE(off.recovered);
+  EXPECT_NE(off.detail.find("at the end of the run"), std::string::npos) << off.detail;
+  end.dcm = {0.0, 0.0};
+  end.com_velocity = {0.2, 0.0};
+  EXPECT_FALSE(judge.Judge(MakeLog(rows), TwoFeet(1.0), kNoFall, {}, &end).recovered);
+  // A run whose last logged tick is before the settling time but whose end is
+  // after it is judged (the run lasts until the end of its last tick).
+  const std::vector<Eigen::Vector4d> short_rows(20, Eigen::Vector4d::Zero());  // t ≤ 1.9 s
+  end.com_velocity = {0.0, 0.0};
+  end.t_s = 2.0;
+  EXPECT_TRUE(judge.Judge(MakeLog(short_rows), TwoFeet(1.0), kNoFall, {}, &end).recovered);
+}
+
 TEST(RecoveryJudge, RecoveredWhenSettledInsideAndAtRest) {
   const RecoveryJudge judge(kSeed, scenario::VerdictSpec{});  // settle 1.0 s, 0.05 m/s
   // 21 rows: t = 0 .. 2.0 s; last impact at 0.5 s → judged from 1.5 s.

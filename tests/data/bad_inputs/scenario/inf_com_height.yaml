@@ -1,5 +1,5 @@
 # Bad input: robot.com_height_m is +Inf.
-# expect: robot.com_height_m: expected a number in (0, 10]
+# expect: robot.com_height_m: expected a number in [0.1, 3]
 # expect: '.inf'
 robot:
   preset: hrp4_seed

@@ -1,5 +1,5 @@
 # Bad input: robot.mass_kg is NaN.
-# expect: robot.mass_kg: expected a number in (0, 10000]
+# expect: robot.mass_kg: expected a number in [1, 500]
 # expect: '.nan'
 robot:
   preset: hrp4_seed

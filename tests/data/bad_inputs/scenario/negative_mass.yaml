@@ -1,5 +1,5 @@
 # Bad input: a negative mass.
-# expect: robot.mass_kg: expected a number in (0, 10000]
+# expect: robot.mass_kg: expected a number in [1, 500]
 # expect: got -39
 robot:
   preset: hrp4_seed

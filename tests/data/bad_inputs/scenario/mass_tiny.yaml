@@ -1,0 +1,18 @@
+# Bad input: a mass no humanoid has (1e-300 kg: a push's acceleration overflows).
+# expect: robot.mass_kg: expected a number in [1, 500], got 1e-300
+robot:
+  preset: hrp4_seed
+  mass_kg: 1e-300
+walk:
+  start: [0.0, 0.0, 0.0]
+  goal: [2.0, 0.0, 0.0]
+  steps: 9
+plant: ideal
+pushes:
+  - step: 6
+    offset_s: 0.15
+    duration_s: 0.10
+    force_n: [94.0, 0.0]
+timing:
+  control_period_s: 0.01
+  duration_s: 8.0
