@@ -56,7 +56,7 @@ void ValidatePlannerSettings(const PlannerSettings& s, const std::string& where)
   CheckRange(where, "k_t", s.k_t, 0, 1e6, true, "s^2");
   CheckRange(where, "k_x", s.k_x, 0, 1e6, true, "1/m^2");
   CheckRange(where, "sample_time", s.sample_time_s, 0, 1.0, true, "s");
-  // Step durations as the robot's (scenario.cc, docs/plant-and-scenarios.md):
+  // Step durations as the robot's (scenario.cc, docs/robustness.md):
   // at least 0.05 s, which also bounds the greedy search's work per walk
   // sample by t_max / t_min <= 200 candidates.
   CheckRange(where, "t_min", s.t_min_s, 0.05, 10.0, false, "s");

@@ -27,7 +27,7 @@ std::string Num(double v) {
 }
 
 // The robot's ranges are those of a humanoid walking as a LIP, each with its
-// reason in docs/plant-and-scenarios.md ("Robot ranges"); outside them the
+// reason in docs/robustness.md ("Ranges and caps"); outside them the
 // model's numbers overflow (a push of 1e5 N on 1e-300 kg) or describe no
 // robot (gravity 1e-6 m/s² makes the capture distance kilometres).
 walk::RobotParams ReadRobot(YamlReader r) {

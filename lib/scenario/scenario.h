@@ -68,14 +68,14 @@ struct Scenario {
 
 // The ranges of a push's fields, shared by the scenario file (`pushes:`) and
 // the `steplab simulate --push-*` flags (sim::ApplyOverrides), so that a
-// value refused in one is refused in the other (docs/plant-and-scenarios.md).
+// value refused in one is refused in the other (docs/robustness.md).
 inline constexpr double kMaxPushForceN = 1e5;      // |force| (flag) and each component (file)
 inline constexpr double kMaxPushDurationS = 100.0;  // duration in (0, 100] s
 inline constexpr double kMaxPushOffsetS = 100.0;    // offset after footstep K-1 in [0, 100] s
 inline constexpr int kMaxPushStep = 100000;         // footstep index K in [2, 100000]
 
 // A scenario file is at most this big: the largest shipped scenario is under
-// 2 kB and one with every key of the format and a hundred pushes under 10 kB;
+// 2 kB and one with every key of the format and a hundred pushes about 10 kB;
 // 1 MiB leaves a factor of 100 and keeps a wrong file (a log, /dev/zero) from
 // being read into memory.
 inline constexpr long long kMaxScenarioFileBytes = 1 << 20;
