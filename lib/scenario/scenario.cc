@@ -194,8 +194,8 @@ void ValidateScenario(const Scenario& s, const std::string& source) {
       Fail(source, key, "a finite force and a duration > 0", "an invalid push");
     }
     if (p.duration_s > kMaxPushDurationS) {
-      Fail(source, key + ".duration_s",
-           "a number in (0, " + Num(kMaxPushDurationS) + "] s", Num(p.duration_s));
+      Fail(source, key + ".duration_s", "a number in (0, " + Num(kMaxPushDurationS) + "] s",
+           Num(p.duration_s));
     }
   }
 }

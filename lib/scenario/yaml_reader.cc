@@ -211,8 +211,8 @@ std::vector<double> YamlReader::Vector(const std::string& key,
     double v = 0;
     const YAML::Node e = n[i];
     if (e.IsScalar() && HasLeadingZero(e.Scalar())) {
-      Fail(key + "[" + std::to_string(i) + "]",
-           RangeText(min, max, false, false) + kLeadingZero, Describe(e));
+      Fail(key + "[" + std::to_string(i) + "]", RangeText(min, max, false, false) + kLeadingZero,
+           Describe(e));
     }
     if (!ParseFinite(e, &v) || !std::isfinite(v)) {
       Fail(key + "[" + std::to_string(i) + "]", RangeText(min, max, false, false), Describe(e));

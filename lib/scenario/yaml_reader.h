@@ -4,8 +4,8 @@
 //   "<file>: <path.to.key>: expected <what>, got <value>"
 // Unknown keys are errors too: call Finish() after reading a mapping, and
 // every key not asked for is reported. A number written with a leading zero
-// (010: octal 8 in YAML 1.1, decimal 10 in YAML 1.2) is refused as ambiguous. Formulations parse their own sections
-// (planner:, controller.dcm:, controller.ismpc:) with it.
+// (010: octal 8 in YAML 1.1, decimal 10 in YAML 1.2) is refused as ambiguous. Formulations parse
+// their own sections (planner:, controller.dcm:, controller.ismpc:) with it.
 //
 //   YamlReader r(node, "examples/scenarios/seed_nominal.yaml", "controller.dcm");
 //   double k = r.Double("gain", 1.1, /*min=*/1.0, /*max=*/100.0, /*open_min=*/true);

@@ -106,9 +106,8 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
     if (flags.push_direction) direction_deg = ParseDirectionDegrees(*flags.push_direction);
     const std::string offset_range =
         "a number of seconds in [0, " + Num(scenario::kMaxPushOffsetS) + "]";
-    if (flags.push_offset_s &&
-        !(std::isfinite(*flags.push_offset_s) && *flags.push_offset_s >= 0 &&
-          *flags.push_offset_s <= scenario::kMaxPushOffsetS)) {
+    if (flags.push_offset_s && !(std::isfinite(*flags.push_offset_s) && *flags.push_offset_s >= 0 &&
+                                 *flags.push_offset_s <= scenario::kMaxPushOffsetS)) {
       FlagError("--push-offset", offset_range, Num(*flags.push_offset_s));
     }
     double magnitude = 0;
@@ -162,7 +161,8 @@ void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
       FlagError("--push-step", "a footstep index K >= 2", none);
     }
     if (p.start == lip::Push::Start::kStepOffset &&
-        !(std::isfinite(p.offset_s) && p.offset_s >= 0 && p.offset_s <= scenario::kMaxPushOffsetS)) {
+        !(std::isfinite(p.offset_s) && p.offset_s >= 0 &&
+          p.offset_s <= scenario::kMaxPushOffsetS)) {
       FlagError("--push-offset", offset_range, Num(p.offset_s));
     }
     if (flags.push_duration_s) {
@@ -214,10 +214,10 @@ std::vector<lip::TimedPush> ResolvePushes(const scenario::Scenario& s,
       const bool offset_named = flags.push_offset_s.has_value() || !flags.push_step;
       error(i, offset_named ? "offset_s" : "step", offset_named ? "--push-offset" : "--push-step",
             "a push that starts before the end of the run at t = " + Num(t_run_end_s) +
-                " s (footstep " + std::to_string(p.step - 1) + " lands at t = " +
-                Num(landed_s) + " s, so offset_s < " + Num(t_run_end_s - landed_s) + " s)",
-            "step " + std::to_string(p.step) + " + offset " + Num(p.offset_s) +
-                " s = t " + Num(timed.back().t_begin_s) + " s");
+                " s (footstep " + std::to_string(p.step - 1) + " lands at t = " + Num(landed_s) +
+                " s, so offset_s < " + Num(t_run_end_s - landed_s) + " s)",
+            "step " + std::to_string(p.step) + " + offset " + Num(p.offset_s) + " s = t " +
+                Num(timed.back().t_begin_s) + " s");
     }
   }
   return timed;

@@ -147,8 +147,8 @@ SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPl
   for (const LandedFootstep& l : result.landings) {
     if (l.index < result.executed.size()) result.executed.steps[l.index].position = l.landed;
   }
-  result.verdict =
-      judge.Judge(result.log, result.executed, fell_at, result.landings, result.ticks > 0 ? &end : nullptr);
+  result.verdict = judge.Judge(result.log, result.executed, fell_at, result.landings,
+                               result.ticks > 0 ? &end : nullptr);
   result.plan_change = ComparePlans(nominal, result.executed);
   result.solve_time = ComputeSolveTimeStats(solve_times_us);
   return result;

@@ -111,8 +111,8 @@ bool RecoveryJudge::JudgeCapture(const SimulationLog& log, const walk::FootstepP
   const double t_end = end != nullptr ? end->t_s : log.value(last, SimulationLog::kT);
   if (t_end < t_settled - 1e-9) {
     why << "undecided: the run ends at t = " << t_end
-        << " s, before the last impact + settling time (" << t_last << " + "
-        << spec_.settle_time_s << " s)";
+        << " s, before the last impact + settling time (" << t_last << " + " << spec_.settle_time_s
+        << " s)";
     v.detail = why.str();
     return false;
   }
@@ -140,10 +140,9 @@ bool RecoveryJudge::JudgeCapture(const SimulationLog& log, const walk::FootstepP
       return true;
     }
   }
-  const double speed =
-      end != nullptr ? end->com_velocity.norm()
-                     : std::hypot(log.value(last, SimulationLog::kComdotX),
-                                  log.value(last, SimulationLog::kComdotY));
+  const double speed = end != nullptr ? end->com_velocity.norm()
+                                      : std::hypot(log.value(last, SimulationLog::kComdotX),
+                                                   log.value(last, SimulationLog::kComdotY));
   if (!(speed < spec_.max_com_speed_mps)) {
     why << "not recovered: the CoM still moves at " << speed << " m/s at the end (limit "
         << spec_.max_com_speed_mps << " m/s)";

@@ -95,8 +95,8 @@ class RecoveryJudge {
   double capture_distance_m_;
 
   // recovered / fell and detail; returns whether the run is judged.
-  bool JudgeCapture(const SimulationLog& log, const walk::FootstepPlan& executed,
-                    double fell_at_s, const EndState* end, Verdict* v) const;
+  bool JudgeCapture(const SimulationLog& log, const walk::FootstepPlan& executed, double fell_at_s,
+                    const EndState* end, Verdict* v) const;
 };
 
 }  // namespace steplab::sim
