@@ -79,6 +79,33 @@ TEST(YamlReader, RejectsBadValuesWithFileKeyAndExpectation) {
   }
 }
 
+// 010 is octal 8 in YAML 1.1 (and for yaml-cpp's integers), 10 in YAML 1.2:
+// a number with a leading zero is refused, naming the key; zeros that are
+// not leading digits read as before.
+TEST(YamlReader, ALeadingZeroIsRefusedAsAmbiguous) {
+  YamlReader ok(YAML::Load("a: 0\nb: 0.15\nc: -0.5\nd: 0e0\ne: [0, 10.05]\nf: -0\ng: 100\n"),
+                "f.yaml", "");
+  EXPECT_EQ(ok.Int("a", 1, 0, 10), 0);
+  EXPECT_DOUBLE_EQ(ok.Double("b", 0, 0, 1), 0.15);
+  EXPECT_DOUBLE_EQ(ok.Double("c", 0, -1, 1), -0.5);
+  EXPECT_DOUBLE_EQ(ok.Double("d", 1, 0, 1), 0.0);
+  EXPECT_EQ(ok.Vector("e", {}, 2, 0, 20), (std::vector<double>{0, 10.05}));
+  EXPECT_EQ(ok.Int("f", 1, -1, 1), 0);
+  EXPECT_EQ(ok.Int("g", 0, 0, 1000), 100);
+  const YAML::Node n = YAML::Load("i: 010\nj: -07\nk: 00.5\nl: [1, 02]\n");
+  EXPECT_NE(MessageOf([&] { YamlReader(n, "f.yaml", "s").Int("i", 0, 0, 100); })
+                .find("f.yaml: s.i: expected an integer in [0, 100] (without leading zeros"),
+            std::string::npos);
+  EXPECT_NE(MessageOf([&] { YamlReader(n, "f.yaml", "s").Int("j", 0, -10, 10); }).find("'-07'"),
+            std::string::npos);
+  EXPECT_NE(MessageOf([&] { YamlReader(n, "f.yaml", "s").Double("k", 0, 0, 1); })
+                .find("s.k: expected a number in [0, 1] (without leading zeros"),
+            std::string::npos);
+  EXPECT_NE(MessageOf([&] { YamlReader(n, "f.yaml", "s").Vector("l", {}, 2, 0, 5); })
+                .find("s.l[1]: expected"),
+            std::string::npos);
+}
+
 TEST(YamlReader, NonMappingNodeIsAnError) {
   EXPECT_THROW(YamlReader(YAML::Load("[1, 2]"), "f.yaml", "s"), InputError);
 }
