@@ -197,6 +197,14 @@ void ValidateScenario(const Scenario& s, const std::string& source) {
       Fail(source, key + ".duration_s", "a number in (0, " + Num(kMaxPushDurationS) + "] s",
            Num(p.duration_s));
     }
+    // The magnitude, as --push-force gives it (each component alone is
+    // bounded on reading); the tolerance keeps --push-force 1e5 at 45 degrees,
+    // whose components' norm rounds a few ulps above 1e5, in range.
+    if (p.force_n.norm() > kMaxPushForceN * (1.0 + 1e-12)) {
+      Fail(source, key + ".force_n",
+           "a force of magnitude at most " + Num(kMaxPushForceN) + " N (as --push-force)",
+           Num(p.force_n.norm()) + " N");
+    }
   }
 }
 

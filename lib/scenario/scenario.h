@@ -69,7 +69,7 @@ struct Scenario {
 // The ranges of a push's fields, shared by the scenario file (`pushes:`) and
 // the `steplab simulate --push-*` flags (sim::ApplyOverrides), so that a
 // value refused in one is refused in the other (docs/robustness.md).
-inline constexpr double kMaxPushForceN = 1e5;       // |force| (flag) and each component (file)
+inline constexpr double kMaxPushForceN = 1e5;       // |force| [N], flag and file alike
 inline constexpr double kMaxPushDurationS = 100.0;  // duration in (0, 100] s
 inline constexpr double kMaxPushOffsetS = 100.0;    // offset after footstep K-1 in [0, 100] s
 inline constexpr int kMaxPushStep = 100000;         // footstep index K in [2, 100000]

@@ -149,6 +149,24 @@ TEST_P(BadFlag, ExitsWithStatus2AndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Table, BadFlag, testing::ValuesIn(FlagCases()),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// The largest flag force in any direction is inside the file's range too
+// (the magnitude cap is shared; the components' norm may round above 1e5).
+TEST(PushRanges, TheLargestFlagForceIsAcceptedInEveryDirection) {
+  for (const char* direction : {"x", "45", "123.4", "300"}) {
+    SCOPED_TRACE(direction);
+    const std::string dir = FreshDir(std::string("max_force_") + direction);
+    // Rejected for the push offset, checked after the force: the run never starts.
+    const ProcessResult r =
+        RunSteplab({"simulate", kScenario, "--controller", "dcm", "--out", dir + "/out", "--quiet",
+                    "--push-force", "100000", "--push-direction", direction, "--push-offset",
+                    "100"},
+                   dir);
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    EXPECT_EQ(r.err.find("force"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--push-offset"), std::string::npos) << r.err;
+  }
+}
+
 TEST(BadOut, AFileWhereTheOutputDirectoryShouldBe) {
   const std::string dir = FreshDir("out_is_a_file");
   const std::string out = dir + "/out";
