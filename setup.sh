@@ -7,12 +7,13 @@
 #   ./setup.sh main     ... and run the main job (the push-recovery comparison)
 #   ./setup.sh test     ... and run the whole test suite: in Release (build/),
 #                       under ASan+UBSan+LeakSanitizer (build-asan/: a Debug
-#                       build with Eigen's assertions, at -O1 so that the slow
-#                       closed-loop tests run there too; only the auto-vs-Ipopt
-#                       agreement runs (ClosedLoopAgreement) are left to the
-#                       Release stage), then both fuzzers
-#                       (scenario loader, MAT reader) for FUZZ_SECONDS each
-#                       (default 60)
+#                       build with Eigen's assertions, at -O1 with line tables
+#                       (-g1) so that the slow closed-loop tests run there too;
+#                       three repeat-the-same-loop suites are left to the
+#                       Release stage: ClosedLoopAgreement, FrameInvariance,
+#                       Determinism.Dcm*; docs/robustness.md says why), then
+#                       both fuzzers (scenario loader, MAT reader) for
+#                       FUZZ_SECONDS each (default 60)
 #
 # Environment: JOBS (parallel build jobs, default: number of cores).
 set -euo pipefail
@@ -46,6 +47,10 @@ install_missing() {
 }
 
 jobs=${JOBS:-$(nproc)}
+# Left to the Release stage (docs/robustness.md, "Sanitizers"): suites that
+# repeat closed loops the sanitizer stage already runs, each many minutes
+# under ASan.
+asan_exclude='ClosedLoopAgreement|FrameInvariance|Determinism\.Dcm'
 
 build() {  # build DIR [extra cmake args...]
   local dir=$1; shift
@@ -72,9 +77,9 @@ case "${1:-}" in
   test)
     build build
     (cd build && ctest --output-on-failure -j "$jobs")
-    build build-asan -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" \
+    build build-asan -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" \
       -DSTEPLAB_SANITIZE=ON -DSTEPLAB_BUILD_BENCH=OFF
-    (cd build-asan && ctest --output-on-failure -j "$jobs" -E ClosedLoopAgreement)
+    (cd build-asan && ctest --output-on-failure -j "$jobs" -E "$asan_exclude")
     # libFuzzer (clang, ASan+UBSan): the scenario loader and the MAT reader,
     # FUZZ_SECONDS (default 60) each; fails on any crash, leak, timeout, OOM
     # or broken property (docs/robustness.md).

@@ -29,6 +29,8 @@
 #include "cli/result_set.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
+#include "sim/plan_provider.h"
+#include "sim/run.h"
 #include "solvers/registry.h"
 
 namespace fs = std::filesystem;
@@ -138,6 +140,8 @@ void CheckHasPush(const std::string& flag, const std::string& path) {
   if (s.pushes.empty())
     throw scenario::InputError(flag + path + ": pushes: expected at least one push (its timing is "
                                "the capability search's), got none");
+  // A push that starts after the run would be "survived" at any force.
+  sim::ResolvePushes(s, sim::NominalPlan(s));  // throws InputError
 }
 
 const std::vector<std::string>& CompareLegacyFiles() {

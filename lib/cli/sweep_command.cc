@@ -194,6 +194,22 @@ void ValidateGrid(const GridSpec& g, ScenarioCache* cache) {
         sim::BuildController(flags.controller, s, *nominal, flags);
       }
     }
+    // Every offset must start the push before the end of the run (a push
+    // that never happens would be "survived" at any force).
+    for (size_t o = 0; o < g.offsets_s.size(); ++o) {
+      sweep::GridPoint point;
+      point.offset = o;
+      point.set_combination = k;
+      scenario::Scenario s = base;
+      sim::ApplyOverrides(RunFlags(g, point), &s);
+      try {
+        sim::ResolvePushes(s, *nominal);
+      } catch (const scenario::InputError& e) {
+        throw scenario::InputError("command line: --offsets: expected offsets at which the push "
+                                   "starts before the end of the run, got " +
+                                   sweep::Num(g.offsets_s[o]) + " s (" + e.what() + ")");
+      }
+    }
   }
 }
 

@@ -38,6 +38,9 @@ const std::string kScenarios = STEPLAB_SOURCE_DIR "/examples/scenarios/";
 const std::string kPushed = kScenarios + "seed_push_sagittal.yaml";
 const std::string kLateral = kScenarios + "seed_push_lateral.yaml";
 const std::string kNoPush = kScenarios + "seed_nominal.yaml";
+// A step-relative push that starts after the 8 s run.
+const std::string kPushAfterRun =
+    std::string(STEPLAB_SOURCE_DIR) + "/tests/data/bad_inputs/simulate/push_offset_after_run.yaml";
 
 // ---- processes ----------------------------------------------------------
 
@@ -221,6 +224,14 @@ const std::vector<LateCase>& LateCases() {
       {"capability_scenario_without_push", Cap({}, kNoPush),
        {"seed_nominal.yaml", "pushes", "at least one push"}},
       {"capability_solver_nope", Cap({"--solver", "nope"}), {"--solver", "'nope'"}},
+      {"capability_push_after_the_run", Cap({}, kPushAfterRun),
+       {"push_offset_after_run.yaml", "pushes[0].offset_s", "before the end of the run"}},
+      {"compare_capability_push_after_the_run", Cmp({"--capability-scenario", kPushAfterRun}),
+       {"push_offset_after_run.yaml", "pushes[0].offset_s", "before the end of the run"}},
+      {"sweep_offset_after_the_run",
+       {"sweep", kPushed, "--controllers", "dcm", "--forces", "0:20:20", "--directions", "0",
+        "--offsets", "0.15,100", "--out", "{out}"},
+       {"--offsets", "100 s", "before the end of the run"}},
       {"capability_non_utf8_scenario_path", {"capability", "{nonutf8}", "--controller", "dcm",
         "--direction", "x", "--out", "{out}"}, {"scenario", "UTF-8"}},
       {"simulate_out_empty", {"simulate", kPushed, "--controller", "dcm", "--out", ""},
