@@ -2,11 +2,15 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "scenario/input_error.h"
 #include "scenario/yaml_reader.h"
@@ -208,23 +212,72 @@ void ValidateScenario(const Scenario& s, const std::string& source) {
   }
 }
 
+namespace {
+
+// Sees a document's parse events and builds nothing: counts documents.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  YAML::Mark last_start;  // where the last document seen starts
+  void OnDocumentStart(const YAML::Mark& mark) override { last_start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// YAML text has no control characters but tab, LF and CR (YAML 1.2, 5.1).
+// Checked before yaml-cpp sees the text: a NUL byte made LoadAll loop forever
+// (the scenario fuzzer's timeout-7c9d9958..., tests/data/bad_inputs/scenario).
+void CheckYamlCharacters(const std::string& text, const std::string& file_name) {
+  int line = 1, column = 1;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if ((byte < 0x20 && c != '\t' && c != '\n' && c != '\r') || byte == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", byte);
+      throw InputError(file_name + ": <document>: expected YAML text (no control characters "
+                       "but tab, LF and CR), got the byte " + hex + " at line " +
+                       std::to_string(line) + ", column " + std::to_string(column));
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+}
+
+}  // namespace
+
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file_name) {
-  // Every document is parsed, so that a syntax error anywhere is reported,
-  // and a second document is an error rather than silently ignored.
-  std::vector<YAML::Node> documents;
+  CheckYamlCharacters(yaml_text, file_name);
+  // The first two documents are parsed, so that a syntax error in either is
+  // reported and a second document is an error rather than silently ignored.
+  // (Not YAML::LoadAll, which loops until the parser says the stream ended.)
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    std::istringstream in(yaml_text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    parser.HandleNextDocument(counter);
+    if (parser.HandleNextDocument(counter)) {
+      throw InputError(file_name + ": <document>: expected one YAML document, got 2 or more (the "
+                       "second starts at line " + std::to_string(counter.last_start.line + 1) +
+                       ")");
+    }
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw InputError(file_name + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  if (documents.size() > 1) {
-    const YAML::Mark second = documents[1].Mark();
-    throw InputError(file_name + ": <document>: expected one YAML document, got " +
-                     std::to_string(documents.size()) + " (the second starts at line " +
-                     std::to_string(second.line + 1) + ")");
-  }
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
   if (!root.IsMap()) {
     throw InputError(file_name + ": <document>: expected a mapping of sections (robot, walk, "
                      "timing, ...), got " + (root.IsDefined() ? Describe(root) : "nothing"));

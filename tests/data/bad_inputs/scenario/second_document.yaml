@@ -1,6 +1,6 @@
 # Bad input: a second YAML document (was silently ignored).
 # expect: <document>: expected one YAML document, got 2
-# expect: the second starts at line 20
+# expect: the second starts at line 19
 robot:
   preset: hrp4_seed
 walk:
