@@ -1,6 +1,9 @@
 // The IS-MPC quadratic program [IS-MPC §IV] (formulations.md §2) over the
 // modelling layer (model/problem.h). Built once for a horizon size; every
 // tick Update() writes the values of the tick into the same structure.
+// Coordinates are whatever frame the caller gives: IsmpcController passes
+// everything in the current support foot's frame (support_frame.h), so the
+// QP's values do not grow with the distance walked.
 // Three formulations (ismpc_settings.h) with the same minimiser in the ZMP
 // velocities u, the ZMP samples and the footsteps f (tests/ismpc):
 //
