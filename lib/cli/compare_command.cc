@@ -29,6 +29,7 @@
 #include "cli/result_set.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
+#include "sim/output_files.h"
 #include "sim/plan_provider.h"
 #include "sim/run.h"
 #include "solvers/registry.h"
@@ -106,21 +107,6 @@ json ReadJson(const fs::path& p) {
   } catch (const std::exception&) {
     return json();
   }
-}
-
-// Writes a file of the result set being made (result_set.h: the set, not
-// each file, is swapped into place).
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << text;
-  f.flush();
-  if (!f) throw std::runtime_error(path.string() + ": write failed (" + std::strerror(errno) + ")");
-}
-
-// JSON text; a string that is not UTF-8 gets U+FFFD (paths are checked
-// before any work, CheckUtf8Path).
-std::string JsonText(const json& j) {
-  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 // --solver: one of the registry's names (checked here, before any child runs).
@@ -586,7 +572,7 @@ int RunCompare(const CompareOptions& in) {
     index["capability"].push_back({{"controller", c.controller}, {"tail", c.tail},
                                    {"direction", c.direction}, {"dir", c.dir},
                                    {"exit_code", c.exit_code}});
-  WriteText(out / "runs.json", JsonText(index));
+  sim::WriteFileAtomically((out / "runs.json").string(), JsonText(index));
 
   std::ostringstream md;
   md << "# Push-recovery comparison\n\n"
@@ -601,7 +587,7 @@ int RunCompare(const CompareOptions& in) {
     failures += WriteCapabilityTable(md, caps, o, criteria);
     WriteRankings(md, caps, o, criteria);
   }
-  WriteText(out / "comparison.md", md.str());
+  sim::WriteFileAtomically((out / "comparison.md").string(), md.str());
   if (o.figures) failures += MakeFigures(o, out);
   // Runs that failed are errors in the tables: the set is complete, so it
   // replaces the previous one (exit 1 says that some run failed).
@@ -759,7 +745,7 @@ int RunCapability(const CapabilityOptions& o) {
         {"criteria", params.criteria}}},
       {"criteria", criteria},
       {"runs", runs}};
-  WriteText(out / "capability.json", JsonText(result));
+  sim::WriteFileAtomically((out / "capability.json").string(), JsonText(result));
   set.Commit();
   if (!o.quiet) {
     for (const auto& name : params.criteria) {

@@ -44,6 +44,7 @@
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 #include "sim/controller_registry.h"
+#include "sim/output_files.h"
 #include "sim/plan_provider.h"
 #include "sim/qp_observer.h"
 #include "sim/run.h"
@@ -112,14 +113,6 @@ sim::SimulateOverrides OverridesOf(const ExportOptions& o) {
 
 std::vector<double> ToVector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
-}
-
-// A file of the result set being made (the set is swapped in as a whole).
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.flush();
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
 }
 
 nlohmann::json SolutionJson(const ExportedQp& e, const std::string& controller,
@@ -222,17 +215,14 @@ void RunExport(const ExportOptions& o) {
     std::snprintf(base, sizeof(base), "tick_%06d", e.tick);
     const std::filesystem::path dir = set.dir();
     qp::WriteQpMat((dir / (std::string(base) + ".mat")).string(), e.qp);
-    WriteText(dir / (std::string(base) + ".solution.json"),
-              SolutionJson(e, o.controller, solver_name, o.scenario)
-                      .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
-                  "\n");
+    sim::WriteFileAtomically((dir / (std::string(base) + ".solution.json")).string(),
+                             JsonText(SolutionJson(e, o.controller, solver_name, o.scenario)));
     manifest["files"].push_back({{"tick", e.tick},
                                  {"qp", std::string(base) + ".mat"},
                                  {"solution", std::string(base) + ".solution.json"},
                                  {"status", model::ToString(e.solution.status)}});
   }
-  WriteText(set.dir() / "export.json",
-            manifest.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  sim::WriteFileAtomically((set.dir() / "export.json").string(), JsonText(manifest));
   set.Commit();
   if (!o.quiet) {
     std::cerr << "steplab export-qp: " << exported.size() << " QPs of ticks " << range.first

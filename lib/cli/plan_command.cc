@@ -46,9 +46,7 @@ void RunPlan(const PlanOptions& o) {
   sim::WriteFileAtomically(dir + "/plan.csv", footsteps::PlanCsv(result.plan));
   nlohmann::ordered_json json = footsteps::PlanJson(result);
   json["scenario"] = o.scenario;
-  sim::WriteFileAtomically(
-      dir + "/plan.json",
-      json.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+  sim::WriteFileAtomically(dir + "/plan.json", JsonText(json));
   set.Commit();
   if (!o.quiet) {
     std::cerr << "steplab plan: " << footsteps::ToString(result.method) << ", "

@@ -284,6 +284,13 @@ inline void ResultSet::Commit() {
   Unlock();
 }
 
+// A JSON file's text for a result set: a string that is not UTF-8 gets U+FFFD
+// rather than aborting the writer (paths are refused earlier, CheckUtf8Path).
+template <typename Json>
+std::string JsonText(const Json& j) {
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
 // Paths go into JSON files, which must be UTF-8: a path that is not is refused
 // (InputError naming `what`) before any work.
 inline void CheckUtf8Path(const std::string& what, const std::string& path) {

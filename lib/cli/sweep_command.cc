@@ -270,10 +270,6 @@ std::string Lines(const std::string& header, const std::vector<std::string>& lin
   return text;
 }
 
-std::string JsonText(const nlohmann::ordered_json& j) {
-  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
-}
-
 // The result sets of `steplab sweep` (result_set.h): a whole sweep, one shard.
 ResultSetSpec SweepSpec() { return {"--out", "sweep", {"grid.json", "sweep.csv"}, {}}; }
 ResultSetSpec ShardSpec() { return {"--out", "sweep-shard", {"shard.json"}, {}}; }
