@@ -79,6 +79,14 @@ DcmController::DcmController(const walk::RobotParams& robot, const walk::Footste
   plan_.steps.reserve(2 * plan_.steps.size());
 }
 
+void DcmController::SetTickHook(TickHook hook) {
+  if (!adapter_) {
+    throw std::invalid_argument(
+        "DcmController::SetTickHook: the step adapter is disabled (step_adapter.enabled: false)");
+  }
+  hook_ = std::move(hook);
+}
+
 std::vector<std::string> DcmController::LogColumns() const {
   return std::vector<std::string>(kLogColumnNames, kLogColumnNames + kNumLogColumns);
 }
@@ -148,7 +156,7 @@ void DcmController::Step(const sim::PlantState& state, sim::ControlCommand* comm
       snapshot_.dcm_eos = reference_.xi_eos(k);
       snapshot_.next_impact_s = plan_.steps[k + 1].t_impact_s;
     }
-    StepAdapterInput in;
+    StepAdapterInput& in = adapter_input_;
     in.stance = plan_.steps[k];
     in.t_s = t;
     in.double_support_fraction = plan_.double_support_fraction;
@@ -166,7 +174,14 @@ void DcmController::Step(const sim::PlantState& state, sim::ControlCommand* comm
     in.swing_measured = swing.active && swing.target_step == k + 1;
     in.swing_position = in.swing_measured ? swing.position : plan_.steps[k - 1].position;
     in.swing_velocity = in.swing_measured ? swing.velocity : Eigen::Vector2d::Zero();
-    const StepAdapterResult& res = adapter_->Solve(in);
+    adapter_tick_.t_s = t;
+    adapter_tick_.stance_step = k;
+    adapter_tick_.landing_step = k + 1;
+    adapter_tick_.stance = plan_.steps[k];
+    adapter_tick_.landing_foot = plan_.steps[k + 1].foot;
+    adapter_->Update(in);
+    if (hook_) hook_(*this, adapter_->problem());
+    const StepAdapterResult& res = adapter_->SolveUpdated();
     ++stats_.adapter_solves;
     if (res.window_empty) ++stats_.window_empty_ticks;
     if (res.reach_raised_timing) ++stats_.reach_raised_ticks;

@@ -28,6 +28,13 @@
 // lift-off point (step_adapter.h, "Swing reach"). Executed footsteps that
 // landed elsewhere than planned replace the plan's (OnFootstepLanded).
 //
+// User terms (the same hook as IS-MPC's, ismpc_controller.h): terms added to
+// step_adapter()->problem() after construction, over the adapter's blocks
+// (StepAdapter::step_block() etc., stance frame), have their values set by
+// the tick hook (SetTickHook) every tick the adapter is solved, between
+// steplab's Update and the solve; adapter_tick() tells it which support
+// foot and which landing footstep the tick's QP is about.
+//
 // Solver failures: the solve's status goes into the command (and the log);
 // the fallback is to keep the current plan (the last accepted adapter
 // solution, or the nominal plan if none) and the current reference, i.e. no
@@ -81,8 +88,25 @@ struct DcmControllerStats {
   double rms_dcm_error_m() const;
 };
 
+// The step adapter's tick, for a tick hook (world frame unless said).
+struct StepAdapterTick {
+  double t_s = 0;         // now
+  int stance_step = -1;   // k: plan().steps[k] is the support foot
+  int landing_step = -1;  // k + 1: the footstep the QP places (r_T)
+  walk::Footstep stance;  // the support foot: centre [m], yaw [rad], side, impact [s]
+  walk::Foot landing_foot = walk::Foot::kLeft;  // the side of footstep k + 1
+};
+
 class DcmController : public sim::Controller {
  public:
+  // Called every tick the step adapter QP is solved (single support of a
+  // foot k with 1 ≤ k ≤ N−2, adapter enabled), after steplab wrote the
+  // tick's values into the QP and before the solve, with this controller
+  // (adapter_tick(), step_adapter()'s blocks and stance frame) and the QP,
+  // step_adapter()->problem(), to update the values of terms the user added
+  // to it. Once per tick: the swing reach's re-solves keep what it wrote.
+  using TickHook = std::function<void(const DcmController&, model::Problem&)>;
+
   // Throws std::invalid_argument for a plan with fewer than 3 footsteps,
   // invalid settings, a null solver, or later_steps = planner without a
   // planner function.
@@ -111,7 +135,14 @@ class DcmController : public sim::Controller {
   const DcmSettings& settings() const { return settings_; }
   // The adapter (null when disabled).
   const StepAdapter* step_adapter() const { return adapter_.get(); }
-  StepAdapter* step_adapter() { return adapter_.get(); }  // e.g. to observe its QP
+  StepAdapter* step_adapter() { return adapter_.get(); }  // e.g. to add user terms to its QP
+  // Throws std::invalid_argument when the adapter is disabled (adapt_steps
+  // false: there is no QP to hook). An empty hook removes it.
+  void SetTickHook(TickHook hook);
+  // The tick of the last adapter solve (stance_step −1 before the first).
+  const StepAdapterTick& adapter_tick() const { return adapter_tick_; }
+  // The adapter's input of that tick (world frame, step_adapter.h).
+  const StepAdapterInput& adapter_input() const { return adapter_input_; }
 
  private:
   // The nominal values of the single support of `stance`, taken when it began.
@@ -136,6 +167,9 @@ class DcmController : public sim::Controller {
   double period_s_;
   std::unique_ptr<StepAdapter> adapter_;
   LaterStepsPlanner planner_;
+  TickHook hook_;
+  StepAdapterTick adapter_tick_;
+  StepAdapterInput adapter_input_;
   VrpMonitor monitor_;
   Snapshot snapshot_;
   DcmControllerStats stats_;

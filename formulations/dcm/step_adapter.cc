@@ -137,6 +137,7 @@ StepAdapter::StepAdapter(double omega, const StepAdapterSettings& settings,
   timing_ = &problem_.AddLinearConstraint(
       "step_timing", {sigma_block_}, FromTriplets(1, 1, {{0, 0, 1.0}}),
       Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 2.0));
+  // TODO(lead): problem_.SealTerms();  // issue #18 item 3, the ext helper's model::Problem API
 }
 
 void StepAdapter::Update(const StepAdapterInput& in) {
@@ -275,6 +276,10 @@ double StepAdapter::ReachShortfall(const Eigen::Vector2d& next_step, double next
 
 const StepAdapterResult& StepAdapter::Solve(const StepAdapterInput& input) {
   Update(input);
+  return SolveUpdated();
+}
+
+const StepAdapterResult& StepAdapter::SolveUpdated() {
   result_.solve_time_s = 0;
   result_.solves = 0;
   result_.reach_raised_timing = false;

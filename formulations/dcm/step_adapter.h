@@ -54,6 +54,14 @@
 // The bounds are rows, not variable bounds, so that the per-tick update is
 // allocation-free (LinearConstraint::mutable_lower/upper).
 //
+// User terms: problem() may take more linear constraints and quadratic costs
+// over the three blocks (step_block(), offset_block(), sigma_block(): stance
+// frame, [m], [m] and σ = e^{ωT} [-], T [s] the time left until the next
+// impact, so T ≥ T₀ is σ ≥ e^{ωT₀}) or over blocks of the user's own, added
+// once after construction; their values are updated between Update and
+// SolveUpdated (DcmController::SetTickHook does that every tick). The swing
+// reach's re-solves of a tick keep them as they are.
+//
 // Outputs: the next footstep r_T, its end-of-step DCM ξ^eos = r_T + γ_T, and
 // the next impact t + ln(σ)/ω (world frame).
 #ifndef STEPLAB_DCM_STEP_ADAPTER_H_
@@ -157,23 +165,43 @@ class StepAdapter {
   StepAdapter(double omega, const StepAdapterSettings& settings,
               std::unique_ptr<model::Solver> solver);
 
-  // Writes this tick's values into the problem (no allocation) and solves.
-  // A failed solve is reported in the result's status; the outputs then hold
-  // whatever the solver returned and must not be used (the controller falls
-  // back, dcm_controller.h). Throws std::invalid_argument for a non-finite
-  // input.
+  // Writes this tick's values into the problem (no allocation) and solves:
+  // Update, then SolveUpdated. A failed solve is reported in the result's
+  // status; the outputs then hold whatever the solver returned and must not
+  // be used (the controller falls back, dcm_controller.h). Throws
+  // std::invalid_argument for a non-finite input.
   const StepAdapterResult& Solve(const StepAdapterInput& input);
 
   // Only updates the problem's values for the first solve (Solve does this
   // first).
   void Update(const StepAdapterInput& input);
+  // Solves the problem as Update (and whoever wrote into problem() since)
+  // left it, with the swing reach's re-solves. No allocation with a native
+  // QP back-end.
+  const StepAdapterResult& SolveUpdated();
 
   // With swing_reach, after Update: max(0, T_req(r) − T) [s] for a next
   // footstep at r [m, world] landing at next_impact_s (T = next_impact − t),
   // with this tick's swing foot; 0 without swing_reach.
   double ReachShortfall(const Eigen::Vector2d& next_step, double next_impact_s) const;
 
+  // The QP, e.g. to add user terms (above). Its own terms are steplab's:
+  // their values are rewritten every tick.
   model::Problem& problem() { return problem_; }
+  const model::Problem& problem() const { return problem_; }
+  // The blocks, in the stance frame of the tick: r_T [m] (2), γ_T [m] (2),
+  // σ = e^{ωT} [-] (1).
+  model::BlockId step_block() const { return step_block_; }
+  model::BlockId offset_block() const { return offset_block_; }
+  model::BlockId sigma_block() const { return sigma_block_; }
+  // The stance frame of the last Update: its origin (the stance foot's
+  // centre) [m] and rotation (stance frame → world), both world.
+  const Eigen::Vector2d& stance_origin() const { return origin_; }
+  const Eigen::Matrix2d& stance_rotation() const { return rotation_; }
+  // A world point [m] in the stance frame of the last Update [m].
+  Eigen::Vector2d ToStanceFrame(const Eigen::Vector2d& world) const {
+    return rotation_.transpose() * (world - origin_);
+  }
   const model::Solution& solution() const { return solution_; }
   const StepAdapterResult& result() const { return result_; }
   const StepAdapterSettings& settings() const { return settings_; }

@@ -9,3 +9,5 @@ steplab_add_test(NAME test_dcm_controller SOURCES dcm_controller_test.cc
 steplab_add_test(NAME test_dcm_step_adapter_allocation SOURCES step_adapter_allocation_test.cc
                  DEPS steplab::dcm steplab::solvers)
 steplab_wrap_malloc(test_dcm_step_adapter_allocation)
+steplab_add_test(NAME test_dcm_min_step_width SOURCES min_step_width_test.cc
+                 DEPS steplab::dcm steplab::footsteps steplab::sim steplab::solvers)
