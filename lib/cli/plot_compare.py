@@ -4,14 +4,18 @@
     /usr/bin/python3 plot_compare.py RESULTS_DIR
 
 Reads RESULTS_DIR/runs.json (written by `steplab compare`) and each run's
-log.csv / footsteps.csv / summary.json; writes PNGs into RESULTS_DIR/figures/:
-  fig1_plane_<plant>.png        footsteps, ZMP/VRP and DCM in the plane, one
+log.csv / footsteps.csv / summary.json; writes each figure into
+RESULTS_DIR/figures/ as PNG and PDF (NAME.png, NAME.pdf):
+  fig1_plane_<plant>            footsteps, ZMP/VRP and DCM in the plane, one
                                 panel per controller and push (seed Fig. 1)
-  fig2_dcm_eos.png              the step adapter's DCM^eos over time (seed Fig. 2)
-  fig3_timing_<push>.png        step-timing change of each step (seed Fig. 3)
-  fig4_feasibility_<scen>.png   IS-MPC feasibility region and x_u per tail
-  capability_criteria.png       largest recoverable force per criterion,
+  fig2_dcm_eos                  the step adapter's DCM^eos over time (seed Fig. 2)
+  fig3_timing_<push>            each step's duration, executed − nominal (seed Fig. 3)
+  fig4_feasibility_<scen>       x_u and IS-MPC's feasibility region per tail,
+                                relative to the region's centre
+  capability_criteria           largest recoverable force per criterion,
                                 controller and direction (capability/*/)
+Every panel has axis labels with units, legends sit outside the data, and a
+run that fell is marked (red title "FELL at t = ... s"; an x where it stopped).
 Prints the files it wrote. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
@@ -24,7 +28,46 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Polygon  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch, Polygon  # noqa: E402
+
+FELL_COLOUR = "tab:red"
+
+
+def save(fig, figdir, name):
+    """NAME.png and NAME.pdf in figdir; returns both paths."""
+    paths = []
+    for ext in ("png", "pdf"):
+        p = os.path.join(figdir, name + "." + ext)
+        fig.savefig(p, dpi=130, bbox_inches="tight")
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+def fall_time(run, log):
+    """The time the run stopped at when it fell [s], else None (the
+    simulation stops at the first tick that falls: the log's last row)."""
+    if run.get("summary", {}).get("fell") and log.get("t"):
+        return log["t"][-1]
+    return None
+
+
+def mark_fall(ax, t_fall, x=None, y=None):
+    """Marks a fallen run on a panel: a red x at (x, y), or a vertical red
+    line at t_fall on a time axis."""
+    if t_fall is None:
+        return
+    if x is not None:
+        ax.plot([x], [y], marker="x", color=FELL_COLOUR, ms=9, mew=2.2, zorder=5)
+    else:
+        ax.axvline(t_fall, color=FELL_COLOUR, lw=1.2, ls="-", zorder=5)
+
+
+def outside_legend(fig, handles, labels, ncol=None, bottom=0.0):
+    """One legend for the figure, centred below the panels (off the data)."""
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, bottom),
+               ncol=ncol or len(labels), fontsize=7, frameon=False)
 
 
 def read_csv(path):
@@ -71,11 +114,15 @@ def plane_panel(ax, run):
     summ = run.get("summary", {})
     lx = summ.get("robot", {}).get("d_zx_m", 0.08)
     ly = summ.get("robot", {}).get("d_zy_m", 0.08)
+    t_fall = fall_time(run, log)
     for r in steps:
         kind = plan_kind(r)
         poly = foot_polygon(float(r["x"]), float(r["y"]), float(r["theta"]), lx, ly)
         if kind.startswith("nom"):
             ax.add_patch(Polygon(poly, closed=True, fill=False, ls="--", ec="0.6", lw=0.8))
+        elif t_fall is not None and float(r["t_impact"]) > t_fall:
+            # The final plan's footsteps after the fall: never landed.
+            ax.add_patch(Polygon(poly, closed=True, fill=False, ls=":", ec="tab:blue", lw=0.8))
         else:
             ax.add_patch(Polygon(poly, closed=True, fill=True, fc=(0.2, 0.4, 0.9, 0.12),
                                  ec="tab:blue", lw=1.0))
@@ -93,12 +140,36 @@ def plane_panel(ax, run):
         ax.annotate("", xy=(log["com_x"][i], log["com_y"][i]),
                     xytext=(log["com_x"][i] - 0.15 * px / n, log["com_y"][i] - 0.15 * py / n),
                     arrowprops=dict(arrowstyle="->", color="m", lw=1.5))
-    verdict = "recovered" if summ.get("recovered") else ("FELL" if summ.get("fell") else "not settled")
+    if t_fall is not None:
+        verdict = "FELL at t = %.2f s" % t_fall
+        mark_fall(ax, t_fall, log["dcm_x"][-1], log["dcm_y"][-1])
+    else:
+        verdict = "recovered" if summ.get("recovered") else "not settled"
     ax.set_title("%s, %s\n%s%s" % (label(run), run["scenario"], verdict,
-                                    criteria_text(summ)), fontsize=8)
+                                    criteria_text(summ)), fontsize=8,
+                 color=FELL_COLOUR if t_fall is not None else "k")
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
     ax.tick_params(labelsize=7)
+    ax.set_xlabel("x [m]", fontsize=7)
+    ax.set_ylabel("y [m]", fontsize=7)
+
+
+def plane_legend():
+    """Proxies for the plane panels' legend."""
+    items = [
+        (Patch(fill=False, ls="--", ec="0.6"), "nominal footstep"),
+        (Patch(fc=(0.2, 0.4, 0.9, 0.12), ec="tab:blue"), "executed footstep"),
+        (Patch(fill=False, ls=":", ec="tab:blue"), "planned, not landed (fell)"),
+        (Line2D([], [], color="tab:orange", lw=0.8), "ZMP/VRP commanded"),
+        (Line2D([], [], color="tab:green", lw=0.8, ls=":"), "ZMP applied"),
+        (Line2D([], [], color="tab:red", lw=1.0), "DCM"),
+        (Line2D([], [], color="k", lw=0.6), "CoM"),
+        (Line2D([], [], color="m", lw=1.5, marker=">", ms=4), "push (direction)"),
+        (Line2D([], [], color=FELL_COLOUR, ls="", marker="x", ms=7, mew=2),
+         "fell: DCM where the run stopped"),
+    ]
+    return [h for h, _ in items], [l for _, l in items]
 
 
 CRITERIA = ("capture", "vrp_feasible", "reachable", "recovered_strict")
@@ -180,9 +251,10 @@ def capability_figure(root, entries, figdir):
         ax.set_xticks(range(len(criteria)))
         ax.set_xticklabels([SHORT[c] for c in criteria], fontsize=8)
         ax.set_xlabel("criterion")
+        ax.set_ylabel("largest recoverable force [N]")
+        ax.tick_params(labelleft=True)  # shared y, labelled on every panel
         ax.set_title("push along %s" % direction_label(d), fontsize=9)
         ax.grid(alpha=0.3, axis="y")
-    axes[0][0].set_ylabel("largest recoverable force [N]")
     # One legend for all panels, below them (off the data): the controllers and
     # the seed's limit if drawn.
     handles, labels = [], []
@@ -193,12 +265,9 @@ def capability_figure(root, entries, figdir):
                 labels.append(l)
     fig.suptitle("Largest push with every force tried up to it recovered "
                  "(hatched: none failed; †: not monotone)", fontsize=9)
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=7, frameon=False)
-    p = os.path.join(figdir, "capability_criteria.png")
-    fig.savefig(p, dpi=130)
-    plt.close(fig)
-    return p
+    fig.tight_layout()
+    outside_legend(fig, handles, labels)
+    return save(fig, figdir, "capability_criteria")
 
 
 def main():
@@ -234,67 +303,91 @@ def main():
                     plane_panel(axes[i][j], rr[0])
                 else:
                     axes[i][j].axis("off")
-        axes[0][0].legend(fontsize=6, loc="upper left")
         fig.suptitle("Footsteps, ZMP/VRP and DCM (%s plant)" % plant)
         fig.tight_layout()
-        p = os.path.join(figdir, "fig1_plane_%s.png" % plant)
-        fig.savefig(p, dpi=130)
-        plt.close(fig)
-        written.append(p)
+        outside_legend(fig, *plane_legend(), ncol=4)
+        written += save(fig, figdir, "fig1_plane_%s" % plant)
 
     # Fig. 2: step adapter DCM^eos over time.
     sel = [r for r in ok if r["controller"] == "dcm" and r["plant"] == "ideal"
            and "push" in r["scenario"]]
     if sel:
         fig, axes = plt.subplots(len(sel), 2, figsize=(10, 2.6 * len(sel)), squeeze=False)
+        any_fell = False
         for i, r in enumerate(sel):
             log, _ = read_csv(os.path.join(r["dir"], "log.csv"))
-            keys = [k for k in log if "eos" in k]
+            t_fall = fall_time(r, log)
+            any_fell = any_fell or t_fall is not None
             for j, axis in enumerate("xy"):
                 ax = axes[i][j]
-                for k in keys:
-                    if k.endswith("_" + axis):
-                        ax.plot(log["t"], log[k], lw=1.0, label=k)
+                key = "dcm_eos_" + axis
+                if key in log:
+                    ax.plot(log["t"], log[key], lw=1.0, color="tab:blue")
                 push = [t for t, px, py in zip(log["t"], log["push_x"], log["push_y"])
                         if abs(px) + abs(py) > 0]
                 if push:
-                    ax.axvspan(push[0], push[-1], color="m", alpha=0.15, label="push")
-                ax.set_title("%s: DCM^eos %s [m]" % (r["scenario"], axis), fontsize=8)
+                    ax.axvspan(push[0], push[-1], color="m", alpha=0.15)
+                mark_fall(ax, t_fall)
+                title = "%s, ideal plant: DCM^eos, %s" % (r["scenario"], axis)
+                if t_fall is not None:
+                    title += " (FELL at t = %.2f s)" % t_fall
+                ax.set_title(title, fontsize=8, color=FELL_COLOUR if t_fall is not None else "k")
                 ax.set_xlabel("t [s]", fontsize=7)
+                ax.set_ylabel("DCM^eos %s [m]" % axis, fontsize=7)
                 ax.grid(alpha=0.3)
-                ax.legend(fontsize=6)
+                ax.tick_params(labelsize=7)
         fig.tight_layout()
-        p = os.path.join(figdir, "fig2_dcm_eos.png")
-        fig.savefig(p, dpi=130)
-        plt.close(fig)
-        written.append(p)
+        handles = [Line2D([], [], color="tab:blue", lw=1.0), Patch(fc="m", alpha=0.15)]
+        labels = ["the adapter's DCM^eos (the plan's when not solved)", "push"]
+        if any_fell:
+            handles.append(Line2D([], [], color=FELL_COLOUR, lw=1.2))
+            labels.append("fell (run stopped)")
+        outside_legend(fig, handles, labels)
+        written += save(fig, figdir, "fig2_dcm_eos")
 
-    # Fig. 3: timing change per step after the push.
+    # Fig. 3: each step's duration change (not the cumulative shift of the
+    # impacts): step j lasts from impact j-1 to impact j.
     for s in sorted({r["scenario"] for r in ok if "push" in r["scenario"]}):
         sel = [r for r in ok if r["scenario"] == s and r["plant"] == "physical"]
         if not sel:
             continue
-        fig, ax = plt.subplots(figsize=(7, 3))
+        fig, ax = plt.subplots(figsize=(8, 3.4))
         width = 0.8 / max(1, len(sel))
+        colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        handles, labels, all_idx = [], [], set()
         for k, r in enumerate(sel):
             _, steps = read_csv(os.path.join(r["dir"], "footsteps.csv"))
+            log, _ = read_csv(os.path.join(r["dir"], "log.csv"))
+            t_fall = fall_time(r, log)
             nom = {int(x["index"]): float(x["t_impact"]) for x in steps
                    if plan_kind(x).startswith("nom")}
             exe = {int(x["index"]): float(x["t_impact"]) for x in steps
                    if not plan_kind(x).startswith("nom")}
-            idx = sorted(set(nom) & set(exe))
-            ax.bar([i + k * width for i in idx], [exe[i] - nom[i] for i in idx], width,
-                   label=label(r))
-        ax.set_xlabel("step index")
-        ax.set_ylabel("t_impact executed − nominal [s]")
-        ax.set_title("Step timing change, %s (physical plant)" % s, fontsize=9)
+            # Steps that ended (landed) before the run stopped.
+            t_end = t_fall if t_fall is not None else float("inf")
+            idx = [j for j in sorted(set(nom) & set(exe))
+                   if j - 1 in nom and j - 1 in exe and exe[j] <= t_end]
+            change = [(exe[j] - exe[j - 1]) - (nom[j] - nom[j - 1]) for j in idx]
+            all_idx.update(idx)
+            name = label(r)
+            if t_fall is not None:
+                name += " (FELL at t = %.2f s: steps landed before)" % t_fall
+            xs = [j + (k - (len(sel) - 1) / 2) * width for j in idx]
+            colour = colors[k % len(colors)]
+            bars = ax.bar(xs, change, width, color=colour, edgecolor="k", lw=0.3,
+                          hatch="xx" if t_fall is not None else None)
+            ax.plot(xs, change, ls="", marker="o", ms=2.5, color=colour)  # zeros show too
+            handles.append(bars)
+            labels.append(name)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xlabel("step j (from impact j−1 to impact j)")
+        ax.set_ylabel("duration, executed − nominal [s]")
+        ax.set_title("Step duration change per step, %s (physical plant)" % s, fontsize=9)
+        ax.set_xticks(sorted(all_idx))
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
         fig.tight_layout()
-        p = os.path.join(figdir, "fig3_timing_%s.png" % s)
-        fig.savefig(p, dpi=130)
-        plt.close(fig)
-        written.append(p)
+        outside_legend(fig, handles, labels, ncol=2)
+        written += save(fig, figdir, "fig3_timing_%s" % s)
 
     # Fig. 4: IS-MPC feasibility region and x_u, per tail.
     for s in sorted({r["scenario"] for r in ok}):
@@ -303,29 +396,47 @@ def main():
         if not sel:
             continue
         fig, axes = plt.subplots(len(sel), 2, figsize=(10, 2.4 * len(sel)), squeeze=False)
+        any_fell = False
         for i, r in enumerate(sel):
             log, _ = read_csv(os.path.join(r["dir"], "log.csv"))
+            t_fall = fall_time(r, log)
+            any_fell = any_fell or t_fall is not None
             for j, axis in enumerate("xy"):
                 ax = axes[i][j]
                 lo, hi, xu = "xu_min_" + axis, "xu_max_" + axis, "xu_" + axis
                 if lo in log and hi in log:
-                    ax.fill_between(log["t"], log[lo], log[hi], color="tab:green", alpha=0.25,
-                                    label="feasibility region")
-                if xu in log:
-                    ax.plot(log["t"], log[xu], color="tab:red", lw=1.0, label="x_u")
-                ax.set_title("%s, %s tail: %s [m]" % (s, r.get("tail"), axis), fontsize=8)
+                    # Relative to the region's centre: the band is ± its
+                    # half-width and x_u's distance to either edge reads
+                    # directly (the absolute values drift with the walk).
+                    c = [(a + b) / 2 for a, b in zip(log[lo], log[hi])]
+                    ax.fill_between(log["t"], [a - m for a, m in zip(log[lo], c)],
+                                    [b - m for b, m in zip(log[hi], c)],
+                                    color="tab:green", alpha=0.25, lw=0)
+                    if xu in log:
+                        ax.plot(log["t"], [u - m for u, m in zip(log[xu], c)],
+                                color="tab:blue", lw=1.0)
+                ax.axhline(0, color="0.5", lw=0.5)
+                mark_fall(ax, t_fall)
+                title = "%s, %s tail, %s" % (s, r.get("tail"), axis)
+                if t_fall is not None:
+                    title += " (FELL at t = %.2f s)" % t_fall
+                ax.set_title(title, fontsize=8, color=FELL_COLOUR if t_fall is not None else "k")
+                ax.set_xlabel("t [s]", fontsize=7)
+                ax.set_ylabel("%s − region centre [m]" % axis, fontsize=7)
                 ax.grid(alpha=0.3)
                 ax.tick_params(labelsize=7)
-        axes[0][0].legend(fontsize=6)
+        fig.suptitle("IS-MPC: x_u and the feasibility region relative to the region's centre "
+                     "(physical plant)", fontsize=9)
         fig.tight_layout()
-        p = os.path.join(figdir, "fig4_feasibility_%s.png" % s)
-        fig.savefig(p, dpi=130)
-        plt.close(fig)
-        written.append(p)
+        handles = [Patch(fc="tab:green", alpha=0.25), Line2D([], [], color="tab:blue", lw=1.0)]
+        labels = ["feasibility region", "x_u (DCM of the LIP)"]
+        if any_fell:
+            handles.append(Line2D([], [], color=FELL_COLOUR, lw=1.2))
+            labels.append("fell (run stopped)")
+        outside_legend(fig, handles, labels)
+        written += save(fig, figdir, "fig4_feasibility_%s" % s)
 
-    p = capability_figure(root, index.get("capability", []), figdir)
-    if p:
-        written.append(p)
+    written += capability_figure(root, index.get("capability", []), figdir) or []
 
     for p in written:
         print(p)

@@ -93,7 +93,8 @@ def polar_figure(grid, rows, plant, sets, out_dir):
         ax.set_rlabel_position(135)
         ax.set_xlabel("push direction from +x [deg]; radius: force [N]", fontsize=8)
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=max(1, len(labels)), fontsize=9)
+    fig.legend(handles, labels, loc="lower center", ncol=max(1, len(labels)), fontsize=9,
+               frameon=False)
     title = "Largest force recoverable at every push offset [N], plant %s" % plant
     if sets:
         title += ", " + sets
@@ -107,8 +108,9 @@ def heatmap_figure(grid, rows, cfg, plant, sets, out_dir):
     offs = sorted({float(r["offset_s"]) for r in rows})
     fmax = max(grid["forces_n"])
     fig, axes = plt.subplots(len(CRITERIA), 1, figsize=(max(6, 0.28 * len(dirs) + 2),
-                                                         1.6 + 1.2 * len(CRITERIA) *
-                                                         max(1.0, 0.35 * len(offs))))
+                                                         1.6 + 1.5 * len(CRITERIA) *
+                                                         max(1.0, 0.35 * len(offs))),
+                             constrained_layout=True)
     image = None
     for ax, crit in zip(axes, CRITERIA):
         cells = {(float(r["direction_deg"]), float(r["offset_s"])): r
@@ -133,7 +135,7 @@ def heatmap_figure(grid, rows, cfg, plant, sets, out_dir):
         ax.set_yticklabels(["%g" % o for o in offs], fontsize=7)
         ax.set_title(TITLES[crit], fontsize=9)
         ax.set_ylabel("push start [s]", fontsize=8)
-    axes[-1].set_xlabel("push direction from +x [deg]")
+        ax.set_xlabel("push direction from +x [deg]", fontsize=8)
     cbar = fig.colorbar(image, ax=list(axes), shrink=0.8)
     cbar.set_label("largest force with every grid force up to it passing [N]")
     title = "%s, plant %s%s (+: none failed up to %g N; x: non-monotone)" % (
@@ -147,7 +149,7 @@ def save(fig, out_dir, name):
     paths = []
     for ext in ("png", "pdf"):
         p = os.path.join(out_dir, "figures", name + "." + ext)
-        fig.savefig(p, dpi=120)
+        fig.savefig(p, dpi=120, bbox_inches="tight")
         paths.append(p)
     plt.close(fig)
     return paths
