@@ -4,13 +4,16 @@
   dcm_step_adapter --solver dense --out RUNS
   python3 plot_dcm.py RUNS FIGDIR
 
-fig1_walks.png     footsteps (nominal dashed, executed solid), DCM and commanded VRP
-                   for the sagittal and lateral pushes (seed Fig. 1)
-fig2_dcm_eos.png   the step adapter's DCM^eos during the pushed step (seed Fig. 2)
-fig3_timing.png    impact time change per footstep, executed - nominal (seed Fig. 3)
-fig4_vrp.png       how far the commanded VRP lies outside the support polygon
+Each figure as PNG and PDF (NAME.png, NAME.pdf):
+fig1_walks     footsteps (nominal dashed, executed solid), DCM and commanded VRP
+               for the sagittal and lateral pushes (seed Fig. 1)
+fig2_dcm_eos   the step adapter's DCM^eos during the pushed step (seed Fig. 2)
+fig3_timing    each step's duration change, executed - nominal (seed Fig. 3)
+fig4_vrp       how far the commanded VRP lies outside the support polygon
+A run that fell is marked "(FELL at t = ... s)" in its legend or title.
 """
 import csv
+import json
 import os
 import sys
 
@@ -22,6 +25,20 @@ from matplotlib.patches import Rectangle  # noqa: E402
 FOOT = 0.08  # d_z,x = d_z,y of hrp4_seed [m]
 
 
+def save(fig, out, name):
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(out, name + "." + ext), dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def fell_text(cols, run_dir):
+    """' (FELL at t = ... s)' when the run fell (the log stops at the fall)."""
+    summary = os.path.join(run_dir, "summary.json")
+    if os.path.exists(summary) and json.load(open(summary)).get("fell"):
+        return " (FELL at t = %.2f s)" % cols["t"][-1]
+    return ""
+
+
 def load(run_dir):
     log = list(csv.DictReader(open(os.path.join(run_dir, "log.csv"))))
     steps = list(csv.DictReader(open(os.path.join(run_dir, "footsteps.csv"))))
@@ -29,6 +46,7 @@ def load(run_dir):
             if k not in ("support", "solver_status", "solver_detail", "fallback")}
     nominal = [s for s in steps if s["plan"] == "nominal"]
     executed = [s for s in steps if s["plan"] == "executed"]
+    cols["fell"] = fell_text(cols, run_dir)
     return cols, nominal, executed
 
 
@@ -51,12 +69,12 @@ def fig1(runs, out):
         ax.plot(cols["zmp_cmd_x"], cols["zmp_cmd_y"], "r", lw=0.7, label="commanded VRP")
         ax.set_aspect("equal")
         ax.set_ylim(-0.35, 0.35)
-        ax.set_title(f"DCM controller, {title} (ideal plant)")
+        ax.set_title(f"DCM controller, {title} (ideal plant){cols['fell']}")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-        ax.legend(loc="upper left", fontsize=7)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig1_walks.png"), dpi=110)
+    save(fig, out, "fig1_walks")
 
 
 def fig2(runs, out):
@@ -68,16 +86,16 @@ def fig2(runs, out):
         idx = [i for i in range(len(t)) if solved[i] > 0 and stance[i] == 5]
         sc = ax.scatter([cols["dcm_eos_x"][i] for i in idx], [cols["dcm_eos_y"][i] for i in idx],
                         c=[t[i] for i in idx], cmap="viridis", marker=marker, s=12,
-                        label=name.replace("_ideal", ""))
+                        label=name.replace("_ideal", "") + cols["fell"])
         first = idx[0]
         ax.plot(cols["dcm_eos_x"][first], cols["dcm_eos_y"][first], "kx", ms=9)
     fig.colorbar(sc, label="t [s]")
     ax.set_xlabel("DCM$^{eos}$ x [m]")
     ax.set_ylabel("DCM$^{eos}$ y [m]")
     ax.set_title("Step adapter's DCM$^{eos}$ while foot 5 stands (x: first solution)")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2, frameon=False)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig2_dcm_eos.png"), dpi=110)
+    save(fig, out, "fig2_dcm_eos")
 
 
 def fig3(runs, out):
@@ -85,29 +103,35 @@ def fig3(runs, out):
     for name in ["sagittal_ideal", "lateral_ideal", "sagittal_physical"]:
         cols, nominal, executed = runs[name]
         n = min(len(nominal), len(executed))
-        dt = [float(executed[j]["t_impact"]) - float(nominal[j]["t_impact"]) for j in range(n)]
-        ax.plot(range(n), dt, "o-", ms=4, label=name)
+        t_end = cols["t"][-1] if cols["fell"] else float("inf")  # landed before the fall
+        te = [float(executed[j]["t_impact"]) for j in range(n)]
+        tn = [float(nominal[j]["t_impact"]) for j in range(n)]
+        js = [j for j in range(1, n) if te[j] <= t_end]
+        # Step j lasts from impact j-1 to impact j: its own change, not the
+        # cumulative shift of the impacts.
+        ax.plot(js, [(te[j] - te[j - 1]) - (tn[j] - tn[j - 1]) for j in js], "o-", ms=4,
+                label=name + cols["fell"])
     ax.axhline(0, color="0.7", lw=0.8)
-    ax.set_xlabel("footstep index")
-    ax.set_ylabel("t_impact executed - nominal [s]")
-    ax.set_title("Impact time change (DCM controller)")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("step j (from impact j-1 to impact j)")
+    ax.set_ylabel("duration, executed - nominal [s]")
+    ax.set_title("Step duration change (DCM controller)")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig3_timing.png"), dpi=110)
+    save(fig, out, "fig3_timing")
 
 
 def fig4(runs, out):
     fig, ax = plt.subplots(figsize=(7, 3.5))
     for name in ["nominal_ideal", "sagittal_ideal", "lateral_ideal", "lateral_physical"]:
         cols = runs[name][0]
-        ax.plot(cols["t"], cols["vrp_outside_m"], lw=0.8, label=name)
+        ax.plot(cols["t"], cols["vrp_outside_m"], lw=0.8, label=name + cols["fell"])
     ax.axhline(0, color="k", lw=0.8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("VRP signed distance [m]\n(> 0: outside)")
     ax.set_title("Commanded VRP vs the support polygon")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig4_vrp.png"), dpi=110)
+    save(fig, out, "fig4_vrp")
 
 
 def main():
