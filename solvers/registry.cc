@@ -22,20 +22,122 @@ std::unique_ptr<model::Solver> MakeConcrete(const std::string& name,
   return nullptr;
 }
 
-// "auto": one back-end per kind, created on first use with the same options.
+// The back-ends "auto" may pick.
+std::vector<std::string> AutoCandidates() {
+#ifdef STEPLAB_HAVE_QP
+  return {"dense", "pdas", "sparse", "ipopt"};
+#else
+  return {"ipopt"};
+#endif
+}
+
+// The rule of AutoSolverName; with `why`, also the reason for each back-end
+// considered, appended there (fixed storage, no allocation).
+const char* Choose(const model::Problem& problem, char* why, int size) {
+  auto say = [&](const char* format, auto... args) {
+    if (why != nullptr) model::AppendText(why, size, format, args...);
+  };
+#ifdef STEPLAB_HAVE_QP
+  if (problem.type() != model::ProblemType::kNLP) {
+    const int n = problem.num_variables();
+    if (n <= kAutoDenseMaxVariables) {
+      say("dense: chosen (n = %d <= %d)", n, kAutoDenseMaxVariables);
+      return "dense";
+    }
+    const int rows = problem.num_linear_rows();
+    const double pdas_rows = kAutoPdasMaxRowsPerVariable * n;
+    if (problem.type() == model::ProblemType::kQP && rows <= pdas_rows) {
+      say("dense: no (n = %d > %d); pdas: chosen (%d linear rows <= %g n = %g)", n,
+          kAutoDenseMaxVariables, rows, kAutoPdasMaxRowsPerVariable, pdas_rows);
+      return "pdas";
+    }
+    if (problem.type() == model::ProblemType::kLP)
+      say("pdas: no (an LP); ");
+    else
+      say("pdas: no (%d linear rows > %g n = %g); ", rows, kAutoPdasMaxRowsPerVariable, pdas_rows);
+    if (n > kAutoDenseRowsMaxVariables) {
+      say("dense: no (n = %d > %d); sparse: chosen", n, kAutoDenseRowsMaxVariables);
+      return "sparse";
+    }
+    double entries = 0;  // structural nonzeros of the linear rows
+    for (int i = 0; i < problem.num_linear_constraints(); ++i)
+      entries += static_cast<double>(problem.linear_constraint(i).A().nonZeros());
+    const double density = rows > 0 ? entries / (static_cast<double>(rows) * n) : 0.0;
+    if (rows > 0 && entries >= kAutoDenseRowsMinDensity * rows * n) {
+      say("dense: chosen (n = %d > %d but linear rows %.2g dense >= %g)", n,
+          kAutoDenseMaxVariables, density, kAutoDenseRowsMinDensity);
+      return "dense";
+    }
+    say("dense: no (n = %d > %d, linear rows %.2g dense < %g); sparse: chosen", n,
+        kAutoDenseMaxVariables, density, kAutoDenseRowsMinDensity);
+    return "sparse";
+  }
+  say("ipopt: chosen (an NLP)");
+#else
+  (void)problem;
+  say("ipopt: chosen (built without the qp solvers)");
+#endif
+  return "ipopt";
+}
+
+// "auto": every candidate back-end made at construction with its options
+// (so that every option is checked there), one used per solve.
 class AutoSolver : public model::Solver {
  public:
-  explicit AutoSolver(model::SolverOptions options) : options_(std::move(options)) {}
+  explicit AutoSolver(const model::SolverOptions& options) {
+    const std::vector<std::string> candidates = AutoCandidates();
+    std::vector<model::SolverOptions> given(candidates.size());
+    auto index_of = [&](const std::string& scope) {
+      for (size_t i = 0; i < candidates.size(); ++i)
+        if (candidates[i] == scope) return static_cast<int>(i);
+      return -1;
+    };
+    // Unscoped options go to every candidate; "pdas.max_iterations" only to
+    // pdas, over an unscoped one of the same name.
+    for (const auto& [name, value] : options)
+      if (name.find('.') == std::string::npos)
+        for (auto& g : given) g[name] = value;
+    for (const auto& [name, value] : options) {
+      const size_t dot = name.find('.');
+      if (dot == std::string::npos) continue;
+      const std::string scope = name.substr(0, dot), option = name.substr(dot + 1);
+      const int i = index_of(scope);
+      if (i < 0 || option.empty()) {
+        std::string known;
+        for (const auto& c : candidates) known += (known.empty() ? "" : ", ") + c;
+        throw std::invalid_argument("auto: option '" + name + "': expected <back-end>.<option> "
+                                    "with a back-end auto may pick (" + known + ")");
+      }
+      given[i][option] = value;
+    }
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      try {
+        backends_.push_back(MakeConcrete(candidates[i], given[i]));
+      } catch (const std::invalid_argument& e) {
+        std::string known;
+        for (const auto& c : candidates) known += (known.empty() ? "" : ", ") + c;
+        throw std::invalid_argument("auto: " + std::string(e.what()) +
+                                    " (auto gives unscoped options to every back-end it may "
+                                    "pick: " + known + "; give a back-end's own option as "
+                                    "<back-end>.<option>, e.g. " + candidates[i] + ".<option>)");
+      }
+    }
+  }
   const char* name() const override { return "auto"; }
   bool Supports(model::ProblemType) const override { return true; }
   model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
-    model::Solver& backend = Pick(problem);
+    char why[model::kSolutionSelectionSize];
+    why[0] = '\0';
+    const char* chosen = Choose(problem, why, sizeof why);
+    model::Solver& backend = *backends_[Index(chosen)];
     last_ = &backend;
     solution->backend = "";
     const model::SolveStatus status = backend.Solve(problem, solution);
     // A back-end may name more than itself ("pdas(sparse)": its fallback).
     if (solution->backend == nullptr || *solution->backend == '\0')
       solution->backend = backend.name();
+    model::FormatText(solution->selection, model::kSolutionSelectionSize, "%s -> %s: %s (%s)", why,
+                      solution->backend, model::ToString(status), solution->message);
     return status;
   }
   // To the back-end of the last solve: the shift continues that problem.
@@ -45,43 +147,19 @@ class AutoSolver : public model::Solver {
   }
 
  private:
-  model::Solver& Pick(const model::Problem& problem) {
-    const char* name = AutoSolverName(problem);
-    std::unique_ptr<model::Solver>& slot = std::strcmp(name, "dense") == 0    ? dense_
-                                           : std::strcmp(name, "pdas") == 0   ? pdas_
-                                           : std::strcmp(name, "sparse") == 0 ? sparse_
-                                                                              : ipopt_;
-    if (!slot) slot = MakeConcrete(name, options_);
-    return *slot;
+  int Index(const char* name) const {
+    for (size_t i = 0; i < backends_.size(); ++i)
+      if (std::strcmp(backends_[i]->name(), name) == 0) return static_cast<int>(i);
+    return static_cast<int>(backends_.size()) - 1;  // ipopt
   }
 
-  model::SolverOptions options_;
-  std::unique_ptr<model::Solver> ipopt_, dense_, pdas_, sparse_;
+  std::vector<std::unique_ptr<model::Solver>> backends_;  // AutoCandidates() order
   model::Solver* last_ = nullptr;
 };
 
 }  // namespace
 
-const char* AutoSolverName(const model::Problem& problem) {
-#ifdef STEPLAB_HAVE_QP
-  if (problem.type() != model::ProblemType::kNLP) {
-    const int n = problem.num_variables();
-    if (n <= kAutoDenseMaxVariables) return "dense";
-    if (problem.type() == model::ProblemType::kQP &&
-        problem.num_linear_rows() <= kAutoPdasMaxRowsPerVariable * n)
-      return "pdas";
-    if (n > kAutoDenseRowsMaxVariables) return "sparse";
-    double entries = 0;  // structural nonzeros of the linear rows
-    for (int i = 0; i < problem.num_linear_constraints(); ++i)
-      entries += static_cast<double>(problem.linear_constraint(i).A().nonZeros());
-    const double rows = problem.num_linear_rows();
-    return rows > 0 && entries >= kAutoDenseRowsMinDensity * rows * n ? "dense" : "sparse";
-  }
-#else
-  (void)problem;
-#endif
-  return "ipopt";
-}
+const char* AutoSolverName(const model::Problem& problem) { return Choose(problem, nullptr, 0); }
 
 std::vector<std::string> SolverNames() {
 #ifdef STEPLAB_HAVE_QP

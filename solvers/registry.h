@@ -1,7 +1,7 @@
 // Back-ends by name, so that formulations, the CLI and benchmarks choose a
 // solver from a string (a scenario file, a command-line flag):
 //
-//   auto solver = solvers::MakeSolver("ipopt", {{"tol", 1e-9}});
+//   auto solver = solvers::MakeSolver("ipopt", {{"tolerance", 1e-9}});
 //   solver->Solve(problem, &solution);
 //
 // Names: "ipopt" (solvers/ipopt, any problem); "sparse", "dense" and "pdas"
@@ -14,9 +14,16 @@
 //   n ≤ 1000 with dense linear rows (at least 20 % of rows × n structural
 //     entries: a condensed MPC) -> dense;
 //   other LP/QP -> sparse; NLP -> ipopt
-// (without the qp solvers, "auto" always uses ipopt). "auto" passes its
-// options to the back-end it picks, which checks them (so options meant for
-// one back-end may be rejected by another; use a concrete name then).
+// (without the qp solvers, "auto" always uses ipopt). Solution::selection
+// says which rule fired for each back-end and what answered.
+//
+// Options. Every back-end takes the common options (model/solver_options.h:
+// tolerance, max_iterations, time_limit_s, warm_start) under one name and
+// type, plus its own. "auto" makes every back-end it may pick in MakeSolver,
+// each with the unscoped options and its own scoped ones ("pdas.max_iterations"
+// goes to pdas only and wins there over "max_iterations"), so that a typo,
+// a wrong type, a value out of range, or an unscoped option some back-end does
+// not know throws std::invalid_argument from MakeSolver, never mid-loop.
 #ifndef STEPLAB_SOLVERS_REGISTRY_H_
 #define STEPLAB_SOLVERS_REGISTRY_H_
 
@@ -42,7 +49,8 @@ inline constexpr double kAutoDenseRowsMinDensity = 0.2;
 inline constexpr double kAutoPdasMaxRowsPerVariable = 0.1;
 
 // Throws std::invalid_argument for an unknown name (the message lists the
-// known names) and whatever the back-end throws for bad options.
+// known names) and for any bad option (every back-end checks its options in
+// its constructor; "auto" makes all its candidates here).
 std::unique_ptr<model::Solver> MakeSolver(const std::string& name,
                                           const model::SolverOptions& options = {});
 

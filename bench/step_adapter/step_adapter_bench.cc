@@ -37,7 +37,7 @@ namespace {
 
 model::SolverOptions Options(const std::string& solver, bool warm) {
   if (solver == "dense" || solver == "pdas") return {{"warm_start", warm ? 1 : 0}};
-  if (solver == "ipopt") return {{"warm_start", std::string(warm ? "yes" : "no")}};
+  if (solver == "ipopt") return {{"warm_start", warm ? 1 : 0}};  // an int 0/1 everywhere
   return {};
 }
 

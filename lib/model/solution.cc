@@ -1,5 +1,9 @@
 #include "model/solution.h"
 
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
 namespace steplab::model {
 
 const char* ToString(SolveStatus status) {
@@ -15,6 +19,24 @@ const char* ToString(SolveStatus status) {
     case SolveStatus::kInvalidProblem: return "invalid_problem";
   }
   return "unknown";
+}
+
+void FormatText(char* buffer, int size, const char* format, ...) {
+  if (size <= 0) return;
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, static_cast<size_t>(size), format, args);
+  va_end(args);
+}
+
+void AppendText(char* buffer, int size, const char* format, ...) {
+  if (size <= 0) return;
+  const int used = static_cast<int>(strnlen(buffer, static_cast<size_t>(size)));
+  if (used >= size - 1) return;
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer + used, static_cast<size_t>(size - used), format, args);
+  va_end(args);
 }
 
 }  // namespace steplab::model

@@ -22,6 +22,13 @@ enum class SolveStatus {
 };
 
 const char* ToString(SolveStatus status);
+
+// printf into a fixed buffer of `size` bytes (cut to fit; no allocation for
+// the %s, %d, %g conversions steplab uses). Append adds to what is there.
+void FormatText(char* buffer, int size, const char* format, ...)
+    __attribute__((format(printf, 3, 4)));
+void AppendText(char* buffer, int size, const char* format, ...)
+    __attribute__((format(printf, 3, 4)));
 inline bool IsSuccess(SolveStatus s) {
   return s == SolveStatus::kSolved || s == SolveStatus::kSolvedInaccurate;
 }
@@ -33,6 +40,11 @@ struct SolveTiming {
   double total_s = 0;
 };
 
+// Capacities of the texts a Solution carries (bytes, with the final '\0';
+// longer texts are cut).
+inline constexpr int kSolutionMessageSize = 192;
+inline constexpr int kSolutionSelectionSize = 384;
+
 struct Solution {
   SolveStatus status = SolveStatus::kNotSolved;
   // The back-end's own status name (e.g. "Solve_Succeeded"); static storage.
@@ -40,6 +52,15 @@ struct Solution {
   // The concrete back-end that produced it ("ipopt", "sparse", "dense"; the
   // one "auto" picked); static storage, "" until a solve.
   const char* backend = "";
+  // Why the solve stopped, one line in the back-end's words, e.g.
+  // "iteration limit reached (max_iterations = 200)", Ipopt's status text,
+  // or for invalid_problem what is wrong ("linear constraint 'sum': upper
+  // bound 0 is nan"). Fixed storage: setting it never allocates.
+  char message[kSolutionMessageSize] = "";
+  // "auto" only ("" otherwise): why each back-end was chosen or passed over
+  // and what answered, e.g. "dense: no (n = 338 > 60); pdas: chosen (20
+  // linear rows <= 0.1 n = 33.8) -> pdas: solved". Fixed storage.
+  char selection[kSolutionSelectionSize] = "";
   Eigen::VectorXd x;         // primal values, problem layout (use BlockValue)
   // Duals. Sign convention: y > 0 when the upper side is active, y < 0 when
   // the lower side is; stationarity reads ∇f + Jᵀ y_rows + y_bounds = 0.

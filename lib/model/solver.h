@@ -20,6 +20,17 @@
 
 namespace steplab::model {
 
+// The data check every back-end runs before solving (so that NaN/Inf data
+// is kInvalidProblem from every back-end, on every solve, and never throws):
+// returns true, with what is wrong written into `message` (fixed storage of
+// `size` bytes), when a value the solver reads is not a number it can use —
+// a quadratic cost's P entry, q entry or constant that is not finite, a
+// linear constraint's coefficient that is not finite, a row or variable
+// bound that is NaN, a lower bound of +inf or an upper bound of -inf (no x
+// meets it) or lower > upper. The first one found is named by its term (or
+// block) and local index. Allocates nothing.
+bool FindInvalidData(const Problem& problem, char* message, int size);
+
 class Solver {
  public:
   virtual ~Solver() = default;

@@ -1,5 +1,6 @@
 #include "model/solver_options.h"
 
+#include <climits>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +45,78 @@ OptionTable& OptionTable::Add(OptionSpec spec) {
   return *this;
 }
 
+OptionTable& OptionTable::Renamed(std::string old_name, std::string new_name) {
+  renamed_.emplace_back(std::move(old_name), std::move(new_name));
+  return *this;
+}
+
+const OptionSpec* OptionTable::Find(const std::string& name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+bool IsCommonOption(const std::string& name) {
+  for (const char* c : kCommonOptions)
+    if (name == c) return true;
+  return false;
+}
+
+namespace {
+bool ParseInt(const std::string& text, int* out) {
+  if (text.empty()) return false;
+  size_t used = 0;
+  try {
+    const long long v = std::stoll(text, &used);
+    if (used != text.size() || v < INT_MIN || v > INT_MAX) return false;
+    *out = static_cast<int>(v);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+bool ParseDouble(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  size_t used = 0;
+  try {
+    *out = std::stod(text, &used);
+    return used == text.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
+OptionValue ParseOptionText(const OptionSpec& spec, const std::string& text) {
+  switch (spec.type) {
+    case OptionType::kInt: {
+      int v = 0;
+      if (!ParseInt(text, &v))
+        throw std::invalid_argument("option '" + spec.name + "' expects an int, got \"" + text +
+                                    "\"");
+      return v;
+    }
+    case OptionType::kDouble: {
+      double v = 0;
+      if (!ParseDouble(text, &v))
+        throw std::invalid_argument("option '" + spec.name + "' expects a double, got \"" + text +
+                                    "\"");
+      return v;
+    }
+    case OptionType::kString:
+      return text;
+  }
+  return text;
+}
+
+OptionValue GuessOptionValue(const std::string& text) {
+  int i = 0;
+  if (ParseInt(text, &i)) return i;
+  double d = 0;
+  if (ParseDouble(text, &d)) return d;
+  return text;
+}
+
 SolverOptions OptionTable::Resolve(const SolverOptions& given) const {
   SolverOptions out;
   for (const auto& spec : specs_) out[spec.name] = spec.default_value;
@@ -52,6 +125,10 @@ SolverOptions OptionTable::Resolve(const SolverOptions& given) const {
     for (const auto& s : specs_)
       if (s.name == name) spec = &s;
     if (spec == nullptr) {
+      for (const auto& [old_name, new_name] : renamed_)
+        if (old_name == name)
+          throw std::invalid_argument(solver_ + ": unknown option '" + name + "' (renamed: use '" +
+                                      new_name + "')");
       std::string known;
       for (const auto& s : specs_) known += (known.empty() ? "" : ", ") + s.name;
       throw std::invalid_argument(solver_ + ": unknown option '" + name + "' (known: " + known +

@@ -158,6 +158,17 @@ bool ProblemTnlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Numb
   return true;
 }
 
+bool ProblemTnlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number,
+                                        Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                                        Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                                        Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                                        Ipopt::IpoptCalculatedQuantities*) {
+  if (time_limit_s_ > 0 &&
+      std::chrono::duration<double>(Clock::now() - start_).count() > time_limit_s_)
+    timed_out_ = true;
+  return !timed_out_;
+}
+
 void ProblemTnlp::finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
                                     const Ipopt::Number* z_L, const Ipopt::Number* z_U,
                                     Ipopt::Index m, const Ipopt::Number*,

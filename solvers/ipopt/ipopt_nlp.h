@@ -13,6 +13,7 @@
 
 #include <coin/IpTNLP.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,15 @@ class ProblemTnlp : public Ipopt::TNLP {
   // solve; otherwise allocates nothing. `warm` selects the solution's x and
   // multipliers as the starting point; `exact_hessian` whether eval_h is used.
   void Bind(model::Problem* problem, model::Solution* solution, bool warm, bool exact_hessian);
+  // Wall-time limit of the next solve, from `start` (0 = none): Ipopt is
+  // stopped at the first iteration that ends later (intermediate_callback).
+  void SetTimeLimit(std::chrono::steady_clock::time_point start, double limit_s) {
+    start_ = start;
+    time_limit_s_ = limit_s;
+    timed_out_ = false;
+  }
+  // True when the last solve was stopped by the time limit.
+  bool timed_out() const { return timed_out_; }
   // True when finalize_solution ran for the last solve.
   bool finalized() const { return finalized_; }
   // Seconds spent in set-up (sizes, bounds, structure) and in evaluations
@@ -57,6 +67,13 @@ class ProblemTnlp : public Ipopt::TNLP {
               Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda,
               Ipopt::Index nele_hess, Ipopt::Index* iRow, Ipopt::Index* jCol,
               Ipopt::Number* values) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter,
+                             Ipopt::Number obj_value, Ipopt::Number inf_pr,
+                             Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du,
+                             Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
                          const Ipopt::Number* g, const Ipopt::Number* lambda,
@@ -77,6 +94,9 @@ class ProblemTnlp : public Ipopt::TNLP {
   std::uint64_t set_up_version_ = ~std::uint64_t{0};
   bool warm_ = false, exact_hessian_ = true, finalized_ = false;
   double update_s_ = 0, evaluation_s_ = 0, bind_s_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  double time_limit_s_ = 0;
+  bool timed_out_ = false;
   // Per-structure buffers: bounds, Jacobian pattern and values, gradient.
   std::vector<double> x_lower_, x_upper_, g_lower_, g_upper_, gradient_, jac_values_, g_;
   std::vector<int> jac_rows_, jac_cols_;

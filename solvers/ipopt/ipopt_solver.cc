@@ -8,6 +8,7 @@
 #include <climits>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -25,8 +26,13 @@ using model::OptionValue;
 using Clock = std::chrono::steady_clock;
 
 // steplab options that are also Ipopt options of the same name and meaning.
-const char* const kForwarded[] = {"tol", "max_iter", "max_cpu_time", "print_level",
-                                  "linear_solver", "sb"};
+const char* const kForwarded[] = {"print_level", "linear_solver", "sb"};
+// The Ipopt options a common steplab option sets (docs/ipopt.md): giving
+// both is an error, and an option_file's lines for them are dropped when the
+// common option is given.
+const char* const kToleranceIpopt[] = {"tol", "constr_viol_tol", "dual_inf_tol",
+                                       "compl_inf_tol"};
+const char* const kIterationsIpopt[] = {"max_iter"};
 
 // Ipopt options steplab sets itself, and what to use instead.
 struct Managed {
@@ -165,12 +171,18 @@ const model::OptionTable& IpoptSolver::Options() {
   static const model::OptionTable table = [] {
     model::OptionTable t("ipopt");
     const double kBig = 1e300;
-    t.Add({"tol", OptionType::kDouble, 1e-8, 0, kBig, {},
-           "Ipopt's convergence tolerance on the scaled NLP error (> 0; Ipopt's default)"});
-    t.Add({"max_iter", OptionType::kInt, 3000, 0, INT_MAX, {},
-           "iteration limit (Ipopt's default)"});
-    t.Add({"max_cpu_time", OptionType::kDouble, 1e6, 0, kBig, {},
-           "CPU time limit in s (> 0; Ipopt's default); exceeding it gives kTimeLimit"});
+    t.Add({"tolerance", OptionType::kDouble, 0.0, 0, kBig, {},
+           "> 0: Ipopt's tol, constr_viol_tol, dual_inf_tol and compl_inf_tol (unscaled "
+           "primal, dual residual and complementarity); 0 = Ipopt's defaults (tol 1e-8 on the "
+           "scaled error, constr_viol_tol 1e-4, dual_inf_tol 1, compl_inf_tol 1e-4)"});
+    t.Add({"max_iterations", OptionType::kInt, 3000, 0, INT_MAX, {},
+           "Ipopt's max_iter (Ipopt's default)"});
+    t.Add({"time_limit_s", OptionType::kDouble, 0.0, 0, kBig, {},
+           "wall-time limit per solve in s, checked after each Ipopt iteration; 0 = none "
+           "(Ipopt's CPU-time limit is its own option max_cpu_time)"});
+    t.Add({"warm_start", OptionType::kInt, 0, 0, 1, {},
+           "1 = start from the x, y_rows, y_bounds of the solution passed in when it is sized "
+           "for the problem (Ipopt's warm_start_init_point)"});
     t.Add({"print_level", OptionType::kInt, 0, 0, 12, {},
            "Ipopt's console output level (steplab default 0 = silent; Ipopt's is 5)"});
     t.Add({"linear_solver", OptionType::kString, std::string("mumps"), 0, 0, {},
@@ -181,9 +193,6 @@ const model::OptionTable& IpoptSolver::Options() {
     t.Add({"hessian_approximation", OptionType::kString, std::string("auto"), 0, 0,
            {"auto", "exact", "limited-memory"},
            "auto: exact when every nonlinear term has a Hessian (LP/QP always), else L-BFGS"});
-    t.Add({"warm_start", OptionType::kString, std::string("no"), 0, 0, {"yes", "no"},
-           "yes: start from the x, y_rows, y_bounds of the solution passed in when it is sized "
-           "for the problem (Ipopt's warm_start_init_point)"});
     t.Add({"option_file", OptionType::kString, std::string(""), 0, 0, {},
            "Ipopt options file to read; empty (default) = read none, not even ./ipopt.opt"});
     return t;
@@ -206,6 +215,8 @@ struct IpoptSolver::Impl {
   model::SolverOptions options;
   std::string hessian_approximation;
   bool warm_start = false;
+  double time_limit_s = 0;
+  int max_iter = 0;  // Ipopt's, for the message
 };
 
 IpoptSolver::IpoptSolver(const model::SolverOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -222,7 +233,20 @@ IpoptSolver::IpoptSolver(const model::SolverOptions& options) : impl_(std::make_
   }
   impl_->options = Options().Resolve(own);
   impl_->hessian_approximation = model::GetString(impl_->options, "hessian_approximation");
-  impl_->warm_start = model::GetString(impl_->options, "warm_start") == "yes";
+  impl_->warm_start = model::GetInt(impl_->options, "warm_start") != 0;
+  impl_->time_limit_s = model::GetDouble(impl_->options, "time_limit_s");
+  const double tolerance = model::GetDouble(impl_->options, "tolerance");
+  // Ipopt names a given common option sets, which may not be given as well.
+  std::vector<std::string> set_by_common;
+  if (tolerance > 0)
+    for (const char* n : kToleranceIpopt) set_by_common.emplace_back(n);
+  if (own.count("max_iterations") != 0)
+    for (const char* n : kIterationsIpopt) set_by_common.emplace_back(n);
+  for (const auto& name : set_by_common)
+    if (passthrough.count(name) != 0)
+      throw std::invalid_argument("ipopt: option '" + name + "' and the common option '" +
+                                  (name == "max_iter" ? "max_iterations" : "tolerance") +
+                                  "' both given; give one");
   const std::string option_file = model::GetString(impl_->options, "option_file");
 
   impl_->app = new Ipopt::IpoptApplication();
@@ -231,11 +255,16 @@ IpoptSolver::IpoptSolver(const model::SolverOptions& options) : impl_(std::make_
   // becoming Ipopt's NonIpopt_Exception_Thrown.
   app.RethrowNonIpoptException(true);
   for (const char* name : kForwarded) SetIpoptOption(app, name, impl_->options.at(name));
+  SetIpoptOption(app, "max_iter", impl_->options.at("max_iterations"));
+  if (tolerance > 0)
+    for (const char* name : kToleranceIpopt) SetIpoptOption(app, name, tolerance);
   SetIpoptOption(app, "nlp_lower_bound_inf", -model::kInfinity);
   SetIpoptOption(app, "nlp_upper_bound_inf", model::kInfinity);
+  impl_->max_iter = model::GetInt(impl_->options, "max_iterations");
   for (const auto& [name, value] : passthrough) {
     SetIpoptOption(app, name, value);
     impl_->options[name] = value;
+    if (name == "max_iter") impl_->max_iter = std::get<int>(value);
   }
 
   // ipopt.opt policy: Initialize("") reads no file at all. Only an explicit
@@ -256,7 +285,9 @@ IpoptSolver::IpoptSolver(const model::SolverOptions& options) : impl_(std::make_
       if (name == "hessian_approximation")
         throw std::invalid_argument("ipopt: option_file '" + option_file +
                                     "' sets 'hessian_approximation'; use the steplab option");
-      if (options.count(name) == 0) kept << name << ' ' << value << '\n';
+      const bool by_common = std::find(set_by_common.begin(), set_by_common.end(), name) !=
+                             set_by_common.end();
+      if (options.count(name) == 0 && !by_common) kept << name << ' ' << value << '\n';
     }
     std::istringstream stream(kept.str());
     init = app.Initialize(stream);
@@ -281,15 +312,21 @@ model::SolveStatus IpoptSolver::Solve(model::Problem& problem, model::Solution* 
   const model::ProblemType type = problem.type();
   const bool has_exact = problem.NlpHasExactHessian();
 
+  s.selection[0] = '\0';
   auto reject = [&](const char* why) {
     s.status = model::SolveStatus::kInvalidProblem;
     s.solver_status = why;
+    if (std::strcmp(why, "Invalid_Problem_Data") != 0)
+      model::FormatText(s.message, model::kSolutionMessageSize, "%s", why);
     s.iterations = 0;
     s.timing = {};
     s.timing.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return s.status;
   };
   if (n == 0) return reject("Empty_Problem");
+  // NaN/Inf data: Ipopt would solve around it (a NaN row bound "solved").
+  if (model::FindInvalidData(problem, s.message, model::kSolutionMessageSize))
+    return reject("Invalid_Problem_Data");
   bool exact = has_exact;
   if (impl_->hessian_approximation == "limited-memory") exact = false;
   if (impl_->hessian_approximation == "exact" && !has_exact)
@@ -321,6 +358,7 @@ model::SolveStatus IpoptSolver::Solve(model::Problem& problem, model::Solution* 
 
   internal::ProblemTnlp& tnlp = *impl_->tnlp;
   tnlp.Bind(&problem, solution, warm, exact);
+  tnlp.SetTimeLimit(t0, impl_->time_limit_s);
   // Bind() times itself as update (set-up) time.
   const auto t_opt = Clock::now();
   const Ipopt::ApplicationReturnStatus status = impl_->app->OptimizeTNLP(impl_->tnlp);
@@ -328,8 +366,23 @@ model::SolveStatus IpoptSolver::Solve(model::Problem& problem, model::Solution* 
 
   s.status = StatusFromIpopt(status);
   s.solver_status = IpoptStatusName(status);
+  if (status == Ipopt::User_Requested_Stop && tnlp.timed_out()) {
+    // steplab's wall-time limit (Ipopt 3.14 names it so; 3.11 has none).
+    s.status = model::SolveStatus::kTimeLimit;
+    s.solver_status = "Maximum_WallTime_Exceeded";
+  }
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
   s.iterations = (tnlp.finalized() && Ipopt::IsValid(stats)) ? stats->IterationCount() : 0;
+  if (s.status == model::SolveStatus::kTimeLimit && tnlp.timed_out())
+    model::FormatText(s.message, model::kSolutionMessageSize,
+                      "%s (time_limit_s = %g) after %d iterations", s.solver_status,
+                      impl_->time_limit_s, s.iterations);
+  else if (s.status == model::SolveStatus::kIterationLimit)
+    model::FormatText(s.message, model::kSolutionMessageSize, "%s (max_iter = %d)",
+                      s.solver_status, impl_->max_iter);
+  else
+    model::FormatText(s.message, model::kSolutionMessageSize, "%s after %d iterations",
+                      s.solver_status, s.iterations);
   if (!tnlp.finalized()) {
     // Ipopt stopped before it had an iterate: report the initial point.
     s.x.resize(n);

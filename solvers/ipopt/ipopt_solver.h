@@ -1,24 +1,30 @@
 // steplab's Ipopt back-end: solves any model::Problem (LP, QP or NLP) through
 // Ipopt's TNLP interface, reading the problem's NLP view (Nlp* methods).
 //
-//   ipopt::IpoptSolver solver({{"tol", 1e-9}, {"max_cpu_time", 0.5}});
+//   ipopt::IpoptSolver solver({{"tolerance", 1e-9}, {"time_limit_s", 0.5}});
 //   model::Solution sol;
 //   solver.Solve(problem, &sol);   // sol.status, sol.x, BlockValue(...)
 //
 // * Hessian: exact when problem.NlpHasExactHessian() (LP/QP always),
 //   limited-memory (L-BFGS) otherwise; option hessian_approximation overrides.
 // * LP/QP: Ipopt is told that the Jacobians and the Hessian are constant.
-// * Options: steplab's own table (Options(), documented in docs/ipopt.md) and
-//   any other Ipopt option by its Ipopt name, checked against Ipopt's
-//   registered options: unknown names, wrong types and out-of-range values
-//   throw std::invalid_argument in the constructor, never a silent no-op.
+// * Options: steplab's own table (Options(), documented in docs/ipopt.md: the
+//   common options tolerance, max_iterations, time_limit_s, warm_start of
+//   every back-end, and Ipopt-specific ones) and any other Ipopt option by its
+//   Ipopt name (tol, max_iter, max_cpu_time, mu_strategy, ...), checked
+//   against Ipopt's registered options: unknown names, wrong types and
+//   out-of-range values throw std::invalid_argument in the constructor, never
+//   a silent no-op. A common option and the Ipopt option it sets (tolerance
+//   and tol, max_iterations and max_iter) may not both be given.
+// * Data: NaN/Inf values (model::FindInvalidData) give kInvalidProblem with
+//   Solution::message naming the entry, before Ipopt is called.
 // * ipopt.opt: NOT read. Ipopt reads ./ipopt.opt by default; steplab only
 //   reads an options file when the option `option_file` names one.
 // * The Ipopt application lives as long as the solver (initialised once); the
 //   per-problem set-up is redone only when problem.structure_version() (or
 //   the problem object) changes. Ipopt itself allocates during every solve, so
 //   this back-end is not allocation-free (use the qp back-ends in a 10 ms loop).
-// * Warm start: with warm_start = "yes" and a `solution` sized for the problem
+// * Warm start: with warm_start = 1 and a `solution` sized for the problem
 //   (x, y_rows, y_bounds), Ipopt starts from its primal and dual values.
 #ifndef STEPLAB_IPOPT_IPOPT_SOLVER_H_
 #define STEPLAB_IPOPT_IPOPT_SOLVER_H_

@@ -163,7 +163,10 @@ bool DenseActiveSetSolver::UpdateData(const model::QpData& qp, QpResult* result)
   const int n = n_;
   bool finite = qp.q.allFinite();
   for (int i = 0; i < m_; ++i)
-    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]) || qp.l[i] > qp.u[i]) finite = false;
+    if (std::isnan(qp.l[i]) || std::isnan(qp.u[i]) || qp.l[i] > qp.u[i] ||
+        (model::IsInfiniteBound(qp.l[i]) && qp.l[i] > 0) ||
+        (model::IsInfiniteBound(qp.u[i]) && qp.u[i] < 0))
+      finite = false;
   // P: unchanged pattern and values keep the factorisation.
   bool p_cached = factor_valid_;
   const bool p_same = SamePattern(qp.P, &p_outer_, &p_inner_, &p_cached);

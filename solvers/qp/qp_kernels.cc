@@ -182,6 +182,11 @@ bool CheckQpValues(const model::QpData& qp, QpResult* result) {
       s << "l(" << i << ") = " << qp.l[i] << " > u(" << i << ") = " << qp.u[i];
       return reject(s.str());
     }
+    // A x >= +inf or A x <= -inf: no x meets it (model::ValidateQpData).
+    if ((model::IsInfiniteBound(qp.l[i]) && qp.l[i] > 0) ||
+        (model::IsInfiniteBound(qp.u[i]) && qp.u[i] < 0))
+      return reject("l(" + std::to_string(i) + ") = +inf or u(" + std::to_string(i) +
+                    ") = -inf: no x meets row " + std::to_string(i));
   }
   return true;
 }

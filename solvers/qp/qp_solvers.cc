@@ -23,10 +23,10 @@ double Since(Clock::time_point t) {
 SparseIpmSettings SparseSettingsFrom(const model::SolverOptions& given) {
   const model::SolverOptions o = SparseSolverOptions().Resolve(given);
   SparseIpmSettings s;
-  s.eps_abs = model::GetDouble(o, "eps_abs");
+  s.eps_abs = model::GetDouble(o, "tolerance");
   s.eps_rel = model::GetDouble(o, "eps_rel");
   s.eps_infeasible = model::GetDouble(o, "eps_infeasible");
-  s.max_iter = model::GetInt(o, "max_iter");
+  s.max_iter = model::GetInt(o, "max_iterations");
   s.time_limit_s = model::GetDouble(o, "time_limit_s");
   s.regularisation = model::GetDouble(o, "regularisation");
   s.scaling_iterations = model::GetInt(o, "scaling_iterations");
@@ -42,8 +42,8 @@ SparseIpmSettings SparseSettingsFrom(const model::SolverOptions& given) {
 DenseActiveSetSettings DenseSettingsFrom(const model::SolverOptions& given) {
   const model::SolverOptions o = DenseSolverOptions().Resolve(given);
   DenseActiveSetSettings s;
-  s.eps_abs = model::GetDouble(o, "eps_abs");
-  s.max_iter = model::GetInt(o, "max_iter");
+  s.eps_abs = model::GetDouble(o, "tolerance");
+  s.max_iter = model::GetInt(o, "max_iterations");
   s.max_proximal_iter = model::GetInt(o, "max_proximal_iter");
   s.regularisation = model::GetDouble(o, "regularisation");
   s.pd_tolerance = model::GetDouble(o, "pd_tolerance");
@@ -58,8 +58,8 @@ DenseActiveSetSettings DenseSettingsFrom(const model::SolverOptions& given) {
 PdasSettings PdasSettingsFrom(const model::SolverOptions& given) {
   const model::SolverOptions o = PdasSolverOptions().Resolve(given);
   PdasSettings s;
-  s.eps_abs = model::GetDouble(o, "eps_abs");
-  s.max_iter = model::GetInt(o, "max_iter");
+  s.eps_abs = model::GetDouble(o, "tolerance");
+  s.max_iter = model::GetInt(o, "max_iterations");
   s.warm_start = model::GetInt(o, "warm_start") != 0;
   s.time_limit_s = model::GetDouble(o, "time_limit_s");
   s.pivot_tolerance = model::GetDouble(o, "pivot_tolerance");
@@ -97,9 +97,14 @@ class QpAdapter : public model::Solver {
       throw std::invalid_argument(std::string(name_) + ": cannot solve a problem of type " +
                                   model::ToString(problem.type()) + " (LP and QP only)");
     const auto start = Clock::now();
+    solution->selection[0] = '\0';
     const model::QpData& qp = problem.LowerToQp();
     const double update_s = Since(start);
     if (!core_.is_setup() || problem.structure_version() != version_ || &problem != problem_) {
+      // Setup refuses data it cannot use (it throws): such data is an
+      // invalid problem on the first solve of a structure as on any other.
+      if (model::FindInvalidData(problem, solution->message, model::kSolutionMessageSize))
+        return Reject(solution, start);
       core_.Setup(qp);
       y_warm_.setZero(qp.m());
       version_ = problem.structure_version();
@@ -121,6 +126,7 @@ class QpAdapter : public model::Solver {
     solution->primal_residual = result_.residuals.primal;
     solution->dual_residual = result_.residuals.dual;
     solution->duality_gap = result_.residuals.gap;
+    Describe(problem, solution);
     solution->timing.update_s = update_s;
     solution->timing.evaluation_s = 0;
     solution->timing.solver_s = solver_s;
@@ -131,16 +137,69 @@ class QpAdapter : public model::Solver {
   bool SetWarmStartShift(const std::vector<int>& row_from,
                          const std::vector<int>& column_from) override;
 
-  const std::string& message() const { return result_.message; }
+  const std::string& message() const { return last_message_; }
   Core& core() { return core_; }
   const Core& core() const { return core_; }
 
  private:
   void WarmStart(const model::Solution* solution, int rows, int n);
 
+  // Data the solver cannot use, found before Setup (message already written).
+  model::SolveStatus Reject(model::Solution* solution, Clock::time_point start) {
+    solution->status = model::SolveStatus::kInvalidProblem;
+    solution->solver_status = "invalid values";
+    solution->backend = name_;
+    solution->iterations = 0;
+    solution->timing = {};
+    solution->timing.total_s = Since(start);
+    last_message_ = solution->message;
+    return solution->status;
+  }
+
+  // solution->message from the core's result: why it stopped, with the
+  // limit that stopped it; for invalid values, the term that holds them.
+  void Describe(const model::Problem& problem, model::Solution* solution) {
+    char* msg = solution->message;
+    const int size = model::kSolutionMessageSize;
+    const auto& settings = core_.settings();
+    const char* detail = result_.detail;
+    msg[0] = '\0';
+    if (BackendName(core_, name_) != name_)
+      model::AppendText(msg, size, "fell back to sparse after: %s; sparse: ", detail);
+    switch (result_.status) {
+      case model::SolveStatus::kInvalidProblem:
+        if (!model::FindInvalidData(problem, msg, size))
+          model::AppendText(msg, size, "%s", result_.message.empty() ? detail
+                                                                       : result_.message.c_str());
+        break;
+      case model::SolveStatus::kIterationLimit:
+        model::AppendText(msg, size, "%s (max_iterations = %d)",
+                          BackendName(core_, name_) != name_ ? "iteration limit reached" : detail,
+                          settings.max_iter);
+        break;
+      case model::SolveStatus::kTimeLimit:
+        model::AppendText(msg, size, "%s (time_limit_s = %g)",
+                          BackendName(core_, name_) != name_ ? "time limit reached" : detail,
+                          settings.time_limit_s);
+        break;
+      default:
+        model::AppendText(msg, size, "%s after %d iterations",
+                          BackendName(core_, name_) != name_ ? model::ToString(result_.status)
+                                                             : detail,
+                          result_.iterations);
+        if (!result_.message.empty())
+          model::AppendText(msg, size, ": %s", result_.message.c_str());
+    }
+    if (result_.status == model::SolveStatus::kInvalidProblem)
+      last_message_ = msg;  // the rejection path only: may allocate
+    else
+      last_message_ = result_.message;  // empty on success: no allocation
+  }
+
   const char* name_;
   Core core_;
   QpResult result_;
+  std::string last_message_;  // why the last solve rejected its problem
   std::uint64_t version_ = 0;
   const model::Problem* problem_ = nullptr;
   Eigen::VectorXd y_warm_;
@@ -194,15 +253,20 @@ const model::OptionTable& SparseSolverOptions() {
   static const model::OptionTable table = [] {
     model::OptionTable t("sparse");
     const SparseIpmSettings d;
-    t.Add({"eps_abs", OptionType::kDouble, d.eps_abs, 0.0, 1.0, {},
-           "absolute tolerance on the primal residual, dual residual and duality gap"});
+    t.Add({"tolerance", OptionType::kDouble, d.eps_abs, 0.0, 1.0, {},
+           "absolute tolerance on the primal residual, dual residual and duality gap "
+           "(unscaled, inf-norm)"});
+    t.Add({"max_iterations", OptionType::kInt, d.max_iter, 1, 1e6, {},
+           "interior-point iterations"});
+    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
+           "wall-time limit per solve in s; 0 = none"});
+    t.Add({"warm_start", OptionType::kInt, 0, 0, 1, {},
+           "accepted as by every back-end, but the interior point always starts from its own "
+           "point: 1 changes nothing"});
     t.Add({"eps_rel", OptionType::kDouble, d.eps_rel, 0.0, 1.0, {},
            "relative tolerance (times the norms of the terms of each residual)"});
     t.Add({"eps_infeasible", OptionType::kDouble, d.eps_infeasible, 0.0, 1.0, {},
            "tolerance of the primal/dual infeasibility certificates (scaled data)"});
-    t.Add({"max_iter", OptionType::kInt, d.max_iter, 1, 1e6, {}, "interior-point iterations"});
-    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
-           "wall-time limit per solve in s; 0 = none"});
     t.Add({"regularisation", OptionType::kDouble, d.regularisation, 0.0, 1e-2, {},
            "static primal and dual regularisation of the KKT matrix (scaled data)"});
     t.Add({"scaling_iterations", OptionType::kInt, d.scaling_iterations, 0, 100, {},
@@ -221,6 +285,7 @@ const model::OptionTable& SparseSolverOptions() {
            "1 = polish on the guessed active set (exact boundary solutions; off by default, "
            "docs/qp-solvers.md)"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {}, "1 = one line per iteration"});
+    t.Renamed("eps_abs", "tolerance").Renamed("max_iter", "max_iterations");
     return t;
   }();
   return table;
@@ -230,10 +295,14 @@ const model::OptionTable& DenseSolverOptions() {
   static const model::OptionTable table = [] {
     model::OptionTable t("dense");
     const DenseActiveSetSettings d;
-    t.Add({"eps_abs", OptionType::kDouble, d.eps_abs, 1e-14, 1.0, {},
+    t.Add({"tolerance", OptionType::kDouble, d.eps_abs, 1e-14, 1.0, {},
            "absolute tolerance: feasibility, and the dual residual left by the proximal loop"});
-    t.Add({"max_iter", OptionType::kInt, d.max_iter, 1, 1e8, {},
+    t.Add({"max_iterations", OptionType::kInt, d.max_iter, 1, 1e8, {},
            "active-set changes per solve (all proximal iterations)"});
+    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
+           "wall-time limit per solve in s; 0 = none"});
+    t.Add({"warm_start", OptionType::kInt, 1, 0, 1, {},
+           "1 = start from the previous (or the given duals') active set"});
     t.Add({"max_proximal_iter", OptionType::kInt, d.max_proximal_iter, 1, 1e6, {},
            "proximal-point iterations per solve"});
     t.Add({"regularisation", OptionType::kDouble, d.regularisation, 1e-14, 1.0, {},
@@ -244,13 +313,10 @@ const model::OptionTable& DenseSolverOptions() {
     t.Add({"eps_infeasible", OptionType::kDouble, d.eps_infeasible, 1e-16, 1.0, {},
            "Farkas-certificate tolerance on the original data, checked before primal "
            "infeasibility is reported (|A'y|_inf and u'y+ - l'y- against eps * |y|_inf)"});
-    t.Add({"warm_start", OptionType::kInt, 1, 0, 1, {},
-           "1 = start from the previous (or the given duals') active set"});
     t.Add({"max_variables", OptionType::kInt, d.max_variables, 1, 1e5, {},
            "larger problems are rejected (dense n x n and n x m storage)"});
-    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
-           "wall-time limit per solve in s; 0 = none"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {}, "1 = one line per proximal iteration"});
+    t.Renamed("eps_abs", "tolerance").Renamed("max_iter", "max_iterations");
     return t;
   }();
   return table;
@@ -260,16 +326,16 @@ const model::OptionTable& PdasSolverOptions() {
   static const model::OptionTable table = [] {
     model::OptionTable t("pdas");
     const PdasSettings d;
-    t.Add({"eps_abs", OptionType::kDouble, d.eps_abs, 1e-14, 1.0, {},
+    t.Add({"tolerance", OptionType::kDouble, d.eps_abs, 1e-14, 1.0, {},
            "absolute tolerance on the final primal residual, dual residual and duality gap "
-           "(original data); a bound counts as violated above 1e-2 * eps_abs"});
-    t.Add({"max_iter", OptionType::kInt, d.max_iter, 1, 1e6, {},
+           "(original data); a bound counts as violated above 1e-2 * tolerance"});
+    t.Add({"max_iterations", OptionType::kInt, d.max_iter, 1, 1e6, {},
            "PDAS iterations (one KKT factorisation each) before the interior-point fallback"});
+    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
+           "wall-time limit per solve in s, fallback included; 0 = none"});
     t.Add({"warm_start", OptionType::kInt, 1, 0, 1, {},
            "1 = start from the given duals' sides (or the last solve's, shifted by "
            "SetWarmStartShift); 0 = equalities and fixed variables only"});
-    t.Add({"time_limit_s", OptionType::kDouble, d.time_limit_s, 0.0, 1e7, {},
-           "wall-time limit per solve in s, fallback included; 0 = none"});
     t.Add({"pivot_tolerance", OptionType::kDouble, d.pivot_tolerance, 0.0, 1.0, {},
            "KKT pivots of the wrong sign or below this in magnitude are replaced by "
            "+-pivot_delta (then iterative refinement)"});
@@ -285,6 +351,7 @@ const model::OptionTable& PdasSolverOptions() {
            "2 = whenever P's values change, 0 = never"});
     t.Add({"verbose", OptionType::kInt, d.verbose, 0, 2, {},
            "1 = one line per iteration; 2 = also the fallback's iterations"});
+    t.Renamed("eps_abs", "tolerance").Renamed("max_iter", "max_iterations");
     return t;
   }();
   return table;

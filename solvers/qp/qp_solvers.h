@@ -12,9 +12,13 @@
 // on the first solve and again only when problem.structure_version() changes,
 // and splits the duals into y_rows (the linear rows) and y_bounds (the n
 // variable bounds, the last n rows of the lowered A). Options are checked
-// against the tables below (docs/qp-solvers.md lists them); unknown names or
-// wrong types throw std::invalid_argument. A rejected problem (non-convex P,
-// NaN) returns kInvalidProblem, with the reason in last_message().
+// against the tables below (docs/qp-solvers.md lists them) when the solver is
+// made; unknown names or wrong types throw std::invalid_argument. A rejected
+// problem (non-convex P, NaN/Inf data: model::FindInvalidData, on every solve,
+// the first of a structure included) returns kInvalidProblem, with the reason
+// in Solution::message and LastMessage(). Solution::message says why every
+// solve stopped ("converged after 9 iterations", "iteration limit reached
+// (max_iterations = 50)", "fell back to sparse after: ...").
 #ifndef STEPLAB_QP_QP_SOLVERS_H_
 #define STEPLAB_QP_QP_SOLVERS_H_
 

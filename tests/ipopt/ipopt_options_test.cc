@@ -32,28 +32,69 @@ void ExpectRejected(const SolverOptions& options, const std::string& needle) {
 TEST(IpoptOptions, DefaultsAreSteplabsTable) {
   IpoptSolver solver;
   const SolverOptions& o = solver.options();
-  EXPECT_EQ(model::GetDouble(o, "tol"), 1e-8);
-  EXPECT_EQ(model::GetInt(o, "max_iter"), 3000);
+  EXPECT_EQ(model::GetDouble(o, "tolerance"), 0.0);  // 0: Ipopt's own tests
+  EXPECT_EQ(model::GetInt(o, "max_iterations"), 3000);
+  EXPECT_EQ(model::GetDouble(o, "time_limit_s"), 0.0);
   EXPECT_EQ(model::GetInt(o, "print_level"), 0);
   EXPECT_EQ(model::GetString(o, "linear_solver"), "mumps");
   EXPECT_EQ(model::GetString(o, "sb"), "yes");
-  EXPECT_EQ(model::GetString(o, "warm_start"), "no");
+  EXPECT_EQ(model::GetInt(o, "warm_start"), 0);
   EXPECT_EQ(model::GetString(o, "option_file"), "");
   EXPECT_EQ(model::GetString(o, "hessian_approximation"), "auto");
   // Describe() produces the table pasted into docs/ipopt.md.
   const std::string table = IpoptSolver::Options().Describe();
-  EXPECT_NE(table.find("| `tol` | double | 1e-08 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `max_iterations` | int | 3000 |"), std::string::npos) << table;
+  for (const char* common : model::kCommonOptions)
+    EXPECT_TRUE(IpoptSolver::Options().Has(common)) << common;
 }
 
 TEST(IpoptOptions, UnknownNameIsAnError) {
-  ExpectRejected({{"tolerance", 1e-6}}, "unknown option 'tolerance'");
-  ExpectRejected({{"max_iterations", 10}}, "unknown option 'max_iterations'");
+  ExpectRejected({{"tolerence", 1e-6}}, "unknown option 'tolerence'");
+  ExpectRejected({{"max_iteration", 10}}, "unknown option 'max_iteration'");
+}
+
+// The common options and the Ipopt options they set: one of the two.
+TEST(IpoptOptions, CommonOptionAndItsIpoptOptionTogetherAreAnError) {
+  ExpectRejected({{"tolerance", 1e-6}, {"tol", 1e-7}}, "'tol' and the common option 'tolerance'");
+  ExpectRejected({{"tolerance", 1e-6}, {"constr_viol_tol", 1e-7}}, "'tolerance'");
+  ExpectRejected({{"max_iterations", 5}, {"max_iter", 6}}, "'max_iterations'");
+  // Ipopt's own names alone remain reachable.
+  EXPECT_NO_THROW(IpoptSolver({{"tol", 1e-9}, {"max_iter", 50}, {"max_cpu_time", 10.0}}));
+}
+
+// tolerance > 0 bounds Ipopt's unscaled residuals: the returned point's
+// residuals (evaluated by steplab) are within it.
+TEST(IpoptOptions, ToleranceBoundsTheResiduals) {
+  for (double tolerance : {1e-4, 1e-9}) {
+    model::Problem p;
+    examples::hs071::AddHs071(&p);
+    IpoptSolver solver({{"tolerance", tolerance}, {"bound_relax_factor", 0.0}});
+    model::Solution s;
+    ASSERT_EQ(solver.Solve(p, &s), SolveStatus::kSolved) << tolerance;
+    EXPECT_LE(s.primal_residual, tolerance);
+    EXPECT_LE(s.dual_residual, tolerance);
+    EXPECT_LE(s.duality_gap, tolerance);
+  }
+}
+
+TEST(IpoptOptions, MaxIterationsStopsIpopt) {
+  model::Problem p;
+  examples::hs071::AddHs071(&p);
+  IpoptSolver solver({{"max_iterations", 2}});
+  model::Solution s;
+  EXPECT_EQ(solver.Solve(p, &s), SolveStatus::kIterationLimit);
+  EXPECT_EQ(s.iterations, 2);
+  EXPECT_NE(std::string(s.message).find("Maximum_Iterations_Exceeded"), std::string::npos)
+      << s.message;
 }
 
 TEST(IpoptOptions, WrongTypeIsAnError) {
-  ExpectRejected({{"tol", std::string("small")}}, "'tol' expects a double");
-  ExpectRejected({{"max_iter", 2.5}}, "'max_iter' expects a int");
-  ExpectRejected({{"warm_start", 1}}, "'warm_start' expects a string");
+  ExpectRejected({{"tol", std::string("small")}}, "'tol' expects a number");
+  ExpectRejected({{"tolerance", std::string("small")}}, "'tolerance' expects a double");
+  ExpectRejected({{"max_iterations", 2.5}}, "'max_iterations' expects a int");
+  ExpectRejected({{"max_iter", 2.5}}, "'max_iter' expects an int");
+  // warm_start is an int 0/1 for every back-end.
+  ExpectRejected({{"warm_start", std::string("yes")}}, "'warm_start' expects a int");
   // Pass-through Ipopt options are checked against Ipopt's registry.
   ExpectRejected({{"mu_init", std::string("big")}}, "'mu_init' expects a number");
   ExpectRejected({{"max_soc", 1.5}}, "'max_soc' expects an int");
@@ -62,10 +103,12 @@ TEST(IpoptOptions, WrongTypeIsAnError) {
 
 TEST(IpoptOptions, OutOfRangeIsAnError) {
   ExpectRejected({{"print_level", 13}}, "out of range");
-  ExpectRejected({{"max_iter", -1}}, "out of range");
+  ExpectRejected({{"max_iterations", -1}}, "out of range");
+  ExpectRejected({{"max_iter", -1}}, "out of Ipopt's range");
   ExpectRejected({{"tol", 0.0}}, "out of Ipopt's range");  // Ipopt: tol > 0
   ExpectRejected({{"mu_init", -1.0}}, "out of Ipopt's range");
-  ExpectRejected({{"warm_start", std::string("maybe")}}, "expected one of yes|no");
+  ExpectRejected({{"warm_start", 2}}, "out of range");
+  ExpectRejected({{"time_limit_s", -1.0}}, "out of range");
   ExpectRejected({{"mu_strategy", std::string("fast")}}, "expected one of monotone|adaptive");
   ExpectRejected({{"linear_solver", std::string("umfpack")}}, "'linear_solver'");
 }

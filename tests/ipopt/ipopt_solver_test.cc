@@ -294,13 +294,13 @@ TEST(IpoptSolver, WarmStartTakesPrimalAndDualValuesFromTheSolution) {
   s.x = Eigen::Vector3d(0.25, 0.5, 0.25);
   s.y_rows = Eigen::VectorXd::Constant(1, 0.7);
   s.y_bounds = Eigen::Vector3d::Zero();
-  IpoptSolver warm({{"warm_start", std::string("yes")}, {"max_iter", 0}});
+  IpoptSolver warm({{"warm_start", 1}, {"max_iter", 0}});
   warm.Solve(p, &s);
   EXPECT_EQ(s.status, SolveStatus::kIterationLimit);
   EXPECT_LE((s.x - Eigen::Vector3d(0.25, 0.5, 0.25)).norm(), 1e-12);
   EXPECT_NEAR(s.y_rows[0], 0.7, 1e-12);
 
-  // warm_start = "no" (the default) starts from the blocks' initial values.
+  // warm_start = 0 (the default) starts from the blocks' initial values.
   IpoptSolver cold({{"max_iter", 0}});
   s.x = Eigen::Vector3d(0.25, 0.5, 0.25);
   cold.Solve(p, &s);
@@ -320,7 +320,7 @@ TEST(IpoptSolver, WarmStartFromTheSolutionConvergesToIt) {
   model::Solution s;
   ASSERT_EQ(cold.Solve(p, &s), SolveStatus::kSolved);
   const Eigen::VectorXd x_cold = s.x;
-  IpoptSolver warm({{"warm_start", std::string("yes")},
+  IpoptSolver warm({{"warm_start", 1},
                     {"warm_start_bound_push", 1e-9},
                     {"warm_start_mult_bound_push", 1e-9},
                     {"mu_init", 1e-8}});

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "model/problem.h"
@@ -71,7 +72,7 @@ TEST(Registry, KnowsTheNativeQpSolversByName) {
     EXPECT_FALSE(s->Supports(model::ProblemType::kNLP));
   }
   EXPECT_THROW(MakeSolver("pdas", {{"no_such_option", 1}}), std::invalid_argument);
-  EXPECT_NO_THROW(MakeSolver("pdas", {{"warm_start", 0}, {"max_iter", 20}}));
+  EXPECT_NO_THROW(MakeSolver("pdas", {{"warm_start", 0}, {"max_iterations", 20}}));
 }
 
 TEST(Registry, AutoPicksByProblemTypeAndSize) {
@@ -161,6 +162,135 @@ TEST(Registry, AutoReportsThePdasFallback) {
   model::Solution s;
   EXPECT_EQ(solver->Solve(p, &s), model::SolveStatus::kPrimalInfeasible);
   EXPECT_STREQ(s.backend, "pdas(sparse)");
+}
+
+
+// Every back-end takes the common options under one name and type.
+TEST(Registry, EveryBackEndTakesTheCommonOptions) {
+  model::Problem p;
+  const auto x = p.AddVariables("x", 2);
+  p.AddQuadraticCost("distance", {x}, Identity(2), -Eigen::Vector2d(1, 2));
+  model::SparseMatrix a = Eigen::RowVector2d(1, 1).sparseView();
+  p.AddLinearConstraint("sum", {x}, a, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1));
+  for (const auto& name : SolverNames()) {
+    SCOPED_TRACE(name);
+    auto solver = MakeSolver(name, {{"tolerance", 1e-7},
+                                    {"max_iterations", 100},
+                                    {"time_limit_s", 10.0},
+                                    {"warm_start", 1}});
+    model::Solution s;
+    EXPECT_EQ(solver->Solve(p, &s), model::SolveStatus::kSolved);
+    EXPECT_LE((s.x - Eigen::Vector2d(0, 1)).norm(), 1e-6);
+    EXPECT_NE(std::string(s.message), "");
+    // Same type everywhere: warm_start is an int 0/1, never "yes".
+    EXPECT_THROW(MakeSolver(name, {{"warm_start", std::string("yes")}}), std::invalid_argument);
+    EXPECT_THROW(MakeSolver(name, {{"max_iterations", 2.5}}), std::invalid_argument);
+    EXPECT_THROW(MakeSolver(name, {{"tolerance", std::string("tight")}}), std::invalid_argument);
+    EXPECT_THROW(MakeSolver(name, {{"time_limit_s", -1.0}}), std::invalid_argument);
+  }
+}
+
+std::string ErrorOf(const std::string& name, const model::SolverOptions& options) {
+  try {
+    MakeSolver(name, options);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// auto checks every option when it is made, not at its first Solve.
+TEST(Registry, AutoChecksEveryOptionWhenMade) {
+  EXPECT_NE(ErrorOf("auto", {{"tolerence", 1e-6}}).find("tolerence"), std::string::npos);
+  EXPECT_NE(ErrorOf("auto", {{"warm_start", std::string("yes")}}).find("warm_start"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("auto", {{"ipopt.no_such_option", 1}}).find("no_such_option"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("auto", {{"nope.tolerance", 1e-6}}).find("<back-end>.<option>"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("auto", {{"ipopt.", 1}}).find("ipopt."), std::string::npos);
+  if (SolverNames().size() <= 2) return;
+  // A back-end's own option, unscoped, reaches back-ends that do not know it.
+  const std::string unscoped = ErrorOf("auto", {{"eps_rel", 0.0}});
+  EXPECT_NE(unscoped.find("eps_rel"), std::string::npos) << unscoped;
+  EXPECT_NE(unscoped.find("<back-end>.<option>"), std::string::npos) << unscoped;
+  EXPECT_EQ(ErrorOf("auto", {{"sparse.eps_rel", 0.0},
+                             {"pdas.max_iterations", 50},
+                             {"dense.tolerance", 1e-8},
+                             {"ipopt.acceptable_tol", 1e-6},
+                             {"tolerance", 1e-7}}),
+            "");
+  EXPECT_NE(ErrorOf("auto", {{"pdas.max_iterations", 0}}).find("pdas"), std::string::npos);
+  // Ipopt's own name and the common one for the same setting: refused.
+  EXPECT_NE(ErrorOf("auto", {{"tolerance", 1e-7}, {"ipopt.tol", 1e-9}}).find("'tol'"),
+            std::string::npos);
+}
+
+// A QP auto gives to pdas (bounds only besides one row, n > 60).
+void BuildBoxQp(model::Problem* p, int n) {
+  const auto x = p->AddVariables("x", n);
+  p->AddQuadraticCost("c", {x}, Identity(n), -Eigen::VectorXd::LinSpaced(n, -3, 3));
+  p->SetVariableBounds(x, -Eigen::VectorXd::Ones(n), Eigen::VectorXd::Ones(n));
+  model::SparseMatrix sum(1, n);
+  for (int j = 0; j < n; ++j) sum.insert(0, j) = 1.0;
+  p->AddLinearConstraint("sum", {x}, sum, Eigen::VectorXd::Constant(1, -1.0),
+                         Eigen::VectorXd::Constant(1, 1.0));
+}
+
+// Scoped options reach only their back-end; the solution says why auto chose it.
+TEST(Registry, AutoScopesOptionsAndSaysWhy) {
+  if (SolverNames().size() <= 2) GTEST_SKIP() << "built without the qp solvers";
+  const int n = kAutoDenseMaxVariables + 20;
+  model::Problem p;
+  BuildBoxQp(&p, n);
+  ASSERT_STREQ(AutoSolverName(p), "pdas");
+  model::Solution s;
+  auto plain = MakeSolver("auto");
+  ASSERT_EQ(plain->Solve(p, &s), model::SolveStatus::kSolved);
+  EXPECT_STREQ(s.backend, "pdas");
+  const int pdas_iterations = s.iterations;
+  ASSERT_GT(pdas_iterations, 1);
+  const std::string why = s.selection;
+  EXPECT_NE(why.find("dense: no (n = 80 > 60)"), std::string::npos) << why;
+  EXPECT_NE(why.find("pdas: chosen"), std::string::npos) << why;
+  EXPECT_NE(why.find("-> pdas: solved"), std::string::npos) << why;
+
+  // pdas limited to one iteration: its fallback answers, and says so; the
+  // same limit scoped to dense changes nothing here.
+  auto limited = MakeSolver("auto", {{"pdas.max_iterations", 1}});
+  model::Solution f;
+  ASSERT_EQ(limited->Solve(p, &f), model::SolveStatus::kSolved);
+  EXPECT_STREQ(f.backend, "pdas(sparse)");
+  EXPECT_NE(std::string(f.message).find("fell back to sparse"), std::string::npos) << f.message;
+  EXPECT_NE(std::string(f.selection).find("-> pdas(sparse): solved"), std::string::npos)
+      << f.selection;
+  auto other = MakeSolver("auto", {{"dense.max_iterations", 1}});
+  model::Solution d;
+  ASSERT_EQ(other->Solve(p, &d), model::SolveStatus::kSolved);
+  EXPECT_STREQ(d.backend, "pdas");
+  EXPECT_EQ(d.iterations, pdas_iterations);
+
+  // A scoped value wins over the unscoped one for its back-end.
+  auto both = MakeSolver("auto", {{"max_iterations", 1}, {"pdas.max_iterations", 50}});
+  ASSERT_EQ(both->Solve(p, &d), model::SolveStatus::kSolved);
+  EXPECT_STREQ(d.backend, "pdas");
+}
+
+// The message names the limit that stopped a back-end.
+TEST(Registry, MessageSaysWhyTheSolveStopped) {
+  if (SolverNames().size() <= 2) GTEST_SKIP() << "built without the qp solvers";
+  model::Problem p;
+  BuildBoxQp(&p, 30);
+  for (const char* name : {"sparse", "ipopt"}) {
+    SCOPED_TRACE(name);
+    auto solver = MakeSolver(name, {{"max_iterations", 1}});
+    model::Solution s;
+    EXPECT_EQ(solver->Solve(p, &s), model::SolveStatus::kIterationLimit);
+    EXPECT_NE(std::string(s.message).find(std::string(name) == "ipopt" ? "max_iter = 1"
+                                                                      : "max_iterations = 1"),
+              std::string::npos)
+        << s.message;
+  }
 }
 
 }  // namespace

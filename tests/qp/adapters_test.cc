@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "model/problem.h"
 #include "qp/qp_problem.h"
@@ -77,10 +79,24 @@ TEST_P(Adapter, ResolvesAfterValueChangesAndStructureChanges) {
 
 TEST_P(Adapter, ChecksOptions) {
   EXPECT_THROW(Make({{"no_such_option", 1}}), std::invalid_argument);
-  EXPECT_THROW(Make({{"eps_abs", std::string("tight")}}), std::invalid_argument);
-  EXPECT_THROW(Make({{"eps_abs", -1.0}}), std::invalid_argument);
-  EXPECT_THROW(Make({{"max_iter", 2.5}}), std::invalid_argument);
-  EXPECT_NO_THROW(Make({{"eps_abs", 1e-8}, {"max_iter", 50}, {"time_limit_s", 1}}));
+  EXPECT_THROW(Make({{"tolerance", std::string("tight")}}), std::invalid_argument);
+  EXPECT_THROW(Make({{"tolerance", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(Make({{"max_iterations", 2.5}}), std::invalid_argument);
+  EXPECT_THROW(Make({{"warm_start", std::string("yes")}}), std::invalid_argument);
+  EXPECT_NO_THROW(Make({{"tolerance", 1e-8}, {"max_iterations", 50}, {"time_limit_s", 1},
+                        {"warm_start", 0}}));
+  // The former names are errors that name the new ones.
+  for (const auto& [old_name, new_name] :
+       {std::pair<const char*, const char*>{"eps_abs", "tolerance"}, {"max_iter", "max_iterations"}}) {
+    try {
+      Make({{old_name, 1}});
+      ADD_FAILURE() << old_name << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("use '") + new_name + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST_P(Adapter, RejectsNonConvexWithAMessage) {

@@ -267,7 +267,7 @@ TEST(PdasAdapter, BackendNamesTheFallback) {
   EXPECT_EQ(PdasFallbacks(*solver), 1);
   EXPECT_EQ(PdasFallbacks(*MakeSparseSolver()), 0);
   EXPECT_THROW(MakePdasSolver({{"pivot_delta", 0.0}}), std::invalid_argument);
-  EXPECT_THROW(MakePdasSolver({{"max_iter", 0}}), std::invalid_argument);
+  EXPECT_THROW(MakePdasSolver({{"max_iterations", 0}}), std::invalid_argument);
   EXPECT_NE(PdasSolverOptions().Describe().find("refinement_iterations"), std::string::npos);
 }
 
