@@ -22,14 +22,6 @@ std::unique_ptr<model::Solver> MakeConcrete(const std::string& name,
   return nullptr;
 }
 
-// The back-ends "auto" may pick.
-std::vector<std::string> AutoCandidates() {
-#ifdef STEPLAB_HAVE_QP
-  return {"dense", "pdas", "sparse", "ipopt"};
-#else
-  return {"ipopt"};
-#endif
-}
 
 // The rule of AutoSolverName; with `why`, also the reason for each back-end
 // considered, appended there (fixed storage, no allocation).
@@ -158,6 +150,24 @@ class AutoSolver : public model::Solver {
 };
 
 }  // namespace
+
+std::vector<std::string> AutoCandidates() {
+#ifdef STEPLAB_HAVE_QP
+  return {"dense", "pdas", "sparse", "ipopt"};
+#else
+  return {"ipopt"};
+#endif
+}
+
+const model::OptionTable* OptionTableFor(const std::string& name) {
+  if (name == "ipopt") return &ipopt::IpoptSolver::Options();
+#ifdef STEPLAB_HAVE_QP
+  if (name == "sparse") return &qp::SparseSolverOptions();
+  if (name == "dense") return &qp::DenseSolverOptions();
+  if (name == "pdas") return &qp::PdasSolverOptions();
+#endif
+  return nullptr;
+}
 
 const char* AutoSolverName(const model::Problem& problem) { return Choose(problem, nullptr, 0); }
 

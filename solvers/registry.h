@@ -54,6 +54,13 @@ inline constexpr double kAutoPdasMaxRowsPerVariable = 0.1;
 std::unique_ptr<model::Solver> MakeSolver(const std::string& name,
                                           const model::SolverOptions& options = {});
 
+// The option table of a concrete back-end ("ipopt", "sparse", "dense",
+// "pdas"; nullptr for "auto" and unknown names): names, types, defaults.
+const model::OptionTable* OptionTableFor(const std::string& name);
+
+// The back-ends "auto" may pick, in the order its rule considers them.
+std::vector<std::string> AutoCandidates();
+
 // The known names, "auto" last.
 std::vector<std::string> SolverNames();
 
