@@ -288,7 +288,7 @@ const char kFooter[] =
     "  tolerance=E       absolute tolerance on primal, dual residual and gap (default: --eps)\n"
     "  max_iterations=N  the back-end's iteration limit\n"
     "  time_limit_s=S    wall-time limit per solve in seconds, 0 = none (default: --time-limit)\n"
-    "  warm_start=0|1    start from the previous solution (with --warm)\n"
+    "  warm_start=0|1    start from the previous solution (default 1 with --warm)\n"
     "With --solver auto, KEY may be scoped to one back-end: pdas.max_iterations=50.\n"
     "Times are wall-clock seconds of the solve call (lowering and set-up included).";
 
@@ -349,6 +349,8 @@ void AddSolveQpCommand(CLI::App& app) {
           "--time-limit and --option time_limit_s both given, expected one of them");
     if (cfg.options.count("tolerance") == 0) cfg.options["tolerance"] = args->eps;
     if (cfg.options.count("time_limit_s") == 0) cfg.options["time_limit_s"] = args->time_limit_s;
+    // A chain is warm-started as a controller does (unless told otherwise).
+    if (cfg.warm && cfg.options.count("warm_start") == 0) cfg.options["warm_start"] = 1;
     try {
       solvers::MakeSolver(cfg.solver, cfg.options);  // every option checked before any work
     } catch (const std::invalid_argument& e) {

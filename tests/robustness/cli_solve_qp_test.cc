@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <functional>
 #include <ostream>
+#include <sstream>
+#include <utility>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -263,6 +266,27 @@ TEST(SolveQp, BadFlagsAndPaths) {
       {"time_limit_negative", good, {"--time-limit", "-1"}, {"--time-limit"}},
       {"time_limit_nan", good, {"--time-limit", "nan"}, {"--time-limit"}},
       {"missing_file", dir + "/missing.mat", {}, {"missing.mat"}},
+      // --option KEY=VALUE, typed and checked by the back-end's table.
+      {"option_no_value", good, {"--option", "tolerance"}, {"--option 'tolerance'", "KEY=VALUE"}},
+      {"option_unknown", good, {"--option", "tolerence=1e-8"}, {"tolerence", "known: tolerance"}},
+      {"option_old_name", good, {"--option", "eps_abs=1e-8"}, {"eps_abs", "use 'tolerance'"}},
+      {"option_not_an_int", good, {"--solver", "pdas", "--option", "max_iterations=2.5"},
+       {"max_iterations", "expects an int"}},
+      {"option_out_of_range", good, {"--solver", "dense", "--option", "tolerance=2"},
+       {"tolerance", "out of range"}},
+      {"option_twice", good, {"--option", "max_iterations=3", "--option", "max_iterations=4"},
+       {"max_iterations", "given twice"}},
+      {"option_warm_start_yes", good, {"--solver", "ipopt", "--option", "warm_start=yes"},
+       {"warm_start", "expects an int"}},
+      {"option_bad_scope", good, {"--solver", "auto", "--option", "nope.tolerance=1e-8"},
+       {"nope.tolerance", "<back-end>.<option>"}},
+      {"option_unscoped_specific", good, {"--solver", "auto", "--option", "eps_rel=0"},
+       {"eps_rel", "<back-end>.<option>"}},
+      {"option_ipopt_unknown", good, {"--solver", "ipopt", "--option", "no_such_option=1"},
+       {"no_such_option"}},
+      {"time_limit_twice", good, {"--time-limit", "1", "--option", "time_limit_s=2"},
+       {"--time-limit", "time_limit_s"}},
+      {"repeat_zero", good, {"--repeat", "0"}, {"--repeat"}},
       {"empty_dir", dir + "/empty_dir", {}, {"empty_dir", "expected a directory with .mat"}},
   };
   for (const Case& c : cases) {
@@ -271,6 +295,128 @@ TEST(SolveQp, BadFlagsAndPaths) {
     std::filesystem::create_directories(run_dir);
     ExpectSolveQpRejects(c.path, c.extra, c.fragments, run_dir);
   }
+}
+
+// The tokens of the table row of `name` in solve-qp's stdout (empty if none).
+std::vector<std::string> RowOf(const std::string& out, const std::string& name) {
+  std::istringstream lines(out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string t; words >> t;) w.push_back(t);
+    if (!w.empty() && w[0] == name) return w;
+  }
+  return {};
+}
+
+// Columns of a row: name n m status iter primal dual gap objective time_s ok ...
+constexpr int kStatus = 3, kObjective = 8, kTime = 9, kOk = 10;
+
+// Files of one structure (A1, A2, A3: new q and bounds) and one of another
+// (B: row 0 without x1).
+void WriteChain(const std::string& dir) {
+  WriteMatQp(dir + "/A1.mat", MatQp{});
+  MatQp a2;
+  a2.q.values = {1, -1};
+  WriteMatQp(dir + "/A2.mat", a2);
+  MatQp a3;
+  a3.l.values[1] = 3;
+  WriteMatQp(dir + "/A3.mat", a3);
+  MatQp b;
+  b.A = {"A", 3, 2, {0, 1, 2}, {0, 2, 3}, {10, 1, 1}};
+  WriteMatQp(dir + "/B.mat", b);
+}
+
+// --warm: the files in the order given, one solver, each started from the
+// previous solution; the answers are those of cold solves.
+TEST(SolveQp, WarmChainIsSolvedInFileOrderFromThePreviousSolution) {
+  const std::string dir = FreshDir("solve_qp_warm");
+  WriteChain(dir);
+  const std::vector<std::string> files = {dir + "/A1.mat", dir + "/A2.mat", dir + "/B.mat",
+                                          dir + "/A3.mat"};
+  for (const char* solver : {"dense", "pdas", "sparse", "ipopt", "auto"}) {
+    SCOPED_TRACE(solver);
+    std::vector<std::string> warm = {"solve-qp"}, cold = {"solve-qp"};
+    warm.insert(warm.end(), files.begin(), files.end());
+    cold.insert(cold.end(), files.begin(), files.end());
+    for (auto* v : {&warm, &cold}) v->insert(v->end(), {"--solver", solver});
+    warm.push_back("--warm");
+    const ProcessResult w = RunSteplab(warm, dir), c = RunSteplab(cold, dir);
+    ASSERT_EQ(w.exit_status, 0) << w.err;
+    ASSERT_EQ(c.exit_status, 0) << c.err;
+    const std::vector<std::pair<const char*, const char*>> expected = {
+        {"A1", "cold"}, {"A2", "warm"}, {"B", "cold"}, {"A3", "cold"}};
+    for (const auto& [name, start] : expected) {
+      SCOPED_TRACE(name);
+      const auto rw = RowOf(w.out, name), rc = RowOf(c.out, name);
+      ASSERT_GT(rw.size(), static_cast<size_t>(kOk + 1)) << w.out;
+      ASSERT_GT(rc.size(), static_cast<size_t>(kOk)) << c.out;
+      EXPECT_EQ(rw[kStatus], "solved");
+      EXPECT_EQ(rw[kOk], "yes");
+      EXPECT_EQ(rw[kOk + 1], start);
+      const double fw = std::stod(rw[kObjective]), fc = std::stod(rc[kObjective]);
+      EXPECT_NEAR(fw, fc, 1e-6 * std::max(1.0, std::abs(fc)));
+    }
+    // In file order: A1 before A2 before B before A3.
+    EXPECT_LT(w.out.find("A1 "), w.out.find("A2 "));
+    EXPECT_LT(w.out.find("A2 "), w.out.find("B "));
+    EXPECT_LT(w.out.find("B "), w.out.find("A3 "));
+    EXPECT_NE(w.out.find("total: 4 / 4 solved"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("warm chain"), std::string::npos) << w.out;
+  }
+}
+
+// A bad file anywhere in a chain stops it before any output.
+TEST(SolveQp, WarmChainWithABadFileIsBadInput) {
+  const std::string dir = FreshDir("solve_qp_warm_bad");
+  WriteChain(dir);
+  MatQp bad;
+  bad.l.values[1] = 60;  // l > u
+  WriteMatQp(dir + "/BAD.mat", bad);
+  const std::string json = dir + "/result.json";
+  const ProcessResult r = RunSteplab(
+      {"solve-qp", dir + "/A1.mat", dir + "/BAD.mat", "--warm", "--json", json}, dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("BAD.mat"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(std::filesystem::exists(json));
+}
+
+// --repeat: the median time and its extremes, in order; --option reaches the
+// back-end (an iteration limit of 1 stops the interior point).
+TEST(SolveQp, RepeatReportsMedianMinMaxAndOptionsReachTheBackEnd) {
+  const std::string dir = FreshDir("solve_qp_repeat");
+  WriteMatQp(dir + "/A1.mat", MatQp{});
+  const ProcessResult r = RunSteplab({"solve-qp", dir + "/A1.mat", "--repeat", "3"}, dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const auto row = RowOf(r.out, "A1");
+  ASSERT_GE(row.size(), static_cast<size_t>(kOk + 3)) << r.out;
+  const double median = std::stod(row[kTime]), lo = std::stod(row[kOk + 1]),
+               hi = std::stod(row[kOk + 2]);
+  EXPECT_LE(lo, median);
+  EXPECT_LE(median, hi);
+  EXPECT_NE(r.out.find("min_s"), std::string::npos);
+
+  const ProcessResult limited =
+      RunSteplab({"solve-qp", dir + "/A1.mat", "--option", "max_iterations=1"}, dir);
+  ASSERT_EQ(limited.exit_status, 0) << limited.err;
+  EXPECT_EQ(RowOf(limited.out, "A1")[kStatus], "iteration_limit") << limited.out;
+  // Scoped under auto: only the named back-end's limit (dense here).
+  const ProcessResult scoped = RunSteplab(
+      {"solve-qp", dir + "/A1.mat", "--solver", "auto", "--option", "pdas.max_iterations=1"},
+      dir);
+  ASSERT_EQ(scoped.exit_status, 0) << scoped.err;
+  EXPECT_EQ(RowOf(scoped.out, "A1")[kStatus], "solved") << scoped.out;
+  EXPECT_EQ(RowOf(scoped.out, "A1").back(), "dense") << scoped.out;
+}
+
+TEST(SolveQp, HelpExplainsOptionsAndUnits) {
+  const ProcessResult r = RunSteplab({"solve-qp", "--help"}, FreshDir("solve_qp_help"));
+  EXPECT_EQ(r.exit_status, 0);
+  for (const char* f : {"--option", "--repeat", "--warm", "seconds", "tolerance=",
+                        "pdas.max_iterations"})
+    EXPECT_NE(r.out.find(f), std::string::npos) << f << " not in\n" << r.out;
 }
 
 }  // namespace
