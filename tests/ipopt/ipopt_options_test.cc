@@ -77,6 +77,21 @@ TEST(IpoptOptions, ToleranceBoundsTheResiduals) {
   }
 }
 
+// time_limit_s is a wall-time limit checked after each iteration (1 ns:
+// exceeded by the first one, whatever the machine's speed).
+TEST(IpoptOptions, TimeLimitStopsIpoptWithTimeLimit) {
+  model::Problem p;
+  examples::hs071::AddHs071(&p);
+  IpoptSolver solver({{"time_limit_s", 1e-9}});
+  model::Solution s;
+  EXPECT_EQ(solver.Solve(p, &s), SolveStatus::kTimeLimit);
+  EXPECT_STREQ(s.solver_status, "Maximum_WallTime_Exceeded");
+  EXPECT_NE(std::string(s.message).find("time_limit_s = 1e-09"), std::string::npos) << s.message;
+  // The same solver without the limit reached solves (no state left behind).
+  IpoptSolver unlimited;
+  EXPECT_EQ(unlimited.Solve(p, &s), SolveStatus::kSolved);
+}
+
 TEST(IpoptOptions, MaxIterationsStopsIpopt) {
   model::Problem p;
   examples::hs071::AddHs071(&p);
