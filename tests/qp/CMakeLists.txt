@@ -4,7 +4,7 @@ target_link_libraries(test_qp_mat_io PRIVATE ${MATIO_LIBRARY})
 steplab_add_test(NAME test_qp_solvers SOURCES solvers_test.cc DEPS steplab::qp)
 steplab_add_test(NAME test_qp_adapters SOURCES adapters_test.cc DEPS steplab::qp)
 # Counts allocations (tests/common/counting_malloc.h): its own executable.
-steplab_add_test(NAME test_qp_allocation SOURCES allocation_test.cc DEPS steplab::qp)
+steplab_add_test(NAME test_qp_allocation SOURCES allocation_test.cc DEPS steplab::qp steplab::solvers)
 steplab_wrap_malloc(test_qp_allocation)
 steplab_add_test(NAME test_qp_maros_meszaros SOURCES maros_meszaros_test.cc DEPS steplab::qp)
 steplab_add_test(NAME test_qp_dense_warm_start SOURCES dense_warm_start_test.cc DEPS steplab::qp)

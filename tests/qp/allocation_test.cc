@@ -9,6 +9,7 @@
 #include "qp/primal_dual_active_set_solver.h"
 #include "qp/qp_problem.h"
 #include "qp/qp_solvers.h"
+#include "solvers/registry.h"
 #include "qp/sparse_ipm_solver.h"
 #include "counting_malloc.h"
 #include "test_problems.h"
@@ -163,8 +164,11 @@ TEST_P(AdapterAllocation, SecondTickAllocatesNothing) {
   model::Problem p;
   BuildProblemFromQp(testing::RandomQp(10, 6, 10, 1), &p);
   const std::string name = GetParam();
-  auto solver = name == "sparse" ? MakeSparseSolver()
-                                 : (name == "dense" ? MakeDenseSolver() : MakePdasSolver());
+  // "auto": its choice, reasons and the back-end's message are written into
+  // the solution's fixed buffers every solve.
+  auto solver = name == "auto"     ? solvers::MakeSolver("auto")
+                : name == "sparse" ? MakeSparseSolver()
+                                   : (name == "dense" ? MakeDenseSolver() : MakePdasSolver());
   model::Solution sol;
   ASSERT_EQ(solver->Solve(p, &sol), model::SolveStatus::kSolved);
   Eigen::VectorXd& upper = p.linear_constraint("rows").mutable_upper();
@@ -173,7 +177,8 @@ TEST_P(AdapterAllocation, SecondTickAllocatesNothing) {
   EXPECT_EQ(sol.status, model::SolveStatus::kSolved);
 }
 
-INSTANTIATE_TEST_SUITE_P(Qp, AdapterAllocation, ::testing::Values("sparse", "dense", "pdas"));
+INSTANTIATE_TEST_SUITE_P(Qp, AdapterAllocation,
+                         ::testing::Values("sparse", "dense", "pdas", "auto"));
 
 }  // namespace
 }  // namespace steplab::qp
