@@ -45,15 +45,15 @@ Outcome Run(const scenario::Scenario& sc, const walk::FootstepPlan& nominal,
     const int C = s.control_samples();
     model::SparseMatrix I(2 * C, 2 * C);
     I.setIdentity();
-    p.AddLinearConstraint("zmp_velocity_limit", {b.zmp_velocity_x, b.zmp_velocity_y}, I,
-                          Eigen::VectorXd::Constant(2 * C, -2 * v_max),
-                          Eigen::VectorXd::Constant(2 * C, 2 * v_max));
+    // The term is the user's: keep the reference (its address is stable).
+    model::LinearConstraint* limit = &p.AddLinearConstraint(
+        "zmp_velocity_limit", {b.zmp_velocity_x, b.zmp_velocity_y}, I,
+        Eigen::VectorXd::Constant(2 * C, -2 * v_max), Eigen::VectorXd::Constant(2 * C, 2 * v_max));
     const double t0 = nominal.steps[0].t_impact_s;
-    controller.SetTickHook([v_max, t0](const ismpc::IsmpcController& c, model::Problem& problem) {
+    controller.SetTickHook([v_max, t0, limit](const ismpc::IsmpcController& c, model::Problem&) {
       const double v = c.state().t_s < t0 + 1.0 ? 2 * v_max : v_max;
-      model::LinearConstraint& limit = problem.linear_constraint("zmp_velocity_limit");
-      limit.mutable_lower().setConstant(-v);  // in place: no allocation
-      limit.mutable_upper().setConstant(v);
+      limit->mutable_lower().setConstant(-v);  // in place: no allocation
+      limit->mutable_upper().setConstant(v);
     });
   }
   sim::SimulationConfig config;

@@ -219,7 +219,7 @@ void StepAdapter::Update(const StepAdapterInput& in) {
   const Eigen::Vector2d& a2 = settings_.weight_offset;
   const double a3 = settings_.weight_timing;
   const double sigma_nom = std::exp(omega_ * t_nom);
-  Eigen::VectorXd& q = cost_->mutable_linear();
+  auto q = cost_->mutable_linear();
   q(0) = -2 * a1.x() * r_nom.x();
   q(1) = -2 * a1.y() * r_nom.y();
   q(2) = -2 * a2.x() * gamma_nom.x();

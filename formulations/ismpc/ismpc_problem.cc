@@ -13,6 +13,9 @@ using model::kInfinity;
 using model::SparseMatrix;
 using Triplets = std::vector<Eigen::Triplet<double, int>>;
 
+// The owner named when a user reaches for one of the formulation's terms.
+constexpr const char* kOwner = "the IS-MPC formulation (IsmpcProblem)";
+
 SparseMatrix FromPattern(int rows, int cols, const Triplets& t) {
   SparseMatrix A(rows, cols);
   A.setFromTriplets(t.begin(), t.end());
@@ -116,9 +119,10 @@ IsmpcProblem::IsmpcProblem(const IsmpcProblemConfig& config) : config_(config) {
     v_guess_x_.resize(C);
     v_guess_y_.resize(C);
     BuildOffsetStructure();
-    return;
+  } else {
+    BuildStructure();
   }
-  BuildStructure();
+  problem_.SealTerms(kOwner);
 }
 
 void IsmpcProblem::AddFootstepCost() {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "model/fixed_size_ref.h"
 #include "model/qp_data.h"
 #include "model/variable_block.h"
 
@@ -33,6 +34,9 @@ class LinearConstraint {
                    Eigen::VectorXd lower, Eigen::VectorXd upper);
 
   const std::string& name() const { return name_; }
+  // Who owns the term's values: empty for a user's term, else the owner
+  // given to Problem::SealTerms (a formulation).
+  const std::string& owner() const { return owner_; }
   int rows() const { return static_cast<int>(A_.rows()); }
   int local_cols() const { return static_cast<int>(A_.cols()); }
   const std::vector<BlockId>& blocks() const { return blocks_; }
@@ -66,14 +70,17 @@ class LinearConstraint {
   // Takes any contiguous vector (VectorXd, Vector2d, a segment, a Map)
   // without a temporary copy, so that a tick's update does not allocate.
   void SetBounds(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper);
-  // Mark the bounds changed (see change tracking above); no checks.
-  Eigen::VectorXd& mutable_lower() {
+  // The bounds in place, marked changed (see change tracking above). A
+  // fixed-size view (fixed_size_ref.h): assigning a vector of another size
+  // than rows() throws std::invalid_argument; l ≤ u and NaN are not checked
+  // here (the back-ends reject NaN when they solve).
+  FixedSizeRef mutable_lower() {
     bounds_changed_ = true;
-    return lower_;
+    return FixedSizeRef(&lower_, "linear constraint", &name_, "lower bounds");
   }
-  Eigen::VectorXd& mutable_upper() {
+  FixedSizeRef mutable_upper() {
     bounds_changed_ = true;
-    return upper_;
+    return FixedSizeRef(&upper_, "linear constraint", &name_, "upper bounds");
   }
   void MarkBoundsChanged() { bounds_changed_ = true; }
 
@@ -83,6 +90,7 @@ class LinearConstraint {
  private:
   friend class Problem;  // reads and clears the change marks in LowerToQp
   std::string name_;
+  std::string owner_;  // Problem::SealTerms
   std::vector<BlockId> blocks_;
   std::vector<int> block_columns_;
   SparseMatrix A_;

@@ -215,16 +215,48 @@ void Problem::AddNonlinearCost(std::shared_ptr<NonlinearCost> term) {
   structure_version_ = NextStructureVersion();
 }
 
-LinearConstraint& Problem::linear_constraint(const std::string& name) {
-  for (auto& c : linear_)
+namespace {
+template <typename Term>
+void RefuseSealed(const Term& term, const char* kind) {
+  if (term.owner().empty()) return;
+  throw std::logic_error(std::string(kind) + " '" + term.name() + "' belongs to " +
+                         term.owner() +
+                         ", which writes its values every tick: it cannot be written through "
+                         "Problem (read it through a const Problem&; add your own term and "
+                         "keep the reference AddLinearConstraint/AddQuadraticCost returns)");
+}
+}  // namespace
+
+const LinearConstraint& Problem::linear_constraint(const std::string& name) const {
+  for (const auto& c : linear_)
     if (c->name() == name) return *c;
   throw std::invalid_argument("unknown linear constraint '" + name + "'");
 }
 
-QuadraticCost& Problem::quadratic_cost(const std::string& name) {
-  for (auto& c : costs_)
+const QuadraticCost& Problem::quadratic_cost(const std::string& name) const {
+  for (const auto& c : costs_)
     if (c->name() == name) return *c;
   throw std::invalid_argument("unknown quadratic cost '" + name + "'");
+}
+
+LinearConstraint& Problem::linear_constraint(const std::string& name) {
+  const LinearConstraint& c = static_cast<const Problem&>(*this).linear_constraint(name);
+  RefuseSealed(c, "linear constraint");
+  return const_cast<LinearConstraint&>(c);
+}
+
+QuadraticCost& Problem::quadratic_cost(const std::string& name) {
+  const QuadraticCost& c = static_cast<const Problem&>(*this).quadratic_cost(name);
+  RefuseSealed(c, "quadratic cost");
+  return const_cast<QuadraticCost&>(c);
+}
+
+void Problem::SealTerms(const std::string& owner) {
+  if (owner.empty()) throw std::invalid_argument("SealTerms: empty owner");
+  for (auto& c : linear_)
+    if (c->owner_.empty()) c->owner_ = owner;
+  for (auto& c : costs_)
+    if (c->owner_.empty()) c->owner_ = owner;
 }
 
 int Problem::linear_row_offset(const std::string& name) const {

@@ -5,8 +5,8 @@
 //   model::Problem p;
 //   auto u = p.AddVariables("zmp_velocity", C);
 //   p.AddQuadraticCost("effort", {u}, I, q);
-//   p.AddLinearConstraint("stability", {u}, a_row, rhs, rhs);
-//   ... each tick: p.linear_constraint("stability").SetBounds(b, b);
+//   auto& stability = p.AddLinearConstraint("stability", {u}, a_row, rhs, rhs);
+//   ... each tick: stability.SetBounds(b, b);  (the reference is stable)
 //
 // Two views of the same problem serve the back-ends:
 //  * LowerToQp(): the standard sparse QP (qp_data.h), for LP/QP problems;
@@ -75,8 +75,25 @@ class Problem {
   void AddNonlinearConstraint(std::shared_ptr<NonlinearConstraint> term);
   void AddNonlinearCost(std::shared_ptr<NonlinearCost> term);
 
+  // Lookups by name (a linear search; the name's string may allocate: keep
+  // the reference AddLinearConstraint / AddQuadraticCost returned instead of
+  // looking a term up every tick, its address is stable). The non-const
+  // ones throw std::invalid_argument for an unknown name and
+  // std::logic_error for a sealed term (below); the const ones read any.
   LinearConstraint& linear_constraint(const std::string& name);
   QuadraticCost& quadratic_cost(const std::string& name);
+  const LinearConstraint& linear_constraint(const std::string& name) const;
+  const QuadraticCost& quadratic_cost(const std::string& name) const;
+
+  // ---- ownership -------------------------------------------------------
+  // Marks every linear constraint and quadratic cost present and not yet
+  // sealed as owned by `owner` (e.g. "the IS-MPC formulation (IsmpcProblem)").
+  // A formulation calls it after building its terms: it keeps its own
+  // pointers and writes their values every tick; anyone else gets them only
+  // read-only (the const lookups, the index accessors), so that a user term
+  // added later cannot be confused with, or overwrite, the formulation's.
+  // Terms added after the call are not sealed (they are the user's).
+  void SealTerms(const std::string& owner);
   int num_linear_constraints() const { return static_cast<int>(linear_.size()); }
   const LinearConstraint& linear_constraint(int i) const { return *linear_[i]; }
   int num_quadratic_costs() const { return static_cast<int>(costs_.size()); }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "model/fixed_size_ref.h"
 #include "model/qp_data.h"
 #include "model/variable_block.h"
 
@@ -29,6 +30,7 @@ class QuadraticCost {
                 Eigen::VectorXd q, double c);
 
   const std::string& name() const { return name_; }
+  const std::string& owner() const { return owner_; }  // as LinearConstraint::owner
   int local_cols() const { return static_cast<int>(q_.size()); }
   const std::vector<BlockId>& blocks() const { return blocks_; }
   int block_column(int k) const { return block_columns_[k]; }
@@ -45,9 +47,10 @@ class QuadraticCost {
   }
   // q: any contiguous vector, no temporary copy (see LinearConstraint::SetBounds).
   void SetLinear(const Eigen::Ref<const Eigen::VectorXd>& q, double c = 0.0);
-  Eigen::VectorXd& mutable_linear() {
+  // q in place, marked changed; a fixed-size view (fixed_size_ref.h).
+  FixedSizeRef mutable_linear() {
     linear_changed_ = true;
-    return q_;
+    return FixedSizeRef(&q_, "quadratic cost", &name_, "linear term q");
   }
   void set_constant(double c) {
     c_ = c;
@@ -59,6 +62,7 @@ class QuadraticCost {
  private:
   friend class Problem;  // reads and clears the change marks in LowerToQp
   std::string name_;
+  std::string owner_;  // Problem::SealTerms
   std::vector<BlockId> blocks_;
   std::vector<int> block_columns_;
   SparseMatrix P_;

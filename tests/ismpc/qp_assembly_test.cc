@@ -198,5 +198,39 @@ TEST(IsmpcQp, StructureIsFixedAcrossTicks) {
   EXPECT_EQ(lowered.l[lowered.m() - 1], -0.1);
 }
 
+// The formulation's terms are sealed (model::Problem::SealTerms): a user
+// reaching for one by name to write it gets std::logic_error naming it and
+// its owner; reading it through a const Problem works; a user's own term
+// added afterwards stays writable.
+TEST(IsmpcQp, TheFormulationsTermsAreSealed) {
+  for (const Formulation f :
+       {Formulation::kCondensed, Formulation::kSparse, Formulation::kOffset}) {
+    IsmpcProblemConfig config;
+    config.control_samples = 3;
+    config.max_footsteps = 1;
+    config.formulation = f;
+    IsmpcProblem qp(config);
+    model::Problem& p = qp.problem();
+    for (int i = 0; i < p.num_linear_constraints(); ++i) {
+      const std::string name = p.linear_constraint(i).name();
+      try {
+        p.linear_constraint(name);
+        ADD_FAILURE() << name << " is writable (" << ToString(f) << ")";
+      } catch (const std::logic_error& e) {
+        EXPECT_NE(std::string(e.what()).find("IS-MPC formulation"), std::string::npos) << e.what();
+      }
+      EXPECT_EQ(static_cast<const model::Problem&>(p).linear_constraint(name).name(), name);
+    }
+    for (int i = 0; i < p.num_quadratic_costs(); ++i)
+      EXPECT_THROW(p.quadratic_cost(p.quadratic_cost(i).name()), std::logic_error);
+    model::SparseMatrix one(1, 1);
+    one.insert(0, 0) = 1.0;
+    model::LinearConstraint& mine =
+        p.AddLinearConstraint("mine", {qp.blocks().footstep_x}, one, Eigen::VectorXd::Zero(1),
+                              Eigen::VectorXd::Ones(1));
+    EXPECT_EQ(&p.linear_constraint("mine"), &mine);
+  }
+}
+
 }  // namespace
 }  // namespace steplab::ismpc

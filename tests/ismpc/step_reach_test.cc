@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -120,7 +122,7 @@ struct KinematicBounds {
 KinematicBounds Bounds(Formulation f, const SeedTick& t) {
   IsmpcProblem qp(t.Config(f));
   qp.Update(t.Tick());
-  const model::LinearConstraint& kin = qp.problem().linear_constraint("kinematic");
+  const model::LinearConstraint& kin = std::as_const(qp).problem().linear_constraint("kinematic");
   return {kin.lower(), kin.upper()};
 }
 
@@ -280,7 +282,8 @@ TEST(IsmpcStepReach, OnFootstepLandedMovesThePlan) {
   const sim::PlantState state = StandingOn(nominal.steps[stance].position, t_k);
   c.Step(state, &command, nullptr);
   ASSERT_EQ(c.layout().first_adaptable(), stance + 1);
-  const model::LinearConstraint& kin = c.qp().problem().linear_constraint("kinematic");
+  const model::LinearConstraint& kin =
+      std::as_const(c).qp().problem().linear_constraint("kinematic");
   const Eigen::VectorXd lo = kin.lower(), hi = kin.upper();
   const StepReach before = c.reach();
   const Eigen::Vector2d origin_before = c.frame().origin_m;

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
 #include "lowering_fixture.h"
 #include "model/qp_data.h"
@@ -279,6 +281,78 @@ TEST(QpResiduals, AtAKnownSolution) {
       ComputeQpResiduals(qp, Eigen::Vector2d(0.7, 0), Eigen::VectorXd::Constant(1, 0.5));
   EXPECT_NEAR(bad.primal, 0.2, 1e-15);
   EXPECT_NEAR(bad.dual, 0.2, 1e-15);
+}
+
+// Accessors cannot resize: a bounds or linear-term view of the wrong size
+// throws (naming the term) and leaves the term as it was; the right size
+// writes in place and reaches the lowered QP.
+TEST(Accessors, AViewOfTheWrongSizeThrowsAndResizesNothing) {
+  LoweringFixture f;
+  LinearConstraint& l1 = f.p.linear_constraint("L1");  // 2 rows
+  static_assert(!std::is_convertible_v<decltype(l1.mutable_lower()), Eigen::VectorXd&>,
+                "a bounds accessor must not hand out the resizable vector");
+  f.p.LowerToQp();
+  try {
+    l1.mutable_lower() = Eigen::VectorXd(1);
+    ADD_FAILURE() << "a 1-entry assignment to a 2-row constraint was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'L1'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(l1.mutable_upper() = Eigen::VectorXd::Zero(3), std::invalid_argument);
+  EXPECT_THROW(l1.mutable_upper() += Eigen::VectorXd::Zero(3), std::invalid_argument);
+  EXPECT_THROW(l1.mutable_upper()[2] = 1, std::out_of_range);
+  EXPECT_THROW(l1.SetBounds(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)),
+               std::invalid_argument);
+  EXPECT_EQ(l1.lower().size(), 2);
+  EXPECT_EQ(l1.upper().size(), 2);
+  EXPECT_EQ(l1.lower(), Eigen::Vector2d(-1, -kInfinity));
+  EXPECT_EQ(l1.upper(), Eigen::Vector2d(1, 5));
+  QuadraticCost& q1 = f.p.quadratic_cost("Q1");  // 3 local columns
+  EXPECT_THROW(q1.mutable_linear() = Eigen::Vector2d::Zero(), std::invalid_argument);
+  EXPECT_EQ(q1.q(), Eigen::Vector3d(1, 2, 3));
+
+  l1.mutable_upper() = Eigen::Vector2d(3, 4);
+  l1.mutable_lower().setConstant(-2);
+  q1.mutable_linear()[0] = 7;
+  const QpData& qp = f.p.LowerToQp();
+  EXPECT_EQ(qp.u.head(2), Eigen::Vector2d(3, 4));
+  EXPECT_EQ(qp.l.head(2), Eigen::Vector2d(-2, -2));
+  EXPECT_EQ(qp.q[3], 7);  // Q1's c0 is global column 3
+}
+
+// Terms a formulation seals are its own: the non-const name lookups refuse
+// them (std::logic_error naming the term and its owner), the const ones
+// read them, and terms added later stay the user's.
+TEST(Ownership, SealedTermsCannotBeWrittenThroughNameLookups) {
+  LoweringFixture f;
+  f.p.SealTerms("the test formulation");
+  try {
+    f.p.linear_constraint("L1");
+    ADD_FAILURE() << "a sealed term was handed out writable";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'L1'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("belongs to the test formulation"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(f.p.quadratic_cost("Q2"), std::logic_error);
+  EXPECT_THROW(f.p.linear_constraint("missing"), std::invalid_argument);
+  const Problem& read = f.p;
+  EXPECT_EQ(read.linear_constraint("L1").rows(), 2);
+  EXPECT_EQ(read.quadratic_cost("Q2").owner(), "the test formulation");
+
+  LinearConstraint& mine =
+      f.p.AddLinearConstraint("mine", {f.b}, Sparse(Eigen::MatrixXd::Ones(1, 1)),
+                              Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1));
+  EXPECT_TRUE(mine.owner().empty());
+  EXPECT_EQ(&f.p.linear_constraint("mine"), &mine);  // the handle is the term
+  f.p.AddLinearConstraint("more", {f.b}, Sparse(Eigen::MatrixXd::Ones(1, 1)),
+                          Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1));
+  EXPECT_EQ(&f.p.linear_constraint("mine"), &mine);  // stable across additions
+  f.p.SealTerms("a second formulation");            // seals only the unsealed
+  EXPECT_EQ(read.linear_constraint("L1").owner(), "the test formulation");
+  EXPECT_EQ(mine.owner(), "a second formulation");
+  EXPECT_THROW(f.p.SealTerms(""), std::invalid_argument);
 }
 
 }  // namespace

@@ -258,8 +258,8 @@ TEST(ValueRefresh, WritesThroughAKeptPointerNeedAMark) {
   QuadraticCost& q1 = f.p.quadratic_cost("Q1");
   double* a = l1.mutable_values();
   double* h = q1.mutable_hessian_values();
-  Eigen::VectorXd& upper = l1.mutable_upper();
-  Eigen::VectorXd& linear = q1.mutable_linear();
+  auto upper = l1.mutable_upper();  // a view of the storage (fixed_size_ref.h)
+  auto linear = q1.mutable_linear();
   f.p.LowerToQp();
 
   a[0] = 7;       // L1 (0, c0): lowered A(0, 3)

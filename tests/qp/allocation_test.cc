@@ -167,7 +167,7 @@ TEST_P(AdapterAllocation, SecondTickAllocatesNothing) {
                                  : (name == "dense" ? MakeDenseSolver() : MakePdasSolver());
   model::Solution sol;
   ASSERT_EQ(solver->Solve(p, &sol), model::SolveStatus::kSolved);
-  Eigen::VectorXd& upper = p.linear_constraint("rows").mutable_upper();
+  auto upper = p.linear_constraint("rows").mutable_upper();
   upper.array() += 0.05;
   EXPECT_EQ(CountAllocations([&] { solver->Solve(p, &sol); }), 0);
   EXPECT_EQ(sol.status, model::SolveStatus::kSolved);
