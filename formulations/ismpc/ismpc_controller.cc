@@ -328,6 +328,8 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
 
   // The QP.
   tick_.zmp = local.zmp;
+  tick_.com = local.com;
+  tick_.com_velocity = local.com_velocity;
   reach_ = settings_.swing_reach
                ? FirstStepReach(layout_, local_plan_, local.swing, state.t_s, swing_limits_)
                : StepReach();
@@ -355,7 +357,10 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     solver_->SetWarmStartShift(shift_rows_, shift_columns_);  // a hint; used by the dense solver
   }
   previous_first_adaptable_ = layout_.first_adaptable();
-  if (hook_) hook_(*this, qp_.problem());
+  if (hook_) {
+    hook_(*this, qp_.problem());
+    qp_.SyncUserTerms();  // the hook may have set parameters
+  }
   const auto t0 = std::chrono::steady_clock::now();
   model::SolveStatus status = solver_->Solve(qp_.problem(), &solution_);
   if (!model::IsSuccess(status) && tick_.reach.active) {

@@ -116,6 +116,17 @@ class IsmpcController : public sim::Controller {
   IsmpcProblem& qp() { return qp_; }
   const IsmpcProblem& qp() const { return qp_; }
   void SetTickHook(TickHook hook) { hook_ = std::move(hook); }
+  // Formulation-independent extension (ismpc_problem.h, user_constraint.h):
+  // constraints over quantities and parameters, re-synced every tick
+  // without a hook. Set-up only (they add structure).
+  Parameter& AddParameter(const std::string& name, double value) {
+    return qp_.AddParameter(name, value);
+  }
+  UserConstraint& AddLinearConstraint(const std::string& name, const std::vector<Row>& rows,
+                                      Bound lower, Bound upper,
+                                      const UserConstraintOptions& options = {}) {
+    return qp_.AddLinearConstraint(name, rows, std::move(lower), std::move(upper), options);
+  }
   // Called before each solve after the first with the shift maps; none by default.
   const IsmpcSettings& settings() const { return settings_; }
   const walk::FootstepPlan& nominal() const { return nominal_; }

@@ -123,6 +123,32 @@ IsmpcProblem::IsmpcProblem(const IsmpcProblemConfig& config) : config_(config) {
     BuildStructure();
   }
   problem_.SealTerms(kOwner);
+  quantities_ = std::make_unique<Quantities>(*this);
+}
+
+Parameter& IsmpcProblem::AddParameter(const std::string& name, double value) {
+  if (name.empty()) throw std::invalid_argument("IsmpcProblem::AddParameter: empty name");
+  for (const auto& p : parameters_) {
+    if (p->name() == name) {
+      throw std::invalid_argument("IsmpcProblem::AddParameter: duplicate parameter '" + name + "'");
+    }
+  }
+  parameters_.push_back(std::make_unique<Parameter>(name, value));
+  return *parameters_.back();
+}
+
+UserConstraint& IsmpcProblem::AddLinearConstraint(const std::string& name,
+                                                  const std::vector<Row>& rows, Bound lower,
+                                                  Bound upper,
+                                                  const UserConstraintOptions& options) {
+  user_constraints_.push_back(std::make_unique<UserConstraint>(
+      name, rows, std::move(lower), std::move(upper), options, quantities_.get(), &problem_));
+  return *user_constraints_.back();
+}
+
+void IsmpcProblem::SyncUserTerms() {
+  if (!updated_) return;  // nothing to sync from yet: the rows stay unbounded
+  for (const auto& c : user_constraints_) c->Sync();
 }
 
 void IsmpcProblem::AddFootstepCost() {
@@ -403,8 +429,14 @@ void IsmpcProblem::Update(const IsmpcTick& tick) {
   UpdateFootstepCost(tick);
   if (config_.formulation == Formulation::kOffset) {
     UpdateOffsetTerms(tick);
-    return;
+  } else {
+    UpdateZmpBoxAndStability(tick);
   }
+  quantities_->Refresh(tick);
+  SyncUserTerms();
+}
+
+void IsmpcProblem::UpdateZmpBoxAndStability(const IsmpcTick& tick) {
   UpdateZmpBox(tick);
 
   // Stability: one entry per column, c_i on u_x,i then on u_y,i.

@@ -53,19 +53,38 @@
 //                        offset: Σ_i c_i (z_{i+1} − z_i) = δ · rhs, over (v, f)
 //   rows  "zmp_dynamics" 2C, sparse only: x_z^{k+i+1} − x_z^{k+i} − δ ẋ_z^{k+i} = 0
 //
-// Extension: problem() is the model::Problem; a user may add blocks and terms
-// after construction (they keep their own values; IsmpcController calls a
-// hook each tick to update them). Update() only touches the terms above.
+// The terms above are sealed (model::Problem::SealTerms): the non-const
+// lookups by name refuse them; they are read through a const Problem&.
+//
+// Extension, two ways:
+//  * formulation-independent (quantities.h, user_constraint.h): Expression()
+//    gives the ZMP, ZMP velocity, CoM, CoM velocity and DCM at a horizon
+//    sample and the adaptable footsteps as affine maps of the decision
+//    vector in whichever formulation this is; AddLinearConstraint bounds
+//    them, with bounds that may be Parameters set between ticks. Every
+//    Update re-syncs them (no hook, no allocation).
+//  * raw: problem() is the model::Problem; a user may add blocks and terms
+//    after construction (they keep their own values; IsmpcController calls a
+//    hook each tick to update them). Such terms are formulation-specific.
+// Update() touches only the terms above and the user constraints.
 #ifndef STEPLAB_ISMPC_ISMPC_PROBLEM_H_
 #define STEPLAB_ISMPC_ISMPC_PROBLEM_H_
 
 #include <Eigen/Dense>
 #include <vector>
 
+#include <memory>
+#include <string>
+
+#include "ismpc/affine_expression.h"
 #include "ismpc/horizon.h"
 #include "ismpc/ismpc_settings.h"
+#include "ismpc/parameter.h"
+#include "ismpc/quantities.h"
+#include "ismpc/quantity.h"
 #include "ismpc/stability_constraint.h"
 #include "ismpc/step_reach.h"
+#include "ismpc/user_constraint.h"
 #include "model/problem.h"
 #include "model/solution.h"
 #include "walk/footstep_plan.h"
@@ -96,6 +115,10 @@ struct IsmpcTick {
   const walk::FootstepPlan* nominal = nullptr;  // candidate footsteps p̂
   const StabilityConstraint* stability = nullptr;
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  // x_z^k
+  // The measured CoM state x_c^k, ẋ_c^k [m, m/s]: only the CoM, CoM velocity
+  // and DCM quantities (quantities.h) read it.
+  Eigen::Vector2d com = Eigen::Vector2d::Zero();
+  Eigen::Vector2d com_velocity = Eigen::Vector2d::Zero();
   // Where slot 0 can land (step_reach.h); inactive: the paper's QP.
   StepReach reach;
 };
@@ -134,7 +157,31 @@ class IsmpcProblem {
   void ZmpVelocities(const model::Solution& solution, const IsmpcTick& tick, Eigen::VectorXd* ux,
                      Eigen::VectorXd* uy) const;
 
+  // ---- extension over formulation-independent quantities -------------------
+  // The affine map of q (quantity.h) over this problem's decision vector;
+  // registered on first use (set-up), refreshed by every Update; the
+  // reference is stable. Throws std::invalid_argument for an index out of range.
+  const AffineExpression& Expression(const Quantity& q) { return quantities_->Get(q); }
+  // A named parameter (parameter.h) owned by the problem; stable address.
+  // Throws std::invalid_argument for a duplicate name or a non-finite value.
+  Parameter& AddParameter(const std::string& name, double value);
+  // lower ≤ rows ≤ upper over quantities (user_constraint.h), re-synced after
+  // every Update from then on. Structure: call at set-up (it adds a term).
+  // Throws std::invalid_argument for bad sizes, an index out of range, a
+  // row that depends on no variable, a duplicate name, or a row over the
+  // ZMP without options.outside_stability_theory (docs/ismpc.md).
+  UserConstraint& AddLinearConstraint(const std::string& name, const std::vector<Row>& rows,
+                                      Bound lower, Bound upper,
+                                      const UserConstraintOptions& options = {});
+  int num_user_constraints() const { return static_cast<int>(user_constraints_.size()); }
+  const UserConstraint& user_constraint(int i) const { return *user_constraints_[i]; }
+  // Re-syncs the user constraints from the quantities of the last Update and
+  // the parameters' values now (Update calls it; call it after changing a
+  // parameter between an Update and a solve). No allocation.
+  void SyncUserTerms();
+
  private:
+  friend class Quantities;  // reads the tick's per-sample data
   void BuildStructure();
   void BuildOffsetStructure();
   void AddFootstepCost();
@@ -156,6 +203,7 @@ class IsmpcProblem {
   }
   void UpdateSamples(const IsmpcTick& tick);
   void UpdateZmpBox(const IsmpcTick& tick);
+  void UpdateZmpBoxAndStability(const IsmpcTick& tick);  // condensed, sparse
   void UpdateOffsetTerms(const IsmpcTick& tick);
   void UpdateKinematic(const IsmpcTick& tick);
   void UpdateFootstepCost(const IsmpcTick& tick);
@@ -209,6 +257,11 @@ class IsmpcProblem {
   Eigen::VectorXd vv_cos_, vv_sin_;
   std::vector<int> arrow_slots_, arrow_count_;
   std::vector<char> moves_;  // the box centre of sample k + 1 moves (w_k ≠ w_{k−1})
+
+  // Extension (stable addresses).
+  std::unique_ptr<Quantities> quantities_;
+  std::vector<std::unique_ptr<Parameter>> parameters_;
+  std::vector<std::unique_ptr<UserConstraint>> user_constraints_;
 };
 
 }  // namespace steplab::ismpc

@@ -251,6 +251,20 @@ QuadraticCost& Problem::quadratic_cost(const std::string& name) {
   return const_cast<QuadraticCost&>(c);
 }
 
+void Problem::SealTerm(const LinearConstraint& term, const std::string& owner) {
+  if (owner.empty()) throw std::invalid_argument("SealTerm: empty owner");
+  for (auto& c : linear_) {
+    if (c.get() != &term) continue;
+    if (!c->owner_.empty())
+      throw std::logic_error("SealTerm: linear constraint '" + c->name() + "' belongs to " +
+                             c->owner_ + " already");
+    c->owner_ = owner;
+    return;
+  }
+  throw std::invalid_argument("SealTerm: linear constraint '" + term.name() +
+                              "' is not a term of this problem");
+}
+
 void Problem::SealTerms(const std::string& owner) {
   if (owner.empty()) throw std::invalid_argument("SealTerms: empty owner");
   for (auto& c : linear_)

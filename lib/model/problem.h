@@ -94,6 +94,9 @@ class Problem {
   // added later cannot be confused with, or overwrite, the formulation's.
   // Terms added after the call are not sealed (they are the user's).
   void SealTerms(const std::string& owner);
+  // Seals one term of this problem (throws std::invalid_argument if it is
+  // not one, std::logic_error if it is sealed already).
+  void SealTerm(const LinearConstraint& term, const std::string& owner);
   int num_linear_constraints() const { return static_cast<int>(linear_.size()); }
   const LinearConstraint& linear_constraint(int i) const { return *linear_[i]; }
   int num_quadratic_costs() const { return static_cast<int>(costs_.size()); }

@@ -17,3 +17,9 @@ steplab_add_test(NAME test_ismpc_step_reach SOURCES step_reach_test.cc
   DEPS steplab::ismpc steplab::footsteps steplab::solvers)
 steplab_add_test(NAME test_ismpc_frame_invariance SOURCES frame_invariance_test.cc LABELS slow
   DEPS ${ISMPC_TEST_DEPS})
+steplab_add_test(NAME test_ismpc_quantities SOURCES quantities_test.cc
+  DEPS steplab::ismpc steplab::footsteps steplab::solvers steplab::lip)
+# Counts allocations (tests/common/counting_malloc.h): its own executable.
+steplab_add_test(NAME test_ismpc_quantities_allocation SOURCES quantities_allocation_test.cc
+  DEPS steplab::ismpc steplab::footsteps)
+steplab_wrap_malloc(test_ismpc_quantities_allocation)
