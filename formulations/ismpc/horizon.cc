@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace steplab::ismpc {
 namespace {
@@ -113,6 +114,15 @@ SampleSupport SupportAt(const walk::FootstepPlan& plan, double t_s, double delta
 
 Eigen::Vector2d SupportCentre(const walk::FootstepPlan& plan, const SampleSupport& s) {
   return s.weight_a * plan.steps[s.foot_a].position + s.weight_b * plan.steps[s.foot_b].position;
+}
+
+void HorizonLayout::SetZmpBox(double d_zx_m, double d_zy_m) {
+  if (!(std::isfinite(d_zx_m) && d_zx_m > 0 && std::isfinite(d_zy_m) && d_zy_m > 0)) {
+    throw std::invalid_argument("HorizonLayout::SetZmpBox: need finite d_zx, d_zy > 0, got " +
+                                std::to_string(d_zx_m) + ", " + std::to_string(d_zy_m));
+  }
+  d_zx_ = d_zx_m;
+  d_zy_ = d_zy_m;
 }
 
 HorizonLayout::HorizonLayout(int control_samples, int preview_samples, int max_adaptable,

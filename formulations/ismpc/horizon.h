@@ -69,6 +69,13 @@ class HorizonLayout {
   // Recomputes the layout at t_k from the plan's timings. No allocation.
   void Update(const walk::FootstepPlan& plan, double t_k_s);
 
+  // The ZMP box of one foot [m] (d_zx, d_zy) from the next Update on: a
+  // value, no structure (IsmpcController::RestrictZmpRegion shrinks it).
+  // Throws std::invalid_argument unless both are finite and > 0.
+  void SetZmpBox(double d_zx_m, double d_zy_m);
+  double d_zx_m() const { return d_zx_; }
+  double d_zy_m() const { return d_zy_; }
+
   int control_samples() const { return C_; }
   int preview_samples() const { return P_; }
   int max_adaptable() const { return max_adaptable_; }

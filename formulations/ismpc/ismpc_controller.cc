@@ -223,6 +223,21 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
   tick_.stability = &stability_;
 }
 
+void IsmpcController::RestrictZmpRegion(double margin_x_m, double margin_y_m) {
+  const double mx = margin_x_m, my = margin_y_m;
+  if (!(std::isfinite(mx) && mx >= 0 && 2 * mx < robot_.d_zx_m && std::isfinite(my) && my >= 0 &&
+        2 * my < robot_.d_zy_m)) {
+    throw std::invalid_argument(
+        "IsmpcController::RestrictZmpRegion: margins (" + std::to_string(mx) + ", " +
+        std::to_string(my) + ") m, expected 0 <= margin < d_z/2 = (" +
+        std::to_string(0.5 * robot_.d_zx_m) + ", " + std::to_string(0.5 * robot_.d_zy_m) + ") m");
+  }
+  zmp_margin_ = {mx, my};
+  layout_.SetZmpBox(robot_.d_zx_m - 2 * mx, robot_.d_zy_m - 2 * my);
+  timing_.d_zx_m = layout_.d_zx_m();
+  timing_.d_zy_m = layout_.d_zy_m();
+}
+
 void IsmpcController::OnFootstepLanded(int step, const Eigen::Vector2d& position) {
   if (step < 0 || step >= plan_.size()) {
     throw std::out_of_range("IsmpcController::OnFootstepLanded: step " + std::to_string(step) +

@@ -116,6 +116,19 @@ class IsmpcController : public sim::Controller {
   IsmpcProblem& qp() { return qp_; }
   const IsmpcProblem& qp() const { return qp_; }
   void SetTickHook(TickHook hook) { hook_ = std::move(hook); }
+  // A ZMP margin [m] on each side of the foot's ZMP box, along the foot's x
+  // and y: the box the QP, the feasibility region and the step timing
+  // adaptation use becomes d_z − 2·margin from the next tick on (also the
+  // double-support boxes built from it); the plant's foot is unchanged. The
+  // way to restrict the ZMP that the stability theory covers (docs/ismpc.md).
+  // Between ticks, any time. Throws std::invalid_argument unless
+  // 0 ≤ margin < d_z/2 per axis.
+  void RestrictZmpRegion(double margin_x_m, double margin_y_m);
+  // The margins given, and the resulting box [m] (d_zx, d_zy).
+  Eigen::Vector2d zmp_margin() const { return zmp_margin_; }
+  Eigen::Vector2d zmp_box() const { return {layout_.d_zx_m(), layout_.d_zy_m()}; }
+  const StepTimingSettings& timing_settings() const { return timing_; }
+
   // Formulation-independent extension (ismpc_problem.h, user_constraint.h):
   // constraints over quantities and parameters, re-synced every tick
   // without a hook. Set-up only (they add structure).
@@ -176,6 +189,7 @@ class IsmpcController : public sim::Controller {
   StepTimingSettings timing_;
   walk::SwingLimits swing_limits_;
   TickHook hook_;
+  Eigen::Vector2d zmp_margin_ = Eigen::Vector2d::Zero();  // RestrictZmpRegion [m]
   std::vector<int> shift_rows_, shift_columns_;
   // The structure version (never 0) and slot shift shift_rows_/shift_columns_ were made for.
   std::uint64_t shift_maps_version_ = 0;

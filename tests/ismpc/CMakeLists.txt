@@ -23,3 +23,16 @@ steplab_add_test(NAME test_ismpc_quantities SOURCES quantities_test.cc
 steplab_add_test(NAME test_ismpc_quantities_allocation SOURCES quantities_allocation_test.cc
   DEPS steplab::ismpc steplab::footsteps)
 steplab_wrap_malloc(test_ismpc_quantities_allocation)
+# examples/ismpc_custom_constraint in each formulation: the bound holds in
+# the closed-loop log and the walk recovers (--check; exit 1 otherwise). Slow
+# under ASan (the sparse run); a bad flag exits 2.
+if(TARGET ismpc_custom_constraint)
+  foreach(formulation condensed sparse offset)
+    add_test(NAME ismpc_custom_constraint_${formulation}
+             COMMAND $<TARGET_FILE:ismpc_custom_constraint> --formulation ${formulation} --check)
+    set_tests_properties(ismpc_custom_constraint_${formulation} PROPERTIES LABELS slow)
+  endforeach()
+  add_test(NAME ismpc_custom_constraint_bad_flag
+           COMMAND $<TARGET_FILE:ismpc_custom_constraint> --formulation dense)
+  set_tests_properties(ismpc_custom_constraint_bad_flag PROPERTIES WILL_FAIL TRUE)
+endif()
