@@ -36,3 +36,5 @@ if(TARGET ismpc_custom_constraint)
            COMMAND $<TARGET_FILE:ismpc_custom_constraint> --formulation dense)
   set_tests_properties(ismpc_custom_constraint_bad_flag PROPERTIES WILL_FAIL TRUE)
 endif()
+steplab_add_test(NAME test_ismpc_zmp_margin SOURCES zmp_margin_test.cc DEPS ${ISMPC_TEST_DEPS}
+  LABELS slow)
