@@ -223,6 +223,21 @@ IsmpcController::IsmpcController(const IsmpcSettings& settings, const walk::Robo
   tick_.stability = &stability_;
 }
 
+void IsmpcController::RestrictZmpRegion(double margin_x_m, double margin_y_m) {
+  const double mx = margin_x_m, my = margin_y_m;
+  if (!(std::isfinite(mx) && mx >= 0 && 2 * mx < robot_.d_zx_m && std::isfinite(my) && my >= 0 &&
+        2 * my < robot_.d_zy_m)) {
+    throw std::invalid_argument(
+        "IsmpcController::RestrictZmpRegion: margins (" + std::to_string(mx) + ", " +
+        std::to_string(my) + ") m, expected 0 <= margin < d_z/2 = (" +
+        std::to_string(0.5 * robot_.d_zx_m) + ", " + std::to_string(0.5 * robot_.d_zy_m) + ") m");
+  }
+  zmp_margin_ = {mx, my};
+  layout_.SetZmpBox(robot_.d_zx_m - 2 * mx, robot_.d_zy_m - 2 * my);
+  timing_.d_zx_m = layout_.d_zx_m();
+  timing_.d_zy_m = layout_.d_zy_m();
+}
+
 void IsmpcController::OnFootstepLanded(int step, const Eigen::Vector2d& position) {
   if (step < 0 || step >= plan_.size()) {
     throw std::out_of_range("IsmpcController::OnFootstepLanded: step " + std::to_string(step) +
@@ -328,6 +343,8 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
 
   // The QP.
   tick_.zmp = local.zmp;
+  tick_.com = local.com;
+  tick_.com_velocity = local.com_velocity;
   reach_ = settings_.swing_reach
                ? FirstStepReach(layout_, local_plan_, local.swing, state.t_s, swing_limits_)
                : StepReach();
@@ -355,7 +372,10 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
     solver_->SetWarmStartShift(shift_rows_, shift_columns_);  // a hint; used by the dense solver
   }
   previous_first_adaptable_ = layout_.first_adaptable();
-  if (hook_) hook_(*this, qp_.problem());
+  if (hook_) {
+    hook_(*this, qp_.problem());
+    qp_.SyncUserTerms();  // the hook may have set parameters
+  }
   const auto t0 = std::chrono::steady_clock::now();
   model::SolveStatus status = solver_->Solve(qp_.problem(), &solution_);
   if (!model::IsSuccess(status) && tick_.reach.active) {
