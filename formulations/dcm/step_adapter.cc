@@ -137,7 +137,8 @@ StepAdapter::StepAdapter(double omega, const StepAdapterSettings& settings,
   timing_ = &problem_.AddLinearConstraint(
       "step_timing", {sigma_block_}, FromTriplets(1, 1, {{0, 0, 1.0}}),
       Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 2.0));
-  // TODO(lead): problem_.SealTerms();  // issue #18 item 3, the ext helper's model::Problem API
+  // The adapter owns the values of its terms: a user (tick hook) adds its own.
+  problem_.SealTerms("the DCM step adapter (StepAdapter)");
 }
 
 void StepAdapter::Update(const StepAdapterInput& in) {

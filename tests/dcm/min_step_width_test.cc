@@ -1,5 +1,6 @@
 // The tick hook of the DCM controller's step adapter on a closed loop: a
 // minimum step width (min_step_width.h) on the seed's lateral push.
+#include <utility>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -106,7 +107,7 @@ TEST(DcmTickHook, IsCalledOnceBeforeEverySolveWithTheTicksValues) {
         // the timing window
         a.stance_origin() == tick.stance.position &&
         a.ToStanceFrame(tick.stance.position).norm() == 0.0 &&
-        problem.linear_constraint("step_timing").lower()(0) == a.result().sigma_min &&
+        std::as_const(problem).linear_constraint("step_timing").lower()(0) == a.result().sigma_min &&
         c.adapter_input().t_s == tick.t_s;
     if (!ok) ++bad;
   });
