@@ -36,26 +36,18 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_path(MATIO_INCLUDE_DIR matio.h REQUIRED)
 find_library(MATIO_LIBRARY matio REQUIRED)
 
-# Layers, bottom-up. Each folder's CMakeLists.txt defines steplab::<name>.
-foreach(dir lib/model lib/walk lib/lip lib/sim lib/scenario solvers/ipopt solvers/qp
-            solvers formulations/footsteps formulations/dcm formulations/ismpc lib/cli)
+# Layers, bottom-up (docs/architecture.md "Layers and targets"). Each
+# folder's CMakeLists.txt defines steplab::<name>; lib/ depends on nothing
+# above it, formulations/cli (the application) is the only code that
+# depends on the formulations.
+foreach(dir lib/model lib/walk lib/control lib/lip lib/scenario lib/sim
+            solvers/ipopt solvers/qp solvers
+            formulations/footsteps formulations/dcm formulations/ismpc formulations/cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
-
-# `steplab --version`: the project version and, when the source is a git
-# checkout, its commit at configure time (only main.cc sees the define).
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
-                OUTPUT_VARIABLE STEPLAB_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _steplab_git_result)
-if(NOT _steplab_git_result EQUAL 0)
-  set(STEPLAB_GIT_COMMIT "")
-endif()
-if(TARGET steplab)
-  set_source_files_properties(lib/cli/main.cc DIRECTORY lib/cli PROPERTIES COMPILE_DEFINITIONS
-      "STEPLAB_VERSION=\"${PROJECT_VERSION}\";STEPLAB_GIT_COMMIT=\"${STEPLAB_GIT_COMMIT}\"")
-endif()
+steplab_check_layers()
 
 if(STEPLAB_BUILD_EXAMPLES)
   add_subdirectory(examples)

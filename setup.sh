@@ -72,7 +72,7 @@ case "${1:-}" in
   main)
     build build
     shift
-    exec ./build/lib/cli/steplab compare --out results "$@"
+    exec ./build/formulations/cli/steplab compare --out results "$@"
     ;;
   test)
     build build

@@ -12,25 +12,56 @@ endif()
 
 set(STEPLAB_EXPORTED_TARGETS "" CACHE INTERNAL "")
 
-# steplab_add_library(NAME <name> ROOT <lib|solvers|formulations>
-#                     SOURCES ... DEPS ... [PRIVATE_DEPS ...])
-# Defines target steplab_<name> with alias steplab::<name>. Headers in the
-# folder are included as "<folder>/<file>.h" (include root = ROOT) and are
-# installed under include/steplab/<folder>/.
+# steplab_add_library(NAME <name> ROOT <lib|solvers|formulations|.>
+#                     [SOURCES ...] DEPS ... [PRIVATE_DEPS ...]
+#                     [HEADERS ...] [INTERNAL_HEADERS ...])
+# Defines target steplab_<name> with alias steplab::<name> (an INTERFACE
+# library when there are no SOURCES). Headers in the folder are included as
+# "<folder>/<file>.h" (include root = ROOT) and are installed under
+# include/steplab/<folder>/: HEADERS when given, else every *.h of the folder
+# except INTERNAL_HEADERS (implementation details, not installed; see
+# docs/architecture.md "Public and internal headers"). Installed, the target's
+# include directories are include/ and include/steplab/, so that both
+# <steplab/ismpc/ismpc_controller.h> and "ismpc/ismpc_controller.h" (the
+# style the headers themselves use) work.
 function(steplab_add_library)
-  cmake_parse_arguments(A "" "NAME;ROOT" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "NAME;ROOT" "SOURCES;DEPS;PRIVATE_DEPS;HEADERS;INTERNAL_HEADERS"
+                        ${ARGN})
   set(target steplab_${A_NAME})
-  add_library(${target} ${A_SOURCES})
+  if(A_SOURCES)
+    add_library(${target} ${A_SOURCES})
+    set(scope PUBLIC)
+  else()
+    add_library(${target} INTERFACE)
+    set(scope INTERFACE)
+  endif()
   add_library(steplab::${A_NAME} ALIAS ${target})
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${A_NAME}
-                        OUTPUT_NAME steplab_${A_NAME})
-  target_include_directories(${target} PUBLIC
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${A_NAME})
+  if(A_SOURCES)
+    set_target_properties(${target} PROPERTIES OUTPUT_NAME steplab_${A_NAME})
+    target_compile_options(${target} PRIVATE ${STEPLAB_WARNINGS})
+  endif()
+  target_include_directories(${target} ${scope}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/${A_ROOT}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/steplab>)
-  target_link_libraries(${target} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
-  target_compile_options(${target} PRIVATE ${STEPLAB_WARNINGS})
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/steplab>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} ${scope} ${A_DEPS})
+  if(A_PRIVATE_DEPS)
+    target_link_libraries(${target} PRIVATE ${A_PRIVATE_DEPS})
+  endif()
   file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/${A_ROOT} ${CMAKE_CURRENT_SOURCE_DIR})
-  file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  if(A_HEADERS)
+    list(TRANSFORM A_HEADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+    set(headers ${A_HEADERS})
+  else()
+    file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+    foreach(internal ${A_INTERNAL_HEADERS})
+      if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${internal})
+        message(FATAL_ERROR "steplab_add_library(${A_NAME}): no internal header ${internal}")
+      endif()
+      list(REMOVE_ITEM headers ${CMAKE_CURRENT_SOURCE_DIR}/${internal})
+    endforeach()
+  endif()
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/steplab/${rel})
   install(TARGETS ${target} EXPORT steplabTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -71,4 +102,60 @@ function(steplab_install_package)
   install(FILES ${PROJECT_BINARY_DIR}/steplabConfig.cmake
                 ${PROJECT_BINARY_DIR}/steplabConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/steplab)
+endfunction()
+
+# steplab_check_layers(): fails the configure step when a library links one
+# of a higher layer (docs/architecture.md "Layers and targets"): lib/ (0)
+# below solvers/ (1) below formulations/ (2) below the application
+# formulations/cli (3); and no formulation but the application links the
+# simulator (steplab::sim). Checks the direct dependencies of every
+# steplab_add_library target.
+function(steplab_check_layers)
+  foreach(target ${STEPLAB_EXPORTED_TARGETS})
+    _steplab_layer(${target} rank)
+    set(deps "")
+    foreach(prop LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      get_target_property(d ${target} ${prop})
+      if(d)
+        list(APPEND deps ${d})
+      endif()
+    endforeach()
+    foreach(dep ${deps})
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" dep "${dep}")
+      if(NOT TARGET ${dep})
+        continue()
+      endif()
+      get_target_property(aliased ${dep} ALIASED_TARGET)
+      if(aliased)
+        set(dep ${aliased})
+      endif()
+      list(FIND STEPLAB_EXPORTED_TARGETS ${dep} known)
+      if(known EQUAL -1)
+        continue()
+      endif()
+      _steplab_layer(${dep} dep_rank)
+      if(dep_rank GREATER rank)
+        message(FATAL_ERROR "layering: ${target} (layer ${rank}) links ${dep} (layer "
+                            "${dep_rank}); see docs/architecture.md")
+      endif()
+      if(rank EQUAL 2 AND dep STREQUAL "steplab_sim")
+        message(FATAL_ERROR "layering: the formulation ${target} links steplab::sim; a "
+                            "controller links steplab::control (docs/architecture.md)")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
+function(_steplab_layer target out)
+  get_target_property(dir ${target} SOURCE_DIR)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${dir})
+  if(rel MATCHES "^formulations/cli")
+    set(${out} 3 PARENT_SCOPE)
+  elseif(rel MATCHES "^formulations")
+    set(${out} 2 PARENT_SCOPE)
+  elseif(rel MATCHES "^solvers")
+    set(${out} 1 PARENT_SCOPE)
+  else()
+    set(${out} 0 PARENT_SCOPE)
+  endif()
 endfunction()

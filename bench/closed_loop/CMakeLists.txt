@@ -4,12 +4,10 @@ add_library(steplab_bench_common INTERFACE)
 target_include_directories(steplab_bench_common INTERFACE ${PROJECT_SOURCE_DIR}/bench)
 target_compile_definitions(steplab_bench_common INTERFACE
   STEPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The controllers as `steplab simulate` builds them: steplab::cli's factories
+# (cli/controller_registry.h links the built-in ones in).
 target_link_libraries(steplab_bench_common INTERFACE benchmark::benchmark steplab::sim
-                      steplab::model steplab::controller_factories)
-# The controllers as `steplab simulate` builds them: the factories' objects
-# (with their registrations) go into every benchmark that uses this.
-target_sources(steplab_bench_common INTERFACE
-               $<TARGET_OBJECTS:steplab::controller_factories>)
+                      steplab::model steplab::cli)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_bench.cc)
   add_executable(bench_closed_loop closed_loop_bench.cc)

@@ -1,8 +1,7 @@
 // Shared pieces of steplab's benchmarks (bench/README.md, docs/benchmarks.md):
 // the quick mode, the seed scenario, per-solve time statistics as Google
-// Benchmark counters, a solver wrapper that records the QPs a controller
-// solves along a closed-loop run, and a generic model::Problem rebuilt from a
-// recorded QP so that any solver can re-solve it.
+// Benchmark counters, and a generic model::Problem rebuilt from a recorded QP
+// (sim/recording_solver.h) so that any solver can re-solve it.
 //
 // Header-only; included by the bench/<name>/ binaries as
 // "closed_loop/bench_common.h".
@@ -26,7 +25,8 @@
 #include "model/qp_data.h"
 #include "model/solution.h"
 #include "model/solver.h"
-#include "sim/controller.h"
+#include "sim/qp_observer.h"
+#include "sim/recording_solver.h"
 #include "sim/solve_stats.h"
 
 namespace steplab::bench {
@@ -82,66 +82,10 @@ inline void SetTimeCounters(benchmark::State& state, const std::string& prefix,
   state.counters[prefix + "_max_us"] = s.max_us;
 }
 
-// A QP as recorded at one solve: the lowered problem and the solver's answer.
-struct RecordedQp {
-  int tick = -1;  // closed-loop tick (set by the recorder's owner)
-  model::QpData qp;
-  model::Solution solution;
-};
-
-// Forwards every call to `inner`; while `recording` is set, stores a copy of
-// the lowered QP and of the solution of each solve (allocates: not for
-// real-time use, only to record).
-class RecordingSolver : public model::Solver {
- public:
-  explicit RecordingSolver(std::unique_ptr<model::Solver> inner) : inner_(std::move(inner)) {
-    if (!inner_) throw std::invalid_argument("RecordingSolver: null solver");
-  }
-  const char* name() const override { return inner_->name(); }
-  bool Supports(model::ProblemType type) const override { return inner_->Supports(type); }
-  model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
-    if (!recording) return inner_->Solve(problem, solution);
-    RecordedQp r;
-    r.tick = tick;
-    r.qp = problem.LowerToQp();
-    const model::SolveStatus status = inner_->Solve(problem, solution);
-    r.solution = *solution;
-    records.push_back(std::move(r));
-    return status;
-  }
-
-  bool recording = false;
-  int tick = -1;
-  std::vector<RecordedQp> records;
-
- private:
-  std::unique_ptr<model::Solver> inner_;
-};
-
-// A controller wrapper that counts ticks and calls `before_step(tick)` first.
-class TickCountingController : public sim::Controller {
- public:
-  TickCountingController(sim::Controller* inner, std::function<void(int)> before_step)
-      : inner_(inner), before_step_(std::move(before_step)) {}
-  std::string name() const override { return inner_->name(); }
-  std::vector<std::string> LogColumns() const override { return inner_->LogColumns(); }
-  void Step(const sim::PlantState& state, sim::ControlCommand* command,
-            double* log_values) override {
-    if (before_step_) before_step_(tick_);
-    inner_->Step(state, command, log_values);
-    ++tick_;
-  }
-  const walk::FootstepPlan& plan() const override { return inner_->plan(); }
-  void OnFootstepLanded(int step, const Eigen::Vector2d& position) override {
-    inner_->OnFootstepLanded(step, position);
-  }
-  int ticks() const { return tick_; }
-
- private:
-  sim::Controller* inner_;
-  std::function<void(int)> before_step_;
-  int tick_ = 0;
-};
+// The recorder of the QPs a controller solves (installed: sim/recording_solver.h)
+// and the tick counter (sim/qp_observer.h with before_tick only).
+using sim::RecordedQp;
+using sim::RecordingSolver;
 
 // True when a and b have the same dimensions and sparsity patterns.
 inline bool SameStructure(const model::QpData& a, const model::QpData& b) {

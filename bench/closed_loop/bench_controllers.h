@@ -1,7 +1,7 @@
 // The two controllers as the benchmarks build them from a scenario.
 // bench/closed_loop builds them with the `steplab simulate` factories
-// themselves (sim::BuildController; lib/cli/*_controller_factory.cc, linked in
-// through steplab_bench_common). This header keeps what the recording
+// themselves (cli::BuildController; formulations/cli/*_controller_factory.cc,
+// in steplab::cli). This header keeps what the recording
 // benchmarks need besides: the IS-MPC settings of the scenario (those of the
 // factory) and a DCM controller with a solver handed in (so that a
 // RecordingSolver can be put in between).

@@ -6,7 +6,8 @@
 // scenario from the start. IS-MPC runs with its scenario settings (C = 160,
 // anticipative tail, sparse QP unless the file says otherwise), the DCM
 // controller with its own; only the solver changes. Both are built by the
-// `steplab simulate` factories (lib/cli/*_controller_factory.cc).
+// `steplab simulate` factories (formulations/cli/*_controller_factory.cc)
+// and run by its tick pipeline, sim::RunBuiltController.
 //
 // Quick mode (--quick or BENCH_QUICK=1): IS-MPC with the sparse solver on the
 // sparse and offset formulations, the warm-started dense solver on the
@@ -22,7 +23,7 @@
 #include "closed_loop/bench_common.h"
 #include "footsteps/scenario_planning.h"
 #include "scenario/scenario.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 #include "sim/run.h"
 #include "sim/simulate_overrides.h"
 
@@ -44,10 +45,10 @@ const Setup& TheSetup() {
 }
 
 // The controller as `steplab simulate --controller C --solver S
-// [--formulation F]` builds it (sim/controller_registry.h).
-sim::BuiltController Make(const sim::SimulateOverrides& flags) {
+// [--formulation F]` builds it (cli/controller_registry.h).
+control::BuiltController Make(const sim::SimulateOverrides& flags) {
   const Setup& setup = TheSetup();
-  return sim::BuildController(flags.controller, setup.scenario, setup.nominal, flags);
+  return cli::BuildController(flags.controller, setup.scenario, setup.nominal, flags);
 }
 
 void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string solver,
@@ -60,9 +61,10 @@ void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string 
   double wall_s = 0, cpu_s = 0, simulated_s = 0, ticks = 0, solves = 0;
   sim::RunReport last;
   for (auto _ : state) {
-    sim::BuiltController c = Make(flags);
+    control::BuiltController c = Make(flags);
     const double cpu0 = ThreadCpuSeconds();
-    last = sim::RunWithController(setup.scenario, setup.nominal, *c.controller, flags);
+    // The tick pipeline of `steplab simulate` (sim/run.h), QP observer included.
+    last = sim::RunBuiltController(setup.scenario, setup.nominal, c, flags);
     cpu_s += ThreadCpuSeconds() - cpu0;
     state.SetIterationTime(last.result.wall_time_s);
     wall_s += last.result.wall_time_s;
@@ -82,7 +84,9 @@ void BM_ClosedLoop(benchmark::State& state, std::string controller, std::string 
   state.counters["solve_median_us"] = last.result.solve_time.median_us;
   state.counters["solve_p90_us"] = last.result.solve_time.p90_us;
   state.counters["solve_max_us"] = last.result.solve_time.max_us;
-  state.SetLabel(last.result.verdict.detail);
+  std::string backends;
+  for (const std::string& b : last.solver_backends) backends += (backends.empty() ? "" : ",") + b;
+  state.SetLabel(last.result.verdict.detail + (backends.empty() ? "" : " [" + backends + "]"));
 }
 
 }  // namespace

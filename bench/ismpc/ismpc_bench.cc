@@ -152,7 +152,7 @@ Recording Record(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
     recorder->tick = tick;
     if (recorder->recording) rec.ticks.push_back({tick, c.state(), c.plan(), 0.0, false});
   });
-  TickCountingController counted(&controller, [&](int k) {
+  sim::QpObserver counted(controller, {}, nullptr, [&](int k, const sim::PlantState&) {
     if (k > last_tick) throw StopRecording{};
     tick = k;
   });

@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
   RecordingSolver* recorder = owned.get();
   recorder->recording = true;
   auto controller = dcm::MakeDcmController(s, nominal, DcmSettingsOf(s), std::move(owned));
-  TickCountingController counted(controller.get(), [&](int k) { recorder->tick = k; });
+  sim::QpObserver counted(*controller, {}, nullptr,
+                          [&](int k, const sim::PlantState&) { recorder->tick = k; });
   sim::SimulateOverrides flags;
   flags.controller = "dcm";
   const auto start = Clock::now();

@@ -51,7 +51,7 @@
 #include "dcm/step_adapter.h"
 #include "dcm/vrp_monitor.h"
 #include "model/solver.h"
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/footstep_plan.h"
 #include "walk/robot.h"
 

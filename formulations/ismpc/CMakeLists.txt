@@ -2,4 +2,4 @@ steplab_add_library(NAME ismpc ROOT formulations
   SOURCES ismpc_settings.cc horizon.cc tails.cc stability_constraint.cc
           feasibility_region.cc step_timing_adaptation.cc step_reach.cc ismpc_problem.cc
           support_frame.cc ismpc_controller.cc
-  DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::sim Eigen3::Eigen)
+  DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::control Eigen3::Eigen)

@@ -43,7 +43,7 @@
 #include "ismpc/step_timing_adaptation.h"
 #include "ismpc/support_frame.h"
 #include "model/solver.h"
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/footstep_plan.h"
 #include "walk/robot.h"
 #include "walk/swing_reach.h"

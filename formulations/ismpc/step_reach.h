@@ -40,7 +40,7 @@
 #include <Eigen/Dense>
 
 #include "ismpc/horizon.h"
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/footstep_plan.h"
 #include "walk/swing_reach.h"
 

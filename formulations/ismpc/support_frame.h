@@ -18,7 +18,7 @@
 
 #include <Eigen/Dense>
 
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/footstep_plan.h"
 
 namespace steplab::ismpc {

@@ -133,8 +133,10 @@ void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
 nlohmann::ordered_json SummaryJson(const RunReport& report) {
   const SimulationResult& r = report.result;
   nlohmann::ordered_json j;
+  j["scenario"] = {{"file", report.scenario_file}, {"name", report.scenario_name}};
   j["controller"] = report.controller;
   j["tail"] = OrNull(report.tail);
+  j["formulation"] = OrNull(report.formulation);
   j["solver"] = OrNull(report.solver);
   j["solver_backends"] = report.solver_backends;
   j["plant"] = scenario::ToString(report.plant);
@@ -174,6 +176,11 @@ nlohmann::ordered_json SummaryJson(const RunReport& report) {
   j["wall_time_s"] = r.wall_time_s;
   j["qp_failures"] = r.qp_failures;
   j["fallback_ticks"] = r.fallback_ticks;
+  const auto or_null = [](const std::string& v) {
+    return v.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
+  };
+  j["steplab"] = {{"version", or_null(report.steplab_version)},
+                  {"git_commit", or_null(report.steplab_commit)}};
   return j;
 }
 

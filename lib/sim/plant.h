@@ -19,7 +19,7 @@
 #include "lip/discretization.h"
 #include "lip/push.h"
 #include "scenario/scenario.h"
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/robot.h"
 #include "walk/support_polygon.h"
 

@@ -1,13 +1,14 @@
-// A controller seen through its QP: wraps a controller built by a factory
-// (sim/controller_registry.h) and, around each control tick k (k = 0 the
-// first), calls
+// A controller seen through its QP: wraps a controller with the QP it shows
+// (control/built_controller.h, as a factory builds it) and, around each
+// control tick k (k = 0 the first), calls
 //   before_tick(k, state)                 before the controller's Step (may
 //                                         throw to stop the run),
 //   on_qp(k, state, problem, solution)    after it, when the tick solved a QP
 //                                         (command status not kNotSolved).
-// `steplab export-qp` writes the QPs out this way, bench/closed_loop and
-// tests/agreement look at which back-end solved each one. The wrapper itself
-// allocates nothing per tick (the callbacks may).
+// sim::RunBuiltController (sim/run.h) runs every built controller through
+// one: `steplab export-qp` writes the QPs out this way, the run summaries
+// name the back-ends that answered, bench/ records QPs and counts ticks. The
+// wrapper itself allocates nothing per tick (the callbacks may).
 #ifndef STEPLAB_SIM_QP_OBSERVER_H_
 #define STEPLAB_SIM_QP_OBSERVER_H_
 
@@ -19,8 +20,8 @@
 
 #include "model/problem.h"
 #include "model/solution.h"
-#include "sim/controller.h"
-#include "sim/controller_registry.h"
+#include "control/built_controller.h"
+#include "control/controller.h"
 
 namespace steplab::sim {
 
@@ -33,8 +34,11 @@ class QpObserver : public Controller {
   // `built` must outlive the observer. Throws std::invalid_argument when
   // on_qp is set and the controller shows no QP.
   QpObserver(BuiltController& built, OnQp on_qp, BeforeTick before_tick = {})
-      : inner_(*built.controller), qp_(built.qp), on_qp_(std::move(on_qp)),
-        before_tick_(std::move(before_tick)) {
+      : QpObserver(*built.controller, built.qp, std::move(on_qp), std::move(before_tick)) {}
+  // The same for a controller and the QP it shows (`qp` may be empty when
+  // on_qp is not set: a tick counter with before_tick only).
+  QpObserver(Controller& inner, QpAccess qp, OnQp on_qp, BeforeTick before_tick = {})
+      : inner_(inner), qp_(qp), on_qp_(std::move(on_qp)), before_tick_(std::move(before_tick)) {
     if (on_qp_ && !qp_.available()) {
       throw std::invalid_argument("QpObserver: controller '" + inner_.name() +
                                   "' shows no QP (BuiltController::qp)");

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
 #include "scenario/input_error.h"
-#include "sim/controller_registry.h"
-#include "sim/plan_provider.h"
 #include "sim/qp_observer.h"
 
 namespace steplab::sim {
@@ -228,6 +227,7 @@ RunReport RunWithController(const scenario::Scenario& s, const walk::FootstepPla
                             const ProgressFn& progress) {
   RunReport report;
   report.scenario_file = s.file;
+  report.scenario_name = std::filesystem::path(s.file).stem().string();
   report.controller = flags.controller.empty() ? controller.name() : flags.controller;
   report.tail = flags.tail ? flags.tail : SectionString(s, report.controller, "tail");
   report.solver = flags.solver ? flags.solver : SectionString(s, report.controller, "solver");
@@ -257,52 +257,50 @@ RunReport RunWithController(const scenario::Scenario& s, const walk::FootstepPla
   return report;
 }
 
-RunReport RunSimulation(const scenario::Scenario& s, const SimulateOverrides& flags,
-                        const ProgressFn& progress) {
-  SimulateOverrides f = flags;
-  if (f.controller.empty()) f.controller = s.default_controller;
-  if (f.controller.empty()) {
-    std::string known;
-    for (const auto& n : RegisteredControllers()) known += (known.empty() ? "" : "|") + n;
-    throw scenario::InputError("command line: --controller: expected a controller (" +
-                               (known.empty() ? std::string("none is built in") : known) +
-                               "; or controller.name in " + s.file + "), got nothing");
-  }
-  if (!HasControllerFactory(f.controller)) {  // the clear error before planning
-    if (flags.controller.empty()) {
-      std::string known;
-      for (const auto& n : RegisteredControllers()) known += (known.empty() ? "" : "|") + n;
-      throw scenario::InputError(s.file + ": controller.name: expected " +
-                                 (known.empty() ? std::string("a controller built into steplab "
-                                                              "(none is)")
-                                                : "one of " + known) +
-                                 ", got '" + f.controller + "'");
-    }
-    MakeController(f.controller, s, walk::FootstepPlan(), f);
-  }
-  const walk::FootstepPlan nominal = NominalPlan(s);
-  ResolvePushes(s, nominal, f);  // input errors before the controller is built
-  BuiltController built = BuildController(f.controller, s, nominal, f);
+RunReport RunBuiltController(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
+                             control::BuiltController& built, const SimulateOverrides& flags,
+                             const QpObserver::OnQp& on_qp,
+                             const QpObserver::BeforeTick& before_tick,
+                             const ProgressFn& progress) {
+  if (!built.controller) throw std::invalid_argument("RunBuiltController: no controller");
   if (!built.qp.available()) {
-    RunReport report = RunWithController(s, nominal, *built.controller, f, progress);
+    if (on_qp) {
+      throw std::invalid_argument("RunBuiltController: controller '" +
+                                  built.controller->name() +
+                                  "' shows no QP (BuiltController::qp)");
+    }
+    RunReport report;
+    if (before_tick) {
+      QpObserver observer(*built.controller, built.qp, {}, before_tick);
+      report = RunWithController(s, nominal, observer, flags, progress);
+    } else {
+      report = RunWithController(s, nominal, *built.controller, flags, progress);
+    }
     if (built.tail) report.tail = built.tail;  // the tail used, given or default
+    if (built.formulation) report.formulation = built.formulation;
     return report;
   }
   // Which back-ends solve the QPs: a handful of names, kept without per-tick
   // allocation once seen (the names are static strings).
   std::vector<const char*> backends;
   backends.reserve(4);
-  QpObserver observer(built, [&backends](int, const PlantState&, model::Problem&,
-                                         const model::Solution& solution) {
-    const char* b = solution.backend;
-    if (b == nullptr || *b == '\0') return;
-    for (const char* seen : backends) {
-      if (std::strcmp(seen, b) == 0) return;
-    }
-    backends.push_back(b);
-  });
-  RunReport report = RunWithController(s, nominal, observer, f, progress);
+  QpObserver observer(
+      *built.controller, built.qp,
+      [&backends, &on_qp](int tick, const PlantState& state, model::Problem& problem,
+                          const model::Solution& solution) {
+        if (on_qp) on_qp(tick, state, problem, solution);
+        const char* b = solution.backend;
+        if (b == nullptr || *b == '\0') return;
+        for (const char* seen : backends) {
+          if (std::strcmp(seen, b) == 0) return;
+        }
+        backends.push_back(b);
+      },
+      before_tick);
+  RunReport report = RunWithController(s, nominal, observer, flags, progress);
   if (built.tail) report.tail = built.tail;  // the tail used, given or default
+  if (built.formulation) report.formulation = built.formulation;
+  if (built.qp.solver != nullptr) report.solver = built.qp.solver->name();
   for (const char* b : backends) report.solver_backends.emplace_back(b);
   std::sort(report.solver_backends.begin(), report.solver_backends.end());
   return report;

@@ -1,6 +1,11 @@
-// One `steplab simulate` run, from a loaded scenario to the report the
-// output files are made of: flags applied, nominal plan, pushes resolved,
-// controller made, closed loop simulated. Nothing is written here.
+// One closed-loop run of a scenario, to the report the output files are made
+// of (sim/output_files.h): flags applied, pushes resolved, the controller run
+// through the closed loop (sim/simulation.h) and, when it shows its QP, seen
+// through a QpObserver (sim/qp_observer.h) for the back-ends that answered.
+// This is the one tick pipeline: `steplab simulate|sweep|compare|export-qp`
+// (cli/run_simulation.h adds the nominal plan and the controller factory),
+// bench/closed_loop and tests/agreement all run through RunBuiltController.
+// Nothing is written here.
 #ifndef STEPLAB_SIM_RUN_H_
 #define STEPLAB_SIM_RUN_H_
 
@@ -11,7 +16,9 @@
 
 #include "lip/push.h"
 #include "scenario/scenario.h"
-#include "sim/controller.h"
+#include "control/built_controller.h"
+#include "control/controller.h"
+#include "sim/qp_observer.h"
 #include "sim/simulate_overrides.h"
 #include "sim/simulation.h"
 
@@ -28,9 +35,16 @@ struct PushSummary {
 };
 
 struct RunReport {
-  std::string scenario_file;
+  std::string scenario_file;  // as given
+  std::string scenario_name;  // its file name without directory and extension
   std::string controller;
-  std::optional<std::string> tail, solver;
+  // The IS-MPC tail; the solver the controller was given by name (e.g.
+  // "auto"; the flag or the scenario's solver key when the controller shows
+  // no QP); the QP formulation it uses (BuiltController::formulation).
+  std::optional<std::string> tail, solver, formulation;
+  // Who made the run: steplab's version and git commit ("" when unknown),
+  // set by the application (cli/version.h) before the files are written.
+  std::string steplab_version, steplab_commit;
   scenario::PlantMode plant = scenario::PlantMode::kIdeal;
   PushSummary push;
   SimulationResult result;
@@ -63,10 +77,18 @@ using ProgressFn = std::function<void(double t_s, double t_end_s)>;
 RunReport RunWithController(const scenario::Scenario& scenario,
                             const walk::FootstepPlan& nominal, Controller& controller,
                             const SimulateOverrides& flags, const ProgressFn& progress = {});
-// The whole run: nominal plan from the registered provider, controller from
-// the registry (flags.controller, else the scenario's controller.name).
-RunReport RunSimulation(const scenario::Scenario& scenario, const SimulateOverrides& flags,
-                        const ProgressFn& progress = {});
+// RunWithController for a built controller (a factory's or the caller's):
+// when it shows its QP (built.qp), the run goes through a QpObserver that
+// records the back-ends that answered (RunReport::solver_backends) and calls
+// on_qp after each solved QP; before_tick is called before every Step (it
+// may throw to stop the run). The report also takes the controller's tail,
+// formulation and solver name from `built`. Allocates nothing per tick
+// beyond what the callbacks do.
+RunReport RunBuiltController(const scenario::Scenario& scenario,
+                             const walk::FootstepPlan& nominal, control::BuiltController& built,
+                             const SimulateOverrides& flags, const QpObserver::OnQp& on_qp = {},
+                             const QpObserver::BeforeTick& before_tick = {},
+                             const ProgressFn& progress = {});
 
 }  // namespace steplab::sim
 

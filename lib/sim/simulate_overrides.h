@@ -1,7 +1,7 @@
 // What the `steplab simulate` flags override (each optional: absent means
 // "as the scenario file says"). Plant and push flags are applied to the
 // scenario (ApplyOverrides, sim/run.h); the controller flags are passed to
-// the controller factory (sim/controller_registry.h), which validates them.
+// the controller factory (cli/controller_registry.h), which validates them.
 #ifndef STEPLAB_SIM_SIMULATE_OVERRIDES_H_
 #define STEPLAB_SIM_SIMULATE_OVERRIDES_H_
 

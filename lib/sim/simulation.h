@@ -19,7 +19,7 @@
 
 #include "lip/push.h"
 #include "scenario/scenario.h"
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "sim/plan_comparison.h"
 #include "sim/simulation_log.h"
 #include "sim/solve_stats.h"

@@ -30,7 +30,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/footstep_plan.h"
 #include "walk/support_polygon.h"
 #include "walk/swing_reach.h"

@@ -7,8 +7,8 @@
 # (-E ClosedLoopAgreement: 20x slower there, and they compare solvers; the
 # same closed loops on both solvers run under the sanitizers in tests/ismpc
 # and tests/dcm). The hook tests (QP observer, factory outputs) are fast.
-if(TARGET steplab::controller_factories AND TARGET steplab::qp AND TARGET steplab::footsteps)
-  set(agreement_deps steplab::controller_factories steplab::sim steplab::scenario
+if(TARGET steplab::cli AND TARGET steplab::qp AND TARGET steplab::footsteps)
+  set(agreement_deps steplab::cli steplab::sim steplab::scenario
       steplab::footsteps steplab::solvers steplab::model)
   steplab_add_test(NAME test_agreement_closed_loop SOURCES closed_loop_agreement_test.cc
                    DEPS ${agreement_deps} LABELS slow)

@@ -1,7 +1,8 @@
 // Shared by the agreement tests: a seed scenario, its nominal plan (as
-// `steplab simulate` gets it: footsteps::PlanScenario, lib/cli/plan_command.cc)
+// `steplab simulate` gets it: footsteps::PlanScenario, formulations/cli/plan_command.cc)
 // and one closed-loop run with the controller the `steplab simulate` factory
-// builds, every QP seen through sim::QpObserver.
+// builds, run by the tick pipeline sim::RunBuiltController (every QP seen
+// through its sim::QpObserver).
 #ifndef STEPLAB_TESTS_AGREEMENT_AGREEMENT_COMMON_H_
 #define STEPLAB_TESTS_AGREEMENT_AGREEMENT_COMMON_H_
 
@@ -13,7 +14,7 @@
 #include "footsteps/scenario_planning.h"
 #include "model/solution.h"
 #include "scenario/scenario.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 #include "sim/qp_observer.h"
 #include "sim/run.h"
 #include "sim/simulate_overrides.h"
@@ -43,17 +44,18 @@ inline ObservedRun RunObserved(scenario::Scenario s, const sim::SimulateOverride
   const auto t0 = std::chrono::steady_clock::now();
   sim::ApplyOverrides(flags, &s);
   const walk::FootstepPlan nominal = footsteps::PlanScenario(s).plan;
-  sim::BuiltController built = sim::BuildController(flags.controller, s, nominal, flags);
+  sim::BuiltController built = cli::BuildController(flags.controller, s, nominal, flags);
   ObservedRun run;
   run.tail = built.tail;
   run.solver_name = built.qp.solver != nullptr ? built.qp.solver->name() : "";
-  sim::QpObserver observer(built, [&run](int, const sim::PlantState&, model::Problem& problem,
-                                         const model::Solution& solution) {
-    ++run.qps;
-    run.auto_backends.insert(solvers::AutoSolverName(problem));
-    run.solver_statuses.insert(solution.solver_status);
-  });
-  run.report = sim::RunWithController(s, nominal, observer, flags);
+  run.report = sim::RunBuiltController(
+      s, nominal, built, flags,
+      [&run](int, const sim::PlantState&, model::Problem& problem,
+             const model::Solution& solution) {
+        ++run.qps;
+        run.auto_backends.insert(solvers::AutoSolverName(problem));
+        run.solver_statuses.insert(solution.solver_status);
+      });
   run.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;

@@ -1,4 +1,4 @@
-// The controller registry's hook (sim/controller_registry.h,
+// The controller registry's hook (cli/controller_registry.h,
 // sim/qp_observer.h): the `steplab simulate` factories show their QP and
 // tail, the observer sees every QP a run solves and can stop the run, and
 // summary.json names the tail actually used.
@@ -9,7 +9,8 @@
 
 #include "agreement_common.h"
 #include "sim/output_files.h"
-#include "sim/plan_provider.h"
+#include "cli/plan_provider.h"
+#include "cli/run_simulation.h"
 
 namespace steplab::agreement {
 namespace {
@@ -24,8 +25,8 @@ sim::SimulateOverrides Flags(const std::string& controller, const std::string& s
 // RunSimulation takes the nominal plan from the registered plan provider;
 // registered once per process (a second registration throws).
 void UseScenarioPlanner() {
-  if (!sim::HasPlanProvider()) {
-    sim::RegisterPlanProvider("agreement_test", [](const scenario::Scenario& sc) {
+  if (!cli::HasPlanProvider()) {
+    cli::RegisterPlanProvider("agreement_test", [](const scenario::Scenario& sc) {
       return footsteps::PlanScenario(sc).plan;
     });
   }
@@ -50,7 +51,7 @@ TEST(ControllerHooks, BeforeTickCanStopTheRun) {
   const scenario::Scenario s = SeedScenario("seed_nominal");
   const walk::FootstepPlan nominal = footsteps::PlanScenario(s).plan;
   const sim::SimulateOverrides f = Flags("ismpc", "sparse");
-  sim::BuiltController built = sim::BuildController("ismpc", s, nominal, f);
+  sim::BuiltController built = cli::BuildController("ismpc", s, nominal, f);
   struct Stop {};
   int qps = 0;
   sim::QpObserver observer(
@@ -66,20 +67,20 @@ TEST(ControllerHooks, BeforeTickCanStopTheRun) {
 TEST(ControllerHooks, FactoriesShowTheirQpAndTail) {
   scenario::Scenario s = SeedScenario("seed_nominal");
   const walk::FootstepPlan nominal = footsteps::PlanScenario(s).plan;
-  sim::BuiltController ismpc = sim::BuildController("ismpc", s, nominal, Flags("ismpc", "auto"));
+  sim::BuiltController ismpc = cli::BuildController("ismpc", s, nominal, Flags("ismpc", "auto"));
   EXPECT_TRUE(ismpc.qp.available());
   EXPECT_STREQ(ismpc.qp.solver->name(), "auto");
   EXPECT_EQ(ismpc.tail, "anticipative");  // the default, not given anywhere
   sim::SimulateOverrides periodic = Flags("ismpc", "sparse");
   periodic.tail = "periodic";
-  EXPECT_EQ(sim::BuildController("ismpc", s, nominal, periodic).tail, "periodic");
+  EXPECT_EQ(cli::BuildController("ismpc", s, nominal, periodic).tail, "periodic");
 
-  sim::BuiltController dcm = sim::BuildController("dcm", s, nominal, Flags("dcm", "dense"));
+  sim::BuiltController dcm = cli::BuildController("dcm", s, nominal, Flags("dcm", "dense"));
   EXPECT_TRUE(dcm.qp.available());
   EXPECT_FALSE(dcm.tail.has_value());
   // Without the step adapter the DCM controller has no QP to show.
   s.controller["dcm"] = YAML::Load("{step_adapter: {enabled: false}}");
-  sim::BuiltController plain = sim::BuildController("dcm", s, nominal, Flags("dcm", "dense"));
+  sim::BuiltController plain = cli::BuildController("dcm", s, nominal, Flags("dcm", "dense"));
   EXPECT_FALSE(plain.qp.available());
   const auto on_qp = [](int, const sim::PlantState&, model::Problem&, const model::Solution&) {};
   EXPECT_THROW(sim::QpObserver(plain, on_qp), std::invalid_argument);
@@ -92,10 +93,10 @@ TEST(ControllerHooks, SummaryNamesTheTailUsed) {
   s.timing.duration_s = 0.05;  // 5 ticks: only the report matters here
   sim::SimulateOverrides f = Flags("ismpc", "sparse");
   f.formulation = "sparse";
-  const sim::RunReport ismpc = sim::RunSimulation(s, f);
+  const sim::RunReport ismpc = cli::RunSimulation(s, f);
   EXPECT_EQ(ismpc.tail, "anticipative");
   EXPECT_EQ(sim::SummaryJson(ismpc)["tail"], "anticipative");
-  const sim::RunReport dcm = sim::RunSimulation(s, Flags("dcm", "dense"));
+  const sim::RunReport dcm = cli::RunSimulation(s, Flags("dcm", "dense"));
   EXPECT_TRUE(sim::SummaryJson(dcm)["tail"].is_null());
 }
 
@@ -105,13 +106,13 @@ TEST(ControllerHooks, SummaryNamesTheBackendsThatSolved) {
   s.timing.duration_s = 0.05;
   sim::SimulateOverrides f = Flags("ismpc", "auto");
   f.formulation = "sparse";  // 414+ variables: auto picks the sparse solver
-  const sim::RunReport ismpc = sim::RunSimulation(s, f);
+  const sim::RunReport ismpc = cli::RunSimulation(s, f);
   EXPECT_EQ(ismpc.solver_backends, (std::vector<std::string>{"sparse"}));
   EXPECT_EQ(sim::SummaryJson(ismpc)["solver_backends"], (std::vector<std::string>{"sparse"}));
   s.timing.duration_s = 1.5;  // the DCM step adapter solves from the first single support on
-  const sim::RunReport dcm = sim::RunSimulation(s, Flags("dcm", "auto"));  // 5 variables
+  const sim::RunReport dcm = cli::RunSimulation(s, Flags("dcm", "auto"));  // 5 variables
   EXPECT_EQ(dcm.solver_backends, (std::vector<std::string>{"dense"}));
-  const sim::RunReport ipopt = sim::RunSimulation(s, Flags("dcm", "ipopt"));
+  const sim::RunReport ipopt = cli::RunSimulation(s, Flags("dcm", "ipopt"));
   EXPECT_EQ(ipopt.solver_backends, (std::vector<std::string>{"ipopt"}));
 }
 

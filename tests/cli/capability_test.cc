@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "../../lib/cli/capability_search.h"
+#include "../../formulations/cli/capability_search.h"
 #include "../export/run_steplab.h"
 
 namespace steplab::cli {

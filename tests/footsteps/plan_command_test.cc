@@ -13,7 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kSteplab = std::string(STEPLAB_BINARY_DIR) + "/lib/cli/steplab";
+const std::string kSteplab = std::string(STEPLAB_BINARY_DIR) + "/formulations/cli/steplab";
 const std::string kSeed = std::string(STEPLAB_SOURCE_DIR) + "/examples/scenarios/seed_nominal.yaml";
 
 int RunSteplab(const std::string& args) {

@@ -3,7 +3,7 @@
 # status and output discipline, determinism.
 steplab_add_test(NAME test_robustness_bad_inputs
   SOURCES bad_inputs_test.cc
-  DEPS steplab::scenario steplab::qp steplab::model)
+  DEPS steplab::scenario steplab::qp steplab::mat_io steplab::model)
 steplab_add_test(NAME test_robustness_model_api
   SOURCES model_api_test.cc
   DEPS steplab::model)
@@ -15,7 +15,7 @@ if(TARGET steplab)
     DEPS)
   add_dependencies(test_robustness_cli_bad_input steplab)
   # Output directories as result sets: late bad input, interrupted and
-  # concurrent runs, reruns (issue 17; lib/cli/result_set.h).
+  # concurrent runs, reruns (issue 17; formulations/cli/result_set.h).
   steplab_add_test(NAME test_robustness_cli_results
     SOURCES cli_results_test.cc
     DEPS)
@@ -37,7 +37,7 @@ endif()
 if(TARGET steplab AND TARGET steplab::qp)
   steplab_add_test(NAME test_robustness_cli_solve_qp
     SOURCES cli_solve_qp_test.cc
-    DEPS steplab::qp ${MATIO_LIBRARY})
+    DEPS steplab::qp steplab::mat_io ${MATIO_LIBRARY})
   target_include_directories(test_robustness_cli_solve_qp PRIVATE ${MATIO_INCLUDE_DIR})
   add_dependencies(test_robustness_cli_solve_qp steplab)
 endif()

@@ -2,7 +2,7 @@
 // scenario, or data file ends the process with exit status 2, a message on
 // stderr naming the file or flag, the key and what was expected, and no
 // output files (the --out directory is absent or empty afterwards). The
-// binary under test is ${STEPLAB_BINARY_DIR}/lib/cli/steplab.
+// binary under test is ${STEPLAB_BINARY_DIR}/formulations/cli/steplab.
 #include <gtest/gtest.h>
 
 #include <cctype>

@@ -1,5 +1,5 @@
 // The `steplab` commands' output directories as result sets (issue 17;
-// docs/file-formats.md "Output directories", lib/cli/result_set.h): input
+// docs/file-formats.md "Output directories", formulations/cli/result_set.h): input
 // that used to be found after the work is refused with exit 2 before any of
 // it, writing nothing; a run ended by SIGINT, SIGTERM or SIGKILL leaves the
 // previous result as it was, no temporaries (after SIGKILL: once the next run

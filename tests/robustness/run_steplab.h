@@ -1,6 +1,6 @@
 // Running the built `steplab` binary from a test: arguments quoted for the
 // shell, stdout and stderr captured, exit status returned. The binary is
-// ${STEPLAB_BINARY_DIR}/lib/cli/steplab (the test target depends on it).
+// ${STEPLAB_BINARY_DIR}/formulations/cli/steplab (the test target depends on it).
 #ifndef STEPLAB_TESTS_ROBUSTNESS_RUN_STEPLAB_H_
 #define STEPLAB_TESTS_ROBUSTNESS_RUN_STEPLAB_H_
 
@@ -17,7 +17,7 @@
 
 namespace steplab::robustness {
 
-inline std::string SteplabBinary() { return STEPLAB_BINARY_DIR "/lib/cli/steplab"; }
+inline std::string SteplabBinary() { return STEPLAB_BINARY_DIR "/formulations/cli/steplab"; }
 
 inline std::string ShellQuote(const std::string& s) {
   std::string q = "'";

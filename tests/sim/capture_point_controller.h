@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/controller.h"
+#include "control/controller.h"
 #include "walk/footstep_plan.h"
 #include "walk/support_polygon.h"
 

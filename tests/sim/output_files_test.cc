@@ -100,17 +100,36 @@ RunReport Report() {
   return report;
 }
 
+TEST(SummaryJson, NamesTheScenarioFormulationAndSteplab) {
+  RunReport report = Report();
+  report.scenario_file = "examples/scenarios/seed_push_sagittal.yaml";
+  report.scenario_name = "seed_push_sagittal";
+  report.formulation = "offset";
+  report.steplab_version = "0.1.0";
+  report.steplab_commit = "0123456789ab";
+  const nlohmann::ordered_json j = SummaryJson(report);
+  EXPECT_EQ(j["scenario"]["file"], "examples/scenarios/seed_push_sagittal.yaml");
+  EXPECT_EQ(j["scenario"]["name"], "seed_push_sagittal");
+  EXPECT_EQ(j["formulation"], "offset");
+  EXPECT_EQ(j["steplab"]["version"], "0.1.0");
+  EXPECT_EQ(j["steplab"]["git_commit"], "0123456789ab");
+}
+
 TEST(SummaryJson, HasExactlyTheDocumentedFields) {
   const nlohmann::ordered_json j = SummaryJson(Report());
   std::vector<std::string> keys;
   for (const auto& kv : j.items()) keys.push_back(kv.key());
   const std::vector<std::string> expected = {
-      "controller",    "tail",          "solver",          "solver_backends", "plant",
-      "push",          "recovered",     "fell",            "criteria",        "vrp_tolerance_m",
-      "max_zmp_violation_m", "swing",   "steps_adapted", "max_step_change_m",
-      "max_timing_change_s", "solve_time_us", "ticks",   "wall_time_s",     "qp_failures",
-      "fallback_ticks"};
+      "scenario",      "controller",    "tail",            "formulation",     "solver",
+      "solver_backends", "plant",       "push",            "recovered",       "fell",
+      "criteria",      "vrp_tolerance_m", "max_zmp_violation_m", "swing",     "steps_adapted",
+      "max_step_change_m", "max_timing_change_s", "solve_time_us", "ticks",   "wall_time_s",
+      "qp_failures",   "fallback_ticks", "steplab"};
   EXPECT_EQ(keys, expected);
+  // Who made the run: unknown (empty) version and commit are null.
+  EXPECT_TRUE(j["steplab"]["version"].is_null());
+  EXPECT_TRUE(j["steplab"]["git_commit"].is_null());
+  EXPECT_TRUE(j["formulation"].is_null());
   std::vector<std::string> criteria, swing;
   for (const auto& kv : j["criteria"].items()) criteria.push_back(kv.key());
   for (const auto& kv : j["swing"].items()) swing.push_back(kv.key());

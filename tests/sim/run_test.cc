@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "capture_point_controller.h"
+#include "control/built_controller.h"
+#include "model/solver.h"
 #include "scenario/input_error.h"
-#include "sim/controller_registry.h"
-#include "sim/plan_provider.h"
 
 namespace steplab::sim {
 namespace {
@@ -145,35 +149,78 @@ TEST(RunWithController, ResolvesPushesAndSummarises) {
             std::string::npos);
 }
 
-TEST(Registries, UnknownControllerListsTheRegisteredOnes) {
-  RegisterControllerFactory(
-      "capture_point", [](const scenario::Scenario& s, const walk::FootstepPlan& plan,
-                          const SimulateOverrides&) {
-        return std::make_unique<testing::CapturePointController>(plan, s.robot.eta(), 3.0,
-                                                                 s.robot.d_zx_m, s.robot.d_zy_m);
-      });
-  EXPECT_THROW(RegisterControllerFactory("capture_point", nullptr), std::invalid_argument);
-  const scenario::Scenario s = scenario::ParseScenario(kScenario, "s.yaml");
-  SimulateOverrides f;
-  f.controller = "mpc";
-  EXPECT_NE(InputMessage([&] { RunSimulation(s, f); })
-                .find("command line: --controller: expected one of capture_point, got 'mpc'"),
-            std::string::npos);
-  // Without a plan provider the run stops with a clear error.
-  f.controller = "capture_point";
-  if (!HasPlanProvider()) {
-    try {
-      RunSimulation(s, f);
-      FAIL() << "expected an error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("no footstep planner"), std::string::npos);
-    }
+// A solver that only names itself (the QP of FakeQpController is never solved).
+class NamedSolver : public model::Solver {
+ public:
+  const char* name() const override { return "auto"; }
+  bool Supports(model::ProblemType) const override { return true; }
+  model::SolveStatus Solve(model::Problem&, model::Solution* s) override { return s->status; }
+};
+
+// The capture-point controller showing a QP whose "solutions" name the
+// back-end that answered: "dense" before t = 2 s, "pdas" after.
+class FakeQpController : public testing::CapturePointController {
+ public:
+  using CapturePointController::CapturePointController;
+  void Step(const PlantState& state, ControlCommand* command, double* log_values) override {
+    CapturePointController::Step(state, command, log_values);
+    solution.status = model::SolveStatus::kSolved;
+    solution.backend = state.t_s < 2.0 ? "dense" : "pdas";
   }
-  RegisterPlanProvider("test", [](const scenario::Scenario&) { return WalkPlan(); });
-  const RunReport r = RunSimulation(s, f);
-  EXPECT_EQ(r.controller, "capture_point");
-  EXPECT_EQ(r.result.nominal.size(), 5);
-  EXPECT_THROW(RegisterPlanProvider("again", [](const scenario::Scenario&) { return WalkPlan(); }),
+  model::Problem problem;
+  model::Solution solution;
+};
+
+TEST(RunBuiltController, ObservesTheQpAndNamesTheBackendsThatAnswered) {
+  const scenario::Scenario s = scenario::ParseScenario(kScenario, "dir/s.yaml");
+  const walk::FootstepPlan plan = WalkPlan();
+  auto owned = std::make_unique<FakeQpController>(plan, s.robot.eta(), 3.0, 0.08, 0.08);
+  FakeQpController& c = *owned;
+  NamedSolver solver;
+  BuiltController built(std::move(owned));
+  built.qp = {&c.problem, &c.solution, &solver};
+  built.formulation = "closed_form";
+  int qps = 0, ticks_before = 0, last_qp_tick = -1;
+  const RunReport r = RunBuiltController(
+      s, plan, built, SimulateOverrides{},
+      [&](int tick, const PlantState&, model::Problem& problem, const model::Solution& solution) {
+        EXPECT_EQ(&problem, &c.problem);
+        EXPECT_EQ(&solution, &c.solution);
+        EXPECT_EQ(tick, last_qp_tick + 1);
+        last_qp_tick = tick;
+        ++qps;
+      },
+      [&](int tick, const PlantState&) { EXPECT_EQ(tick, ticks_before++); });
+  EXPECT_EQ(r.result.ticks, 400);
+  EXPECT_EQ(qps, 400);
+  EXPECT_EQ(ticks_before, 400);
+  EXPECT_EQ(r.solver_backends, (std::vector<std::string>{"dense", "pdas"}));  // sorted
+  EXPECT_EQ(r.solver, "auto");            // the solver the controller was given
+  EXPECT_EQ(r.formulation, "closed_form");
+  EXPECT_EQ(r.scenario_file, "dir/s.yaml");
+  EXPECT_EQ(r.scenario_name, "s");
+}
+
+TEST(RunBuiltController, WithoutAQpOnlyTicksAreObserved) {
+  const scenario::Scenario s = scenario::ParseScenario(kScenario, "s.yaml");
+  const walk::FootstepPlan plan = WalkPlan();
+  BuiltController built(
+      std::make_unique<testing::CapturePointController>(plan, s.robot.eta(), 3.0, 0.08, 0.08));
+  struct Stop {};
+  int ticks = 0;
+  EXPECT_THROW(RunBuiltController(s, plan, built, SimulateOverrides{}, {},
+                                  [&](int tick, const PlantState&) {
+                                    if (tick == 10) throw Stop{};
+                                    ++ticks;
+                                  }),
+               Stop);
+  EXPECT_EQ(ticks, 10);
+  const RunReport r = RunBuiltController(s, plan, built, SimulateOverrides{});
+  EXPECT_TRUE(r.solver_backends.empty());
+  // Asking for the QPs of a controller that shows none is an error, not silence.
+  EXPECT_THROW(RunBuiltController(s, plan, built, SimulateOverrides{},
+                                  [](int, const PlantState&, model::Problem&,
+                                     const model::Solution&) {}),
                std::invalid_argument);
 }
 

@@ -3,7 +3,7 @@
 // docs/footstep-planning.md) written to DIR/plan.csv and DIR/plan.json.
 //
 // This file also registers the planner as the plan provider of `steplab
-// simulate` (sim/plan_provider.h): the scenario's walk planned with its
+// simulate` (cli/plan_provider.h): the scenario's walk planned with its
 // `planner:` settings (greedy unless the section sets `timing:`).
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -18,7 +18,7 @@
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 #include "sim/output_files.h"
-#include "sim/plan_provider.h"
+#include "cli/plan_provider.h"
 
 namespace steplab::cli {
 namespace {

@@ -1,9 +1,11 @@
-#include "sim/plan_provider.h"
+#include "cli/plan_provider.h"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace steplab::sim {
+#include "cli/builtins.h"
+
+namespace steplab::cli {
 namespace {
 
 struct Slot {
@@ -26,7 +28,10 @@ void RegisterPlanProvider(const std::string& name, PlanProvider provider) {
   TheProvider() = {name, std::move(provider)};
 }
 
-bool HasPlanProvider() { return static_cast<bool>(TheProvider().provider); }
+bool HasPlanProvider() {
+  LinkBuiltins();
+  return static_cast<bool>(TheProvider().provider);
+}
 
 void CheckPlan(const walk::FootstepPlan& plan, const std::string& what) {
   if (plan.size() < 2) throw std::runtime_error(what + ": fewer than 2 footsteps");
@@ -46,6 +51,7 @@ void CheckPlan(const walk::FootstepPlan& plan, const std::string& what) {
 }
 
 walk::FootstepPlan NominalPlan(const scenario::Scenario& scenario) {
+  LinkBuiltins();
   if (!HasPlanProvider()) {
     throw std::runtime_error(
         "no footstep planner is built into this steplab (nothing registered with "
@@ -56,4 +62,4 @@ walk::FootstepPlan NominalPlan(const scenario::Scenario& scenario) {
   return plan;
 }
 
-}  // namespace steplab::sim
+}  // namespace steplab::cli

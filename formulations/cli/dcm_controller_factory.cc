@@ -4,13 +4,13 @@
 // overriding its `solver:` (dcm/dcm_from_scenario.h). IS-MPC-only flags
 // (--tail, --horizon, --preview, --formulation, --timing-adaptation) are
 // errors with this controller, never silently ignored. Shows the step
-// adapter's QP (sim::BuiltController::qp; none with adapt_steps: false).
+// adapter's QP (control::BuiltController::qp; none with adapt_steps: false).
 #include <memory>
 #include <string>
 
 #include "dcm/dcm_from_scenario.h"
 #include "scenario/input_error.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 
 namespace steplab::cli {
 namespace {
@@ -22,7 +22,7 @@ void RejectFlag(bool given, const char* flag) {
   }
 }
 
-sim::BuiltController MakeDcm(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
+control::BuiltController MakeDcm(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
                              const sim::SimulateOverrides& flags) {
   RejectFlag(flags.tail.has_value(), "--tail");
   RejectFlag(flags.horizon_s.has_value(), "--horizon");
@@ -30,11 +30,12 @@ sim::BuiltController MakeDcm(const scenario::Scenario& s, const walk::FootstepPl
   RejectFlag(flags.formulation.has_value(), "--formulation");
   RejectFlag(flags.timing_adaptation.has_value(), "--timing-adaptation");
   std::unique_ptr<dcm::DcmController> controller = dcm::MakeDcmController(s, nominal, flags.solver);
-  sim::BuiltController built;
+  control::BuiltController built;
   if (dcm::StepAdapter* adapter = controller->step_adapter()) {
     built.qp.problem = &adapter->problem();
     built.qp.solution = &adapter->solution();
     built.qp.solver = &adapter->solver();
+    built.formulation = "step_adapter";  // its one QP (docs/dcm-controller.md)
   }
   built.controller = std::move(controller);
   return built;

@@ -1,34 +1,21 @@
-// steplab: humanoid push-recovery controllers on a shared LIP plant.
-// Subcommands come from lib/cli/*_command.cc (cli/command_registry.h).
+// cli::Main (cli/main.h): the steplab program. Subcommands come from
+// formulations/cli/*_command.cc (cli/command_registry.h).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <exception>
 #include <iostream>
 #include <string>
 
+#include "cli/builtins.h"
 #include "cli/command_registry.h"
+#include "cli/main.h"
+#include "cli/version.h"
 #include "scenario/input_error.h"
 
-// Set by the top-level CMakeLists.txt (the project version; the git commit
-// at configure time, "" outside a checkout).
-#ifndef STEPLAB_VERSION
-#define STEPLAB_VERSION "unknown"
-#endif
-#ifndef STEPLAB_GIT_COMMIT
-#define STEPLAB_GIT_COMMIT ""
-#endif
+namespace steplab::cli {
 
-namespace {
-
-std::string VersionText() {
-  const std::string commit = STEPLAB_GIT_COMMIT;
-  return std::string("steplab ") + STEPLAB_VERSION +
-         (commit.empty() ? std::string() : " (git " + commit + ")");
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
+  LinkBuiltins();  // the built-in commands and controllers, from the static library
   CLI::App app{
       "steplab: humanoid push-recovery controllers (DCM with step adapter, IS-MPC) as sparse\n"
       "QP/NLP formulations, run on a linear-inverted-pendulum plant.\n"
@@ -37,7 +24,7 @@ int main(int argc, char** argv) {
   // --version prints and exits 0 (CLI11 throws CallForVersion, handled below).
   app.set_version_flag("--version", VersionText(), "Print the steplab version and git commit");
   app.require_subcommand(1);
-  std::vector<steplab::cli::CommandRegistration> commands = steplab::cli::CommandRegistry();
+  std::vector<CommandRegistration> commands = CommandRegistry();
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& c : commands) c.add(app);
@@ -60,10 +47,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help or the parse error
     return code == 0 ? 0 : 2;
-  } catch (const steplab::scenario::InputError& e) {
+  } catch (const scenario::InputError& e) {
     std::cerr << "steplab: " << e.what() << "\n";
     return 2;
-  } catch (const steplab::cli::ExitStatus& e) {
+  } catch (const ExitStatus& e) {
     if (*e.what() != '\0') std::cerr << "steplab: " << e.what() << "\n";
     return e.code();
   } catch (const std::exception& e) {
@@ -72,3 +59,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace steplab::cli

@@ -1,6 +1,6 @@
-// Subcommands of the steplab executable, registered from their own files so
-// that a module adds a command without editing main.cc. A file
-// lib/cli/plan_command.cc does:
+// Subcommands of the steplab program (cli::Main, cli/main.h), registered from
+// their own files so that a module adds a command without editing main.cc.
+// A file formulations/cli/plan_command.cc does:
 //
 //   void AddPlanCommand(CLI::App& app) {
 //     CLI::App* cmd = app.add_subcommand("plan", "Plan footsteps ...");
@@ -9,9 +9,12 @@
 //   }
 //   STEPLAB_REGISTER_COMMAND(plan, AddPlanCommand);
 //
-// main.cc adds the registered commands in name order and maps what a
+// cli::Main adds the registered commands in name order and maps what a
 // callback throws to the exit status: scenario::InputError → 2 (message on
-// stderr), cli::ExitStatus → its code, any other std::exception → 1.
+// stderr), cli::ExitStatus → its code, any other std::exception → 1. The
+// macro also defines an anchor function, steplab_cli_link_command_<name>,
+// which the build's generated builtins.cc calls (cli/builtins.h), so that a
+// command in the static library is never dropped by the linker.
 #ifndef STEPLAB_CLI_COMMAND_REGISTRY_H_
 #define STEPLAB_CLI_COMMAND_REGISTRY_H_
 
@@ -53,7 +56,8 @@ class ExitStatus : public std::runtime_error {
 
 }  // namespace steplab::cli
 
-#define STEPLAB_REGISTER_COMMAND(name, adder) \
+#define STEPLAB_REGISTER_COMMAND(name, adder)         \
+  extern "C" void steplab_cli_link_command_##name() {} \
   static const ::steplab::cli::CommandRegistrar steplab_command_##name(#name, adder)
 
 #endif  // STEPLAB_CLI_COMMAND_REGISTRY_H_

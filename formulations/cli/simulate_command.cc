@@ -13,8 +13,9 @@
 #include "cli/result_set.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 #include "sim/output_files.h"
+#include "cli/run_simulation.h"
 #include "sim/run.h"
 
 namespace steplab::cli {
@@ -71,7 +72,7 @@ void RunSimulate(const SimulateOptions& o) {
       std::fflush(stderr);
     };
   }
-  const sim::RunReport report = sim::RunSimulation(s, flags, progress);
+  const sim::RunReport report = RunSimulation(s, flags, progress);
   if (show_progress) std::fprintf(stderr, "\n");
   // 3. Outputs: the three files into the temporary directory, swapped in as one.
   sim::WriteRunOutputs(set.dir().string(), report);
@@ -103,7 +104,7 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("scenario", o->scenario, "Scenario file (YAML, docs/plant-and-scenarios.md)")
       ->required();
   std::string controllers;
-  for (const auto& n : sim::RegisteredControllers()) {
+  for (const auto& n : RegisteredControllers()) {
     controllers += (controllers.empty() ? "" : "|") + n;
   }
   cmd->add_option("--controller", o->controller,

@@ -32,9 +32,10 @@
 #include "cli/sweep_table.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 #include "sim/output_files.h"
-#include "sim/plan_provider.h"
+#include "cli/plan_provider.h"
+#include "cli/run_simulation.h"
 #include "sim/run.h"
 
 namespace fs = std::filesystem;
@@ -90,7 +91,7 @@ GridSpec BuildGrid(const SweepOptions& o, const std::string& scenario_text) {
   g.solver = o.solver;
   if (g.solver.empty()) sweep::detail::FlagError("--solver", "a solver name", "nothing");
   const std::vector<std::string> controllers =
-      NameList("--controllers", o.controllers, sim::RegisteredControllers());
+      NameList("--controllers", o.controllers, RegisteredControllers());
   const std::vector<std::string> tails =
       NameList("--tails", o.tails, {"truncated", "periodic", "anticipative"});
   const std::vector<std::string> formulations =
@@ -189,9 +190,9 @@ void ValidateGrid(const GridSpec& g, ScenarioCache* cache) {
         const sim::SimulateOverrides flags = RunFlags(g, point);
         scenario::Scenario s = base;
         sim::ApplyOverrides(flags, &s);
-        if (!nominal) nominal = sim::NominalPlan(s);
+        if (!nominal) nominal = NominalPlan(s);
         sim::ResolvePushes(s, *nominal);
-        sim::BuildController(flags.controller, s, *nominal, flags);
+        BuildController(flags.controller, s, *nominal, flags);
       }
     }
     // Every offset must start the push before the end of the run (a push
@@ -242,7 +243,7 @@ ShardRows RunShard(const GridSpec& g, ScenarioCache* cache, int shard, int shard
       const sim::SimulateOverrides flags = RunFlags(g, p);
       scenario::Scenario s = cache->Get(p.set_combination);
       sim::ApplyOverrides(flags, &s);
-      summary = sim::SummaryJson(sim::RunSimulation(s, flags));
+      summary = sim::SummaryJson(RunSimulation(s, flags));
     } catch (const scenario::InputError&) {
       throw;
     } catch (const std::exception& e) {
@@ -660,8 +661,13 @@ void AddSweepCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->out, "Output directory DIR (created; files replaced atomically)")
       ->required();
+  std::string controllers;
+  for (const std::string& n : RegisteredControllers()) {
+    controllers += (controllers.empty() ? "" : "|") + n;
+  }
   cmd->add_option("--controllers", o->controllers,
-                  "Controllers, a list of dcm|ismpc (no unit; default: dcm,ismpc)");
+                  "Controllers, a list of the registered ones, " + controllers +
+                      " (no unit; default: dcm,ismpc)");
   cmd->add_option("--tails", o->tails,
                   "IS-MPC tails, a list of truncated|periodic|anticipative (no unit; default: "
                   "anticipative)");

@@ -1,8 +1,11 @@
 // The interface a walking controller implements to run in the closed loop
 // (sim/simulation.h). The DCM controller (formulations/dcm) and IS-MPC
-// (formulations/ismpc) both implement it; tests use a simple one of their own.
-#ifndef STEPLAB_SIM_CONTROLLER_H_
-#define STEPLAB_SIM_CONTROLLER_H_
+// (formulations/ismpc) both implement it; tests and downstream projects
+// (tests/install/downstream/my_controller.cc) write their own. Target
+// steplab::control, below the formulations and the simulator: a controller
+// links this, never steplab::sim.
+#ifndef STEPLAB_CONTROL_CONTROLLER_H_
+#define STEPLAB_CONTROL_CONTROLLER_H_
 
 #include <Eigen/Dense>
 #include <string>
@@ -11,7 +14,7 @@
 #include "model/solution.h"
 #include "walk/footstep_plan.h"
 
-namespace steplab::sim {
+namespace steplab::control {
 
 // The swing foot as the plant measures it (sim/swing_foot.h,
 // walk/swing_reach.h). Active during a single support: the foot that lifted
@@ -73,6 +76,14 @@ class Controller {
   }
 };
 
+}  // namespace steplab::control
+
+// The names as the closed loop's code (and older controllers) spell them.
+namespace steplab::sim {
+using control::ControlCommand;
+using control::Controller;
+using control::PlantState;
+using control::SwingFootState;
 }  // namespace steplab::sim
 
-#endif  // STEPLAB_SIM_CONTROLLER_H_
+#endif  // STEPLAB_CONTROL_CONTROLLER_H_

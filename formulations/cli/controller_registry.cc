@@ -1,11 +1,12 @@
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 
 #include <map>
 #include <stdexcept>
 
+#include "cli/builtins.h"
 #include "scenario/input_error.h"
 
-namespace steplab::sim {
+namespace steplab::cli {
 namespace {
 
 std::map<std::string, ControllerFactory>& Registry() {
@@ -24,9 +25,13 @@ void RegisterControllerFactory(const std::string& name, ControllerFactory factor
   }
 }
 
-bool HasControllerFactory(const std::string& name) { return Registry().count(name) > 0; }
+bool HasControllerFactory(const std::string& name) {
+  LinkBuiltins();
+  return Registry().count(name) > 0;
+}
 
 std::vector<std::string> RegisteredControllers() {
+  LinkBuiltins();
   std::vector<std::string> names;
   for (const auto& kv : Registry()) names.push_back(kv.first);
   return names;
@@ -35,6 +40,7 @@ std::vector<std::string> RegisteredControllers() {
 BuiltController BuildController(const std::string& name, const scenario::Scenario& scenario,
                                 const walk::FootstepPlan& nominal_plan,
                                 const SimulateOverrides& flags) {
+  LinkBuiltins();
   const auto it = Registry().find(name);
   if (it == Registry().end()) {
     std::string known;
@@ -59,4 +65,4 @@ std::unique_ptr<Controller> MakeController(const std::string& name,
   return BuildController(name, scenario, nominal_plan, flags).controller;
 }
 
-}  // namespace steplab::sim
+}  // namespace steplab::cli

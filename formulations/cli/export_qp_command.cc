@@ -1,4 +1,4 @@
-// `steplab export-qp SCENARIO --controller dcm|ismpc [--tail T] [--solver NAME]
+// `steplab export-qp SCENARIO --controller NAME [--tail T] [--solver NAME]
 //                    [--formulation F] [--horizon S] [--preview S]
 //                    [--timing-adaptation on|off] --ticks A:B --out DIR`
 //
@@ -13,7 +13,17 @@
 //                                   (½xᵀPx + qᵀx + r of the exported QP), x,
 //                                   y (one per row of A, y > 0 at the upper
 //                                   side), iterations, residuals
-//   DIR/export.json                 the run: scenario, controller, flags, ticks
+//   DIR/export.json                 the run: scenario, controller, solver and
+//                                   back-ends, formulation, flags, ticks,
+//                                   steplab version and commit
+//
+// The exported x and y are a native solver's point (solved to its own
+// tolerance): the run's when a native back-end (dense, pdas, sparse) solved
+// the tick, else (Ipopt, or a solver of the controller's own) the exported
+// QP solved again by `auto` (native for any QP); "reference" says which, with
+// the point's residuals on the exported QP, and "run" keeps the run's own
+// status, objective and residuals. Any registered controller that shows its
+// QP (control::BuiltController::qp) can be exported.
 //
 // so that `steplab solve-qp DIR --solver NAME` (or any solver reading the
 // layout) can be tried on steplab's problems. The IS-MPC QP is solved every
@@ -36,16 +46,21 @@
 
 #include "cli/command_registry.h"
 #include "cli/result_set.h"
+#include "cli/run_simulation.h"
+#include "cli/version.h"
 #include "ismpc/ismpc_controller.h"
 #include "ismpc/ismpc_settings.h"
+#include "model/problem.h"
 #include "model/qp_data.h"
 #include "model/solver.h"
 #include "qp/mat_io.h"
+#include "qp/qp_problem.h"
+#include "solvers/registry.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 #include "sim/output_files.h"
-#include "sim/plan_provider.h"
+#include "cli/plan_provider.h"
 #include "sim/qp_observer.h"
 #include "sim/run.h"
 #include "sim/simulate_overrides.h"
@@ -93,8 +108,31 @@ struct ExportedQp {
   int tick = 0;
   double t_s = 0;
   model::QpData qp;
-  model::Solution solution;
+  model::Solution solution;   // the run's
+  model::Solution reference;  // the exported point (a native solver's)
+  bool resolved = false;      // reference solved again from qp
 };
+
+// The back-ends whose points are exported as they are: steplab's own.
+bool IsNativeBackend(const char* backend) {
+  const std::string b = backend == nullptr ? "" : backend;
+  return b == "dense" || b == "pdas" || b == "sparse" || b == "pdas(sparse)";
+}
+
+// The reference point of `e`: the run's own when a native back-end gave it,
+// else the exported QP solved again by a native solver (`auto`).
+void SetReference(model::Solver* native, ExportedQp* e) {
+  if (IsNativeBackend(e->solution.backend) && model::IsSuccess(e->solution.status)) {
+    e->reference = e->solution;
+    return;
+  }
+  model::Problem problem;
+  qp::BuildProblemFromQp(e->qp, &problem);
+  model::Solution s;
+  native->Solve(problem, &s);
+  e->reference = s;
+  e->resolved = true;
+}
 
 struct StopAfterRange {};
 
@@ -115,9 +153,21 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+nlohmann::json ResidualsJson(const model::QpData& qp, const model::Solution& s) {
+  nlohmann::json j;
+  if (s.x.size() != qp.n() || s.y_rows.size() + s.y_bounds.size() != qp.m()) return j;
+  Eigen::VectorXd y(qp.m());
+  y << s.y_rows, s.y_bounds;
+  const model::QpResiduals r = model::ComputeQpResiduals(qp, s.x, y);
+  j["primal_residual"] = r.primal;
+  j["dual_residual"] = r.dual;
+  j["duality_gap"] = r.gap;
+  return j;
+}
+
 nlohmann::json SolutionJson(const ExportedQp& e, const std::string& controller,
                             const std::string& solver, const std::string& scenario_file) {
-  const model::Solution& s = e.solution;
+  const model::Solution& s = e.reference;
   nlohmann::json j;
   j["tick"] = e.tick;
   j["t_s"] = e.t_s;
@@ -136,6 +186,21 @@ nlohmann::json SolutionJson(const ExportedQp& e, const std::string& controller,
   j["dual_residual"] = s.dual_residual;
   j["duality_gap"] = s.duality_gap;
   j["solve_time_s"] = s.timing.total_s;
+  j["backend"] = s.backend;
+  nlohmann::json reference = ResidualsJson(e.qp, s);
+  reference["source"] = e.resolved ? "resolved" : "run";
+  reference["backend"] = s.backend;
+  j["reference"] = reference;
+  const model::Solution& run = e.solution;
+  nlohmann::json run_json = ResidualsJson(e.qp, run);
+  run_json["backend"] = run.backend;
+  run_json["status"] = model::ToString(run.status);
+  run_json["solver_status"] = run.solver_status;
+  run_json["objective"] = run.x.size() == e.qp.n() ? model::QpObjective(e.qp, run.x)
+                                                   : run.objective;
+  run_json["iterations"] = run.iterations;
+  run_json["solve_time_s"] = run.timing.total_s;
+  j["run"] = run_json;
   j["x"] = ToVector(s.x);
   // Duals in the row order of the exported A: the linear rows, then the bounds.
   if (s.y_rows.size() + s.y_bounds.size() == e.qp.m()) {
@@ -153,12 +218,25 @@ void RunExport(const ExportOptions& o) {
   const TickRange range = ParseTicks(o.ticks, s.timing.ticks());
   CheckUtf8Path("command line: scenario", o.scenario);  // written into export.json
   const sim::SimulateOverrides flags = OverridesOf(o);
-  const walk::FootstepPlan nominal = sim::NominalPlan(s);
-  sim::BuiltController built = sim::BuildController(o.controller, s, nominal, flags);
+  if (!HasControllerFactory(o.controller)) {
+    BuildController(o.controller, s, walk::FootstepPlan(), flags);  // the InputError
+  }
+  const walk::FootstepPlan nominal = NominalPlan(s);
+  control::BuiltController built = BuildController(o.controller, s, nominal, flags);
   if (!built.qp.available()) {
-    throw scenario::InputError(s.file +
-                               ": controller.dcm.step_adapter.enabled: expected true for export-qp "
-                               "(without the step adapter the DCM controller solves no QP)");
+    if (o.controller == "dcm") {
+      throw scenario::InputError(
+          s.file + ": controller.dcm.step_adapter.enabled: expected true for export-qp "
+                   "(without the step adapter the DCM controller solves no QP)");
+    }
+    throw scenario::InputError("command line: --controller: expected a controller that shows "
+                               "its QP (control::BuiltController::qp), got '" + o.controller +
+                               "', which shows none");
+  }
+  if (built.qp.solver == nullptr) {
+    throw scenario::InputError("command line: --controller: expected a controller that names "
+                               "its solver (BuiltController::qp.solver), got '" + o.controller +
+                               "'");
   }
   if (!built.qp.solver->Supports(model::ProblemType::kQP)) {
     throw scenario::InputError(std::string("command line: --solver: expected a QP solver, got '") +
@@ -170,44 +248,60 @@ void RunExport(const ExportOptions& o) {
 
   // 2. The closed loop, stopped after tick B, keeping the QPs of A..B.
   std::vector<ExportedQp> exported;
-  sim::QpObserver observer(
-      built,
-      [&](int tick, const sim::PlantState& state, model::Problem& problem,
-          const model::Solution& solution) {
-        if (tick < range.first || tick > range.last) return;
-        exported.push_back({tick, state.t_s, problem.LowerToQp(), solution});
-      },
-      [&](int tick, const sim::PlantState&) {
-        if (tick > range.last) throw StopAfterRange{};
-      });
+  std::vector<std::string> backends;  // that answered the exported QPs, sorted
+  int ticks_run = 0;
   bool fell = false;
   try {
-    const sim::RunReport report = sim::RunWithController(s, nominal, observer, flags);
+    const sim::RunReport report = sim::RunBuiltController(
+        s, nominal, built, flags,
+        [&](int tick, const sim::PlantState& state, model::Problem& problem,
+            const model::Solution& solution) {
+          if (tick < range.first || tick > range.last) return;
+          exported.push_back({tick, state.t_s, problem.LowerToQp(), solution, {}, false});
+          const std::string b = solution.backend == nullptr ? "" : solution.backend;
+          if (!b.empty() && std::find(backends.begin(), backends.end(), b) == backends.end())
+            backends.push_back(b);
+        },
+        [&](int tick, const sim::PlantState&) {
+          if (tick > range.last) throw StopAfterRange{};
+          ticks_run = tick + 1;
+        });
     fell = report.result.verdict.fell;
   } catch (const StopAfterRange&) {
   }
+  std::sort(backends.begin(), backends.end());
   if (exported.empty()) {
     throw ExitStatus(1, "export-qp: no QP was solved in ticks " + std::to_string(range.first) +
                             ":" + std::to_string(range.last) + " (the run has " +
-                            std::to_string(observer.ticks()) +
+                            std::to_string(ticks_run) +
                             " ticks; the DCM step adapter solves only in single support)");
   }
+  // The exported points: a native solver's (the run's, or solved again).
+  const std::unique_ptr<model::Solver> native = solvers::MakeSolver("auto");
+  for (ExportedQp& e : exported) SetReference(native.get(), &e);
 
   // 3. The files, into the temporary directory swapped in as a whole.
   nlohmann::json manifest;
   manifest["scenario"] = o.scenario;
+  manifest["scenario_name"] = std::filesystem::path(o.scenario).stem().string();
   manifest["controller"] = o.controller;
   manifest["solver"] = solver_name;
+  manifest["solver_backends"] = backends;
+  manifest["tail"] = built.tail ? nlohmann::json(*built.tail) : nlohmann::json(nullptr);
+  manifest["formulation"] =
+      built.formulation ? nlohmann::json(*built.formulation) : nlohmann::json(nullptr);
+  const std::string commit = SteplabGitCommit();
+  manifest["steplab"] = {{"version", SteplabVersion()},
+                         {"git_commit", commit.empty() ? nlohmann::json(nullptr)
+                                                       : nlohmann::json(commit)}};
   if (const auto* ismpc = dynamic_cast<const ismpc::IsmpcController*>(built.controller.get())) {
     const ismpc::IsmpcSettings& settings = ismpc->settings();
-    manifest["tail"] = ismpc::ToString(settings.tail);
-    manifest["formulation"] = ismpc::ToString(settings.formulation);
     manifest["horizon_s"] = settings.horizon_s;
     manifest["preview_s"] = settings.preview_s;
     manifest["timing_adaptation"] = settings.timing_adaptation;
   }
   manifest["ticks_requested"] = {range.first, range.last};
-  manifest["ticks_run"] = observer.ticks();
+  manifest["ticks_run"] = ticks_run;
   manifest["fell"] = fell;
   manifest["layout"] = "Maros-Meszaros MAT (P full symmetric, q, r, A, l, u, n, m)";
   for (const ExportedQp& e : exported) {
@@ -220,7 +314,8 @@ void RunExport(const ExportOptions& o) {
     manifest["files"].push_back({{"tick", e.tick},
                                  {"qp", std::string(base) + ".mat"},
                                  {"solution", std::string(base) + ".solution.json"},
-                                 {"status", model::ToString(e.solution.status)}});
+                                 {"status", model::ToString(e.reference.status)},
+                                 {"reference", e.resolved ? "resolved" : "run"}});
   }
   sim::WriteFileAtomically((set.dir() / "export.json").string(), JsonText(manifest));
   set.Commit();
@@ -228,8 +323,8 @@ void RunExport(const ExportOptions& o) {
     std::cerr << "steplab export-qp: " << exported.size() << " QPs of ticks " << range.first
               << ":" << range.last << " (" << o.controller << ", " << solver_name
               << ") written to " << o.out << "/tick_*.{mat,solution.json}\n";
-    if (observer.ticks() <= range.last)
-      std::cerr << "steplab export-qp: the run ended at tick " << observer.ticks()
+    if (ticks_run <= range.last)
+      std::cerr << "steplab export-qp: the run ended at tick " << ticks_run
                 << (fell ? " (the robot fell)" : "") << "\n";
   }
 }
@@ -243,13 +338,14 @@ void AddExportQpCommand(CLI::App& app) {
       "(DIR/tick_NNNNNN.solution.json), for `steplab solve-qp DIR` or other solvers.");
   cmd->add_option("scenario", o->scenario, "Scenario file (YAML, docs/plant-and-scenarios.md)")
       ->required();
-  cmd->add_option("--controller", o->controller, "Controller whose QPs are exported")
-      ->required()
-      ->check(CLI::IsMember({"dcm", "ismpc"}));
+  cmd->add_option("--controller", o->controller,
+                  "Controller whose QPs are exported: any registered one that shows its QP")
+      ->required();
   o->o_tail = cmd->add_option("--tail", o->tail, "IS-MPC tail of the stability constraint")
                   ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
   o->o_solver = cmd->add_option("--solver", o->solver,
-                                "QP solver of the run by name (solvers/registry.h), e.g. sparse");
+                                "QP solver of the run by name (solvers/registry.h; default: the "
+                                "controller's, auto unless the scenario says otherwise)");
   o->o_formulation = cmd->add_option("--formulation", o->formulation,
                                      "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md)")
                          ->check(CLI::IsMember({"condensed", "sparse", "offset"}));

@@ -1,9 +1,10 @@
-// Controllers by name, so that `steplab simulate --controller NAME` finds
-// controllers that live in other modules. A file
-// lib/cli/<name>_controller_factory.cc (compiled into the steplab executable)
-// registers one:
+// Controllers by name, so that `steplab simulate|compare|sweep|export-qp
+// --controller NAME` finds controllers that live in other modules. A file
+// formulations/cli/<name>_controller_factory.cc (part of steplab::cli)
+// registers one, and so may a downstream executable that links steplab::cli
+// and calls cli::Main (cli/main.h; tests/install/downstream/my_controller.cc):
 //
-//   sim::BuiltController MakeDcm(const scenario::Scenario& s,
+//   control::BuiltController MakeDcm(const scenario::Scenario& s,
 //       const walk::FootstepPlan& nominal, const sim::SimulateOverrides& flags) {...}
 //   STEPLAB_REGISTER_CONTROLLER(dcm, MakeDcm);
 //
@@ -13,52 +14,34 @@
 // (BuiltController::qp), so that tools which look at every QP a controller
 // solves (`steplab export-qp`, bench/closed_loop, tests/agreement; see
 // sim/qp_observer.h) build it with the same factory as `steplab simulate`.
-#ifndef STEPLAB_SIM_CONTROLLER_REGISTRY_H_
-#define STEPLAB_SIM_CONTROLLER_REGISTRY_H_
+// The built-in factories (dcm, ismpc) are always linked in: every function
+// here calls cli::LinkBuiltins (cli/builtins.h), so a static libsteplab_cli.a
+// does not lose them. A downstream factory is registered by the macro in the
+// downstream's own object file, which its executable links anyway.
+#ifndef STEPLAB_CLI_CONTROLLER_REGISTRY_H_
+#define STEPLAB_CLI_CONTROLLER_REGISTRY_H_
 
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "model/problem.h"
 #include "model/solution.h"
 #include "model/solver.h"
 #include "scenario/scenario.h"
-#include "sim/controller.h"
+#include "control/built_controller.h"
+#include "control/controller.h"
 #include "sim/simulate_overrides.h"
 #include "walk/footstep_plan.h"
 
-namespace steplab::sim {
+namespace steplab::cli {
 
-// The QP a controller solves, owned by the controller (valid while it lives):
-// after a Step whose command status is not kNotSolved, `problem` holds that
-// tick's values as the solver got them and `solution` the solver's answer.
-// All null for a controller without a QP (or with it switched off).
-struct QpAccess {
-  model::Problem* problem = nullptr;
-  const model::Solution* solution = nullptr;
-  const model::Solver* solver = nullptr;  // the one given by name (e.g. "auto")
-  bool available() const { return problem != nullptr && solution != nullptr; }
-};
-
-// What a factory builds.
-struct BuiltController {
-  BuiltController() = default;
-  // A controller alone, without QP access or settings to report (implicit, so
-  // that a factory may simply return its std::unique_ptr<SomeController>).
-  template <typename C, typename = std::enable_if_t<std::is_base_of_v<Controller, C>>>
-  BuiltController(std::unique_ptr<C> c)  // NOLINT(google-explicit-constructor)
-      : controller(std::move(c)) {}
-
-  std::unique_ptr<Controller> controller;
-  QpAccess qp;
-  // The IS-MPC tail the controller uses (summary.json "tail"), whether or
-  // not --tail or the scenario gave it; nullopt for a controller without one.
-  std::optional<std::string> tail;
-};
+using control::BuiltController;
+using control::Controller;
+using control::QpAccess;
+using sim::SimulateOverrides;
 
 using ControllerFactory = std::function<BuiltController(
     const scenario::Scenario&, const walk::FootstepPlan& nominal_plan,
@@ -86,10 +69,11 @@ struct ControllerRegistrar {
   }
 };
 
-}  // namespace steplab::sim
+}  // namespace steplab::cli
 
 #define STEPLAB_REGISTER_CONTROLLER(name, factory)                            \
-  static const ::steplab::sim::ControllerRegistrar steplab_controller_##name( \
+  extern "C" void steplab_cli_link_controller_##name() {}                     \
+  static const ::steplab::cli::ControllerRegistrar steplab_controller_##name( \
       #name, factory)
 
-#endif  // STEPLAB_SIM_CONTROLLER_REGISTRY_H_
+#endif  // STEPLAB_CLI_CONTROLLER_REGISTRY_H_

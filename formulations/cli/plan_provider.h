@@ -1,12 +1,12 @@
 // Where `steplab simulate` gets the nominal footstep plan from: the footstep
-// planner module registers itself, e.g. in lib/cli/plan_command.cc:
+// planner registers itself, in formulations/cli/plan_command.cc:
 //
 //   STEPLAB_REGISTER_PLAN_PROVIDER(footsteps_planner, PlanFromScenario);
 //
 // with walk::FootstepPlan PlanFromScenario(const scenario::Scenario&) reading
 // scenario.planner (raw YAML) and scenario.walk. At most one provider.
-#ifndef STEPLAB_SIM_PLAN_PROVIDER_H_
-#define STEPLAB_SIM_PLAN_PROVIDER_H_
+#ifndef STEPLAB_CLI_PLAN_PROVIDER_H_
+#define STEPLAB_CLI_PLAN_PROVIDER_H_
 
 #include <functional>
 #include <string>
@@ -14,7 +14,7 @@
 #include "scenario/scenario.h"
 #include "walk/footstep_plan.h"
 
-namespace steplab::sim {
+namespace steplab::cli {
 
 using PlanProvider = std::function<walk::FootstepPlan(const scenario::Scenario&)>;
 
@@ -34,10 +34,10 @@ struct PlanProviderRegistrar {
   }
 };
 
-}  // namespace steplab::sim
+}  // namespace steplab::cli
 
 #define STEPLAB_REGISTER_PLAN_PROVIDER(name, provider)                             \
-  static const ::steplab::sim::PlanProviderRegistrar steplab_plan_provider_##name( \
+  static const ::steplab::cli::PlanProviderRegistrar steplab_plan_provider_##name( \
       #name, provider)
 
-#endif  // STEPLAB_SIM_PLAN_PROVIDER_H_
+#endif  // STEPLAB_CLI_PLAN_PROVIDER_H_

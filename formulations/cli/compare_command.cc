@@ -24,13 +24,14 @@
 
 #include "cli/capability_search.h"
 #include "cli/command_registry.h"
+#include "cli/controller_registry.h"
 #include "cli/plot_script.h"
 #include "cli/process_pool.h"
 #include "cli/result_set.h"
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 #include "sim/output_files.h"
-#include "sim/plan_provider.h"
+#include "cli/plan_provider.h"
 #include "sim/run.h"
 #include "solvers/registry.h"
 
@@ -127,7 +128,7 @@ void CheckHasPush(const std::string& flag, const std::string& path) {
     throw scenario::InputError(flag + path + ": pushes: expected at least one push (its timing is "
                                "the capability search's), got none");
   // A push that starts after the run would be "survived" at any force.
-  sim::ResolvePushes(s, sim::NominalPlan(s));  // throws InputError
+  sim::ResolvePushes(s, NominalPlan(s));  // throws InputError
 }
 
 const std::vector<std::string>& CompareLegacyFiles() {
@@ -779,6 +780,13 @@ CLI::Option* AddCriterionOption(CLI::App* cmd, std::string* criterion, const cha
   return cmd->add_option("--criterion", *criterion, what)->check(CLI::IsMember(names));
 }
 
+// "dcm|ismpc|...": the registered controllers (cli/controller_registry.h).
+std::string ControllerChoices() {
+  std::string names;
+  for (const std::string& n : RegisteredControllers()) names += (names.empty() ? "" : "|") + n;
+  return names;
+}
+
 void AddCompareCommand(CLI::App& app) {
   auto o = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -795,8 +803,10 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--out", o->out_dir, "Output directory (default: results)");
   cmd->add_option("--solver", o->solver,
                   "QP solver for both controllers: ipopt|sparse|dense|pdas|auto (default: auto)");
-  cmd->add_option("--controllers", o->controllers, "Controllers to run (default: dcm ismpc)")
-      ->check(CLI::IsMember({"dcm", "ismpc"}));
+  cmd->add_option("--controllers", o->controllers,
+                  "Controllers to run: any registered ones, " + ControllerChoices() +
+                      " (default: dcm ismpc)")
+      ->check(CLI::IsMember(RegisteredControllers()));
   cmd->add_option("--tails", o->tails,
                   "IS-MPC tails (default: truncated periodic anticipative)")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
@@ -845,9 +855,9 @@ void AddCapabilityCommand(CLI::App& app) {
       "the force: reports where it is not. Writes DIR/capability.json (docs/capability.md).");
   cmd->add_option("scenario", o->scenario, "Scenario file (its first push gives the timing)")
       ->required();
-  cmd->add_option("--controller", o->controller, "dcm|ismpc")
+  cmd->add_option("--controller", o->controller, ControllerChoices())
       ->required()
-      ->check(CLI::IsMember({"dcm", "ismpc"}));
+      ->check(CLI::IsMember(RegisteredControllers()));
   cmd->add_option("--tail", o->tail, "IS-MPC tail: truncated|periodic|anticipative")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
   cmd->add_option("--direction", o->direction,

@@ -1,5 +1,5 @@
 // Finding the figure scripts of the steplab commands: /usr/bin/python3 with
-// matplotlib, and a script of lib/cli/ in the source tree or, once installed,
+// matplotlib, and a script of formulations/cli/ in the source tree or, once installed,
 // in share/steplab (`steplab compare` and `steplab sweep`), run as a child
 // process of process_pool.h (so Ctrl-C stops it and the command, and it dies
 // with steplab). Header-only.
@@ -48,10 +48,10 @@ inline int RunFigureScript(const std::string& script, const std::string& dir,
   return RunChild({"/usr/bin/python3", script, "."}, log_file, dir);
 }
 
-// lib/cli/<name> of the source tree if it is there, else share/steplab/<name>.
+// formulations/cli/<name> of the source tree if it is there, else share/steplab/<name>.
 inline std::string PlotScriptPath(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path in_tree = fs::path(STEPLAB_SOURCE_DIR) / "lib/cli" / name;
+  const fs::path in_tree = fs::path(STEPLAB_SOURCE_DIR) / "formulations/cli" / name;
   if (fs::exists(in_tree)) return in_tree.string();
   return (fs::path(STEPLAB_DATA_DIR) / name).string();
 }

@@ -5,7 +5,7 @@
 // time is the scenario's control period unless the section sets it (then it
 // must be equal). Bad values: scenario::InputError naming the flag or key.
 // Shows its QP (the IS-MPC problem and solution) and its tail
-// (sim::BuiltController).
+// (control::BuiltController).
 #include "cli/ismpc_controller_factory.h"
 
 #include <cmath>
@@ -16,7 +16,7 @@
 #include "ismpc/ismpc_settings.h"
 #include "scenario/input_error.h"
 #include "scenario/yaml_reader.h"
-#include "sim/controller_registry.h"
+#include "cli/controller_registry.h"
 #include "solvers/registry.h"
 
 namespace steplab::cli {
@@ -74,7 +74,7 @@ ismpc::IsmpcSettings IsmpcSettingsFromScenario(const scenario::Scenario& s,
 
 namespace {
 
-sim::BuiltController MakeIsmpc(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
+control::BuiltController MakeIsmpc(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
                                const sim::SimulateOverrides& flags) {
   const ismpc::IsmpcSettings settings = IsmpcSettingsFromScenario(s, flags);
   std::unique_ptr<model::Solver> solver;
@@ -87,11 +87,12 @@ sim::BuiltController MakeIsmpc(const scenario::Scenario& s, const walk::Footstep
   }
   auto controller =
       std::make_unique<ismpc::IsmpcController>(settings, s.robot, nominal, std::move(solver));
-  sim::BuiltController built;
+  control::BuiltController built;
   built.qp.problem = &controller->qp().problem();
   built.qp.solution = &controller->solution();
   built.qp.solver = &controller->solver();
   built.tail = ismpc::ToString(settings.tail);
+  built.formulation = ismpc::ToString(settings.formulation);
   built.controller = std::move(controller);
   return built;
 }
