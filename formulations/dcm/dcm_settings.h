@@ -27,7 +27,7 @@
 //         later_steps: planner       # planner (footstep planner replans from the
 //                                    # adapted step) | shift (later steps move by the
 //                                    # same displacement and time change)
-//       solver: ipopt                # solvers/registry.h name (--solver overrides)
+//       solver: auto                 # solvers/registry.h name (--solver overrides)
 //       solver_options: {}           # {name: value}, checked by the solver
 #ifndef STEPLAB_DCM_DCM_SETTINGS_H_
 #define STEPLAB_DCM_DCM_SETTINGS_H_
@@ -54,7 +54,7 @@ struct DcmSettings {
   StepAdapterSettings adapter;
   ReplanThresholds replan;
   LaterSteps later_steps = LaterSteps::kPlanner;
-  std::string solver = "ipopt";
+  std::string solver = "auto";
   model::SolverOptions solver_options;
 };
 

@@ -61,7 +61,7 @@ struct IsmpcSettings {
   // reach, and the timing adaptation does not shorten a step below the time
   // the swing foot needs. Not in [IS-MPC] (false = the paper's constraints).
   bool swing_reach = true;
-  std::string solver = "ipopt";         // solvers/registry.h name
+  std::string solver = "auto";          // solvers/registry.h name
   model::SolverOptions solver_options;  // passed to the solver as given
 
   int control_samples() const;  // C = round(T_c / δ)

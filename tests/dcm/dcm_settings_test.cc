@@ -37,7 +37,7 @@ TEST(DcmSettings, DefaultsAreTheSeeds) {
   EXPECT_EQ(s.replan.impact_s, 0.01);
   EXPECT_EQ(s.later_steps, LaterSteps::kPlanner);
   EXPECT_EQ(s.feedforward, Feedforward::kZeroOrderHold);
-  EXPECT_EQ(s.solver, "ipopt");
+  EXPECT_EQ(s.solver, "auto");
   EXPECT_TRUE(s.solver_options.empty());
 }
 

@@ -125,4 +125,58 @@ TEST_F(ExportRoundTrip, DcmStepAdapter) {
   RoundTrip(Scenario("seed_nominal.yaml") + " --controller dcm --ticks 30:70", n);
 }
 
+// The exported point is a native solver's: with Ipopt in the loop the
+// exported QP is solved again (auto, native for a QP) and its residuals on
+// the exported QP are those of an active-set solution, far below Ipopt's
+// tolerance; the run's own answer is kept beside it.
+TEST_F(ExportRoundTrip, ReferenceIsSolvedAgainNativelyWhenIpoptRan) {
+  const std::string out = (dir_ / "ipopt").string();
+  const auto e = RunSteplab("export-qp " + Scenario("seed_nominal.yaml") +
+                            " --controller dcm --solver ipopt --ticks 30:70 --out " + out);
+  ASSERT_EQ(e.status, 0) << e.output;
+  const nlohmann::json manifest = ReadJson(fs::path(out) / "export.json");
+  EXPECT_EQ(manifest["solver"], "ipopt");
+  EXPECT_EQ(manifest["solver_backends"], nlohmann::json::array({"ipopt"}));
+  EXPECT_EQ(manifest["formulation"], "step_adapter");
+  EXPECT_EQ(manifest["scenario_name"], "seed_nominal");
+  EXPECT_TRUE(manifest["steplab"]["version"].is_string());
+  ASSERT_GT(manifest["files"].size(), 0u);
+  for (const auto& f : manifest["files"]) {
+    EXPECT_EQ(f["reference"], "resolved");
+    const nlohmann::json sol = ReadJson(fs::path(out) / f["solution"].get<std::string>());
+    EXPECT_EQ(sol["reference"]["source"], "resolved");
+    EXPECT_EQ(sol["reference"]["backend"], "dense");  // 5 variables: auto's choice
+    EXPECT_EQ(sol["status"], "solved");
+    EXPECT_LT(sol["reference"]["primal_residual"].get<double>(), 1e-9);
+    EXPECT_LT(sol["reference"]["dual_residual"].get<double>(), 1e-9);
+    EXPECT_EQ(sol["run"]["backend"], "ipopt");
+    EXPECT_TRUE(sol["run"].contains("dual_residual"));
+    // The two points are the same minimiser to Ipopt's accuracy.
+    const std::vector<double> x = sol["x"];
+    ASSERT_EQ(x.size(), static_cast<size_t>(sol["n"].get<int>()));
+    EXPECT_NEAR(sol["objective"].get<double>(), sol["run"]["objective"].get<double>(),
+                1e-5 * std::max(1.0, std::abs(sol["objective"].get<double>())));
+  }
+}
+
+// Without --solver the run uses the default, auto, and its (native) point
+// is exported as it is.
+TEST_F(ExportRoundTrip, DefaultSolverIsAutoAndItsPointIsExported) {
+  const std::string out = (dir_ / "auto").string();
+  const auto e = RunSteplab("export-qp " + Scenario("seed_push_sagittal.yaml") +
+                            " --controller ismpc --ticks 10:11 --out " + out);
+  ASSERT_EQ(e.status, 0) << e.output;
+  const nlohmann::json manifest = ReadJson(fs::path(out) / "export.json");
+  EXPECT_EQ(manifest["solver"], "auto");
+  EXPECT_EQ(manifest["formulation"], "offset");
+  EXPECT_EQ(manifest["solver_backends"], nlohmann::json::array({"pdas"}));
+  for (const auto& f : manifest["files"]) {
+    EXPECT_EQ(f["reference"], "run");
+    const nlohmann::json sol = ReadJson(fs::path(out) / f["solution"].get<std::string>());
+    EXPECT_EQ(sol["reference"]["backend"], "pdas");
+    EXPECT_EQ(sol["run"]["backend"], "pdas");
+        EXPECT_LT(sol["reference"]["primal_residual"].get<double>(), 1e-9);
+  }
+}
+
 }  // namespace
