@@ -3,4 +3,4 @@ steplab_add_library(NAME ismpc ROOT formulations
           feasibility_region.cc step_timing_adaptation.cc step_reach.cc ismpc_problem.cc
           support_frame.cc ismpc_controller.cc
           affine_expression.cc quantities.cc user_constraint.cc
-  DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::sim Eigen3::Eigen)
+  DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::control Eigen3::Eigen)
