@@ -21,12 +21,12 @@
 #include <memory>
 #include <string>
 
-#include "dcm/dcm_controller.h"
-#include "dcm/dcm_from_scenario.h"
-#include "footsteps/scenario_planning.h"
-#include "model/problem.h"
-#include "scenario/scenario.h"
-#include "sim/run.h"
+#include <steplab/dcm/dcm_controller.h>
+#include <steplab/dcm/dcm_from_scenario.h>
+#include <steplab/footsteps/scenario_planning.h>
+#include <steplab/model/problem.h>
+#include <steplab/scenario/scenario.h>
+#include <steplab/sim/run.h>
 
 namespace {
 

@@ -17,12 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "footsteps/scenario_planning.h"
-#include "ismpc/ismpc_controller.h"
-#include "scenario/scenario.h"
-#include "sim/run.h"
-#include "sim/simulation.h"
-#include "solvers/registry.h"
+#include <steplab/footsteps/scenario_planning.h>
+#include <steplab/ismpc/ismpc_controller.h>
+#include <steplab/scenario/scenario.h>
+#include <steplab/sim/run.h>
+#include <steplab/sim/simulation.h>
+#include <steplab/solvers/registry.h>
 
 using namespace steplab;
 
