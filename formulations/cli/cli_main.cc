@@ -10,6 +10,7 @@
 #include "cli/command_registry.h"
 #include "cli/main.h"
 #include "cli/version.h"
+#include "qp/mat_io.h"
 #include "scenario/input_error.h"
 
 namespace steplab::cli {
@@ -48,6 +49,9 @@ int Main(int argc, char** argv) {
     const int code = app.exit(e);  // prints help or the parse error
     return code == 0 ? 0 : 2;
   } catch (const scenario::InputError& e) {
+    std::cerr << "steplab: " << e.what() << "\n";
+    return 2;
+  } catch (const qp::MatFileError& e) {  // a QP file that cannot be read or written
     std::cerr << "steplab: " << e.what() << "\n";
     return 2;
   } catch (const ExitStatus& e) {

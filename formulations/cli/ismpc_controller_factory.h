@@ -1,5 +1,5 @@
 // The IS-MPC settings `steplab simulate --controller ismpc` runs with
-// (lib/cli/ismpc_controller_factory.cc registers the controller), for code
+// (formulations/cli/ismpc_controller_factory.cc registers the controller), for code
 // that needs them without building the controller (bench/ismpc).
 #ifndef STEPLAB_CLI_ISMPC_CONTROLLER_FACTORY_H_
 #define STEPLAB_CLI_ISMPC_CONTROLLER_FACTORY_H_

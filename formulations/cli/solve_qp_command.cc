@@ -72,7 +72,7 @@ model::QpData ReadValidQp(const std::string& file) {
   try {
     model::ValidateQpData(qp, file);
   } catch (const std::invalid_argument& e) {
-    throw scenario::InputError(e.what());
+    throw qp::MatFileError(e.what());
   }
   return qp;
 }
@@ -428,7 +428,7 @@ void AddSolveQpCommand(CLI::App& app) {
           r = SolveOne(items[i].file, qp, cfg);
           if (!r.rejected.empty())
             std::fprintf(stderr, "steplab: %s: %s\n", items[i].file.c_str(), r.rejected.c_str());
-        } catch (const scenario::InputError& e) {
+        } catch (const qp::MatFileError& e) {
           r = Row{};
           r.name = qp::QpNameFromPath(items[i].file);
           r.status = "bad_input";

@@ -19,6 +19,6 @@ find_package(ZLIB REQUIRED)  # the MAT-5 structure check inflates compressed var
 steplab_add_library(NAME mat_io ROOT solvers
   SOURCES mat_io.cc
   DEPS steplab::model Eigen3::Eigen
-  PRIVATE_DEPS ${MATIO_LIBRARY} ZLIB::ZLIB steplab::scenario
+  PRIVATE_DEPS ${MATIO_LIBRARY} ZLIB::ZLIB
   HEADERS mat_io.h)
 target_include_directories(steplab_mat_io PRIVATE ${MATIO_INCLUDE_DIR})

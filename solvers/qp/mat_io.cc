@@ -17,16 +17,14 @@
 #include <system_error>
 #include <utility>
 
-#include "scenario/input_error.h"
 
 namespace steplab::qp {
 namespace {
 
 using model::SparseMatrix;
-using scenario::InputError;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& var, const std::string& msg) {
-  throw InputError(path + ": " + var + ": " + msg);
+  throw MatFileError(path + ": " + var + ": " + msg);
 }
 
 struct MatCloser {
@@ -367,7 +365,7 @@ class FileSource : public ByteSource {
 };
 
 // The inflated bytes of one miCOMPRESSED element, `compressed` bytes of
-// `file`, inflated chunk by chunk. Throws InputError (prefix `where`) on a
+// `file`, inflated chunk by chunk. Throws MatFileError (prefix `where`) on a
 // zlib error or beyond `cap` inflated bytes.
 class InflateSource : public ByteSource {
  public:
@@ -379,7 +377,7 @@ class InflateSource : public ByteSource {
         in_(kChunkBytes),
         out_(kChunkBytes) {
     if (inflateInit(&z_) != Z_OK)
-      throw InputError(where_ + ": expected zlib to start, got an error");
+      throw MatFileError(where_ + ": expected zlib to start, got an error");
   }
   ~InflateSource() override { inflateEnd(&z_); }
   InflateSource(const InflateSource&) = delete;
@@ -419,14 +417,14 @@ class InflateSource : public ByteSource {
       end_ = out_.size() - z_.avail_out;
       inflated_ += end_;
       if (inflated_ > cap_)
-        throw InputError(where_ + ": expected at most " + std::to_string(cap_) +
+        throw MatFileError(where_ + ": expected at most " + std::to_string(cap_) +
                          " bytes once inflated (the limit for its size), got more");
       if (rc == Z_STREAM_END) {
         ended_ = true;
       } else if (rc == Z_BUF_ERROR && z_.avail_in == 0 && compressed_left_ == 0) {
         return end_ > 0;  // the compressed data ends before the stream does
       } else if (rc != Z_OK) {
-        throw InputError(
+        throw MatFileError(
             where_ + ": expected valid zlib data, got " +
             (z_.msg != nullptr ? std::string(z_.msg) : "zlib error " + std::to_string(rc)));
       }
@@ -522,7 +520,7 @@ class Mat5Checker {
   };
 
   [[noreturn]] void Fail(const std::string& where, const std::string& msg) const {
-    throw InputError(path_ + ": " + where + ": " + msg);
+    throw MatFileError(path_ + ": " + where + ": " + msg);
   }
 
   std::uint32_t U32(const std::uint8_t* p) const {
@@ -773,31 +771,31 @@ class Mat5Checker {
   bool swap_;
 };
 
-// Throws InputError unless `path` is a MATLAB 5 MAT file whose elements are
+// Throws MatFileError unless `path` is a MATLAB 5 MAT file whose elements are
 // all consistent (see above).
 void CheckMat5Structure(const std::string& path) {
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw InputError(path + ": expected a readable MAT file, got an error opening it");
+  if (!f) throw MatFileError(path + ": expected a readable MAT file, got an error opening it");
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(path + ": expected a readable MAT file, got an error reading its size");
+  if (ec) throw MatFileError(path + ": expected a readable MAT file, got an error reading its size");
   std::uint8_t header[128];
   if (size < 128 || std::fread(header, 1, 128, f.get()) != 128)
-    throw InputError(path + ": expected a MATLAB 5 MAT file (a 128-byte header, then data), got " +
+    throw MatFileError(path + ": expected a MATLAB 5 MAT file (a 128-byte header, then data), got " +
                      std::to_string(size) + " bytes");
   const bool little = header[126] == 'I' && header[127] == 'M';
   const bool big = header[126] == 'M' && header[127] == 'I';
   if (!little && !big)
-    throw InputError(
+    throw MatFileError(
         path +
         ": expected a MATLAB 5 MAT file (header ending in 'IM' or 'MI'), got a file without one");
   const unsigned version =
       little ? header[124] | (header[125] << 8) : (header[124] << 8) | header[125];
   if (version == 0x0200)
-    throw InputError(path +
+    throw MatFileError(path +
                      ": expected a MATLAB 5 MAT file, got MATLAB 7.3 (HDF5): save it with -v7");
   if (version != 0x0100)
-    throw InputError(path + ": expected a MATLAB 5 MAT file (header version 0x0100), got version " +
+    throw MatFileError(path + ": expected a MATLAB 5 MAT file (header version 0x0100), got version " +
                      std::to_string(version));
   const std::uint16_t probe = 1;
   std::uint8_t host_little;
@@ -810,10 +808,10 @@ void CheckMat5Structure(const std::string& path) {
 
 model::QpData ReadQpMat(const std::string& path) {
   if (!std::filesystem::is_regular_file(path))
-    throw InputError(path + ": expected a MAT file, got no such file");
+    throw MatFileError(path + ": expected a MAT file, got no such file");
   CheckMat5Structure(path);  // before matio trusts any size in it
   MatPtr mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
-  if (!mat) throw InputError(path + ": expected a MATLAB 5/7.3 MAT file, got an unreadable file");
+  if (!mat) throw MatFileError(path + ": expected a MATLAB 5/7.3 MAT file, got an unreadable file");
   model::QpData qp;
   const int n = ReadSize(mat.get(), path, "n");
   const int m = ReadSize(mat.get(), path, "m");
@@ -890,7 +888,7 @@ void WriteQpMat(const std::string& path, const model::QpData& qp) {
   const std::string partial = path + ".partial";
   try {
     MatPtr mat(Mat_CreateVer(partial.c_str(), nullptr, MAT_FT_MAT5));
-    if (!mat) throw InputError(path + ": expected a writable file, got an error creating it");
+    if (!mat) throw MatFileError(path + ": expected a writable file, got an error creating it");
     WriteScalar(mat.get(), path, "n", qp.n());
     WriteScalar(mat.get(), path, "m", qp.m());
     WriteSparse(mat.get(), path, "P", P_full);
@@ -900,10 +898,10 @@ void WriteQpMat(const std::string& path, const model::QpData& qp) {
     WriteDense(mat.get(), path, "l", qp.l);
     WriteDense(mat.get(), path, "u", qp.u);
     if (Mat_Close(mat.release()) != 0)
-      throw InputError(path + ": expected the file to be written, got an error closing it");
+      throw MatFileError(path + ": expected the file to be written, got an error closing it");
     std::error_code ec;
     std::filesystem::rename(partial, path, ec);
-    if (ec) throw InputError(path + ": expected to write the file, got " + ec.message());
+    if (ec) throw MatFileError(path + ": expected to write the file, got " + ec.message());
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
@@ -919,12 +917,12 @@ std::vector<std::string> ListQpFiles(const std::string& path) {
   namespace fs = std::filesystem;
   if (fs::is_regular_file(path)) return {path};
   if (!fs::is_directory(path))
-    throw InputError(path + ": expected a .mat file or a directory, got neither");
+    throw MatFileError(path + ": expected a .mat file or a directory, got neither");
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(path))
     if (e.is_regular_file() && e.path().extension() == ".mat") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError(path + ": expected a directory with .mat files, got none");
+  if (files.empty()) throw MatFileError(path + ": expected a directory with .mat files, got none");
   return files;
 }
 

@@ -11,6 +11,7 @@
 #ifndef STEPLAB_QP_MAT_IO_H_
 #define STEPLAB_QP_MAT_IO_H_
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,19 +19,27 @@
 
 namespace steplab::qp {
 
+// A MAT file that cannot be read or written: the message is
+// "<path>: <variable>: expected ..., got ...". The QP library's own error
+// type (the command line maps it to exit status 2, like a bad scenario).
+class MatFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Reads `path`, a MATLAB 5 MAT file (7.3/HDF5 and version 4 are rejected).
 // Before matio reads anything, the file's structure is checked against its
 // own declared sizes (dimensions, element sizes, inflated sizes, at most
 // 256 MiB inflated; mat_io.cc, docs/robustness.md), so a corrupt file fails
 // fast instead of making matio allocate what it claims. Throws
-// scenario::InputError "<path>: <variable>: expected ..., got ..." for a
+// MatFileError "<path>: <variable>: expected ..., got ..." for a
 // missing, truncated or corrupt file, a missing variable, a wrong type or
 // size, NaN, a non-symmetric P or l > u.
 model::QpData ReadQpMat(const std::string& path);
 
 // Writes `qp` (P given as its upper triangle) in the same layout, P stored
 // full symmetric, infinite bounds as ±1e20, uncompressed. Throws
-// scenario::InputError if the file cannot be written (leaving no file behind:
+// MatFileError if the file cannot be written (leaving no file behind:
 // it is written as "<path>.partial" and renamed), std::invalid_argument if
 // `qp` is inconsistent.
 void WriteQpMat(const std::string& path, const model::QpData& qp);
@@ -39,7 +48,7 @@ void WriteQpMat(const std::string& path, const model::QpData& qp);
 std::string QpNameFromPath(const std::string& path);
 
 // `path` itself if it is a file, else the sorted *.mat files of the directory.
-// Throws scenario::InputError if it is neither or the directory has none.
+// Throws MatFileError if it is neither or the directory has none.
 std::vector<std::string> ListQpFiles(const std::string& path);
 
 }  // namespace steplab::qp

@@ -31,7 +31,7 @@ sim::SimulateOverrides Flags(const Case& c, const char* solver) {
   sim::SimulateOverrides f;
   f.controller = c.controller;
   f.solver = solver;
-  // `steplab compare`'s IS-MPC formulation (lib/cli/compare_command.cc).
+  // `steplab compare`'s IS-MPC formulation (formulations/cli/compare_command.cc).
   if (f.controller == "ismpc") f.formulation = "sparse";
   return f;
 }

@@ -2,7 +2,7 @@
 // arbitrary bytes written to a file.
 //
 // The property (issue 10): ReadQpMat either returns a QP that passes
-// model::ValidateQpData, or throws scenario::InputError whose message names
+// model::ValidateQpData, or throws qp::MatFileError whose message names
 // the file. Any other exception, a crash, a sanitizer report, a hang or an
 // oversized allocation (ReadQpMat checks every size the file declares before
 // matio allocates; ASan's default is to abort on a malloc it cannot serve) is
@@ -19,7 +19,6 @@
 
 #include "model/qp_data.h"
 #include "qp/mat_io.h"
-#include "scenario/input_error.h"
 
 namespace {
 
@@ -67,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const std::invalid_argument& e) {
       Violated("ReadQpMat accepted a QP that ValidateQpData rejects:", e.what());
     }
-  } catch (const steplab::scenario::InputError& e) {
+  } catch (const steplab::qp::MatFileError& e) {
     const std::string msg = e.what();
     if (msg.rfind(path + ":", 0) != 0) Violated("message must name the file:", msg);
   }

@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "model/qp_data.h"
-#include "scenario/input_error.h"
 #include "test_problems.h"
 
 namespace steplab::qp {
@@ -78,7 +77,7 @@ TEST(MatIo, WriteThenReadIsTheSameQp) {
 }
 
 TEST(MatIo, MissingFileIsAnInputError) {
-  EXPECT_THROW(ReadQpMat(kData + "NO_SUCH.mat"), scenario::InputError);
+  EXPECT_THROW(ReadQpMat(kData + "NO_SUCH.mat"), MatFileError);
 }
 
 TEST(MatIo, TruncatedFileIsAnInputError) {
@@ -90,7 +89,7 @@ TEST(MatIo, TruncatedFileIsAnInputError) {
       std::ofstream out(path, std::ios::binary);
       out.write(bytes.data(), static_cast<std::streamsize>(keep));
     }
-    EXPECT_THROW(ReadQpMat(path), scenario::InputError) << "kept " << keep << " bytes";
+    EXPECT_THROW(ReadQpMat(path), MatFileError) << "kept " << keep << " bytes";
   }
   fs::remove(path);
 }
@@ -110,7 +109,7 @@ TEST(MatIo, MissingVariableIsNamed) {
   try {
     ReadQpMat(path);
     ADD_FAILURE() << "no exception";
-  } catch (const scenario::InputError& e) {
+  } catch (const MatFileError& e) {
     EXPECT_NE(std::string(e.what()).find(": P: expected"), std::string::npos) << e.what();
   }
   fs::remove(path);
@@ -133,7 +132,7 @@ TEST(MatIo, WrongSizesAreReported) {
   try {
     ReadQpMat(path);
     ADD_FAILURE() << "no exception";
-  } catch (const scenario::InputError& e) {
+  } catch (const MatFileError& e) {
     EXPECT_NE(std::string(e.what()).find("q: expected a dense real vector of 2 entries"),
               std::string::npos)
         << e.what();
@@ -290,7 +289,7 @@ void ExpectRejected(const std::string& name, const std::string& bytes,
   try {
     ReadQpMat(path);
     ADD_FAILURE() << name << ": accepted";
-  } catch (const scenario::InputError& e) {
+  } catch (const MatFileError& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << msg;
     EXPECT_NE(msg.find(fragment), std::string::npos) << "expected '" << fragment << "' in " << msg;
@@ -379,7 +378,7 @@ TEST(MatIo, AFailedWriteLeavesNoFile) {
   const fs::path dir = TempPath("no_such_dir");
   fs::remove_all(dir);
   const std::string path = (dir / "qp.mat").string();
-  EXPECT_THROW(WriteQpMat(path, qp), scenario::InputError);
+  EXPECT_THROW(WriteQpMat(path, qp), MatFileError);
   EXPECT_FALSE(fs::exists(dir));
   model::QpData nan_qp = qp;
   nan_qp.q[0] = std::nan("");
@@ -403,7 +402,7 @@ TEST(MatIo, ListsDirectories) {
   const auto files = ListQpFiles(kData);
   EXPECT_GE(files.size(), 20u);
   EXPECT_TRUE(std::is_sorted(files.begin(), files.end()));
-  EXPECT_THROW(ListQpFiles(kData + "nope"), scenario::InputError);
+  EXPECT_THROW(ListQpFiles(kData + "nope"), MatFileError);
 }
 
 }  // namespace

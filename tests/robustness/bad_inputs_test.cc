@@ -28,20 +28,20 @@ using scenario::InputError;
 
 // Runs `load`, expects an InputError starting with "<path>:" and containing
 // every expected fragment of the file.
-template <typename Load>
+template <typename Error = InputError, typename Load>
 void ExpectRejected(const std::string& path, Load load) {
   SCOPED_TRACE(path);
   try {
     load();
     ADD_FAILURE() << "accepted: " << path;
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << "the message must start with the file: " << msg;
     for (const std::string& fragment : ExpectedFragments(path))
       EXPECT_NE(msg.find(fragment), std::string::npos)
           << "expected '" << fragment << "' in: " << msg;
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an InputError (" << typeid(e).name() << "): " << e.what();
+    ADD_FAILURE() << "not the expected error type (" << typeid(e).name() << "): " << e.what();
   }
 }
 
@@ -54,7 +54,7 @@ TEST_P(BadScenario, IsRejectedWithAMessageNamingFileAndKey) {
 class BadMat : public testing::TestWithParam<std::string> {};
 
 TEST_P(BadMat, IsRejectedWithAMessageNamingFileAndVariable) {
-  ExpectRejected(GetParam(), [&] { qp::ReadQpMat(GetParam()); });
+  ExpectRejected<qp::MatFileError>(GetParam(), [&] { qp::ReadQpMat(GetParam()); });
 }
 
 std::string TestName(const testing::TestParamInfo<std::string>& info) {
@@ -78,8 +78,8 @@ TEST(BadInputCorpus, HasFiles) {
 TEST(BadInputCorpus, MissingFilesAreInputErrors) {
   const std::string missing = BadInputsDir() + "/no_such_file.yaml";
   EXPECT_THROW(scenario::LoadScenario(missing), InputError);
-  EXPECT_THROW(qp::ReadQpMat(BadInputsDir() + "/no_such_file.mat"), InputError);
-  EXPECT_THROW(qp::ReadQpMat(BadInputsDir()), InputError);  // a directory
+  EXPECT_THROW(qp::ReadQpMat(BadInputsDir() + "/no_such_file.mat"), qp::MatFileError);
+  EXPECT_THROW(qp::ReadQpMat(BadInputsDir()), qp::MatFileError);  // a directory
 }
 
 // A scenario file is read with a bounded reader (kMaxScenarioFileBytes):
