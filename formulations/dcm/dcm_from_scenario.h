@@ -4,7 +4,7 @@
 // back-end registered there), and the later footsteps replanned by the
 // footstep planner (formulations/footsteps: greedy search towards the
 // scenario's goal, from the adapted step) unless later_steps is `shift`.
-// lib/cli/dcm_controller_factory.cc registers it as `--controller dcm`.
+// formulations/cli/dcm_controller_factory.cc registers it as `--controller dcm`.
 #ifndef STEPLAB_DCM_DCM_FROM_SCENARIO_H_
 #define STEPLAB_DCM_DCM_FROM_SCENARIO_H_
 
