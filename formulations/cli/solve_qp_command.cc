@@ -295,7 +295,7 @@ const char kFooter[] =
 void AddSolveQpCommand(CLI::App& app) {
   struct Args {
     std::vector<std::string> paths, options;
-    std::string solver = "sparse", json;
+    std::string solver = "auto", json;
     double time_limit_s = 0, eps = 1e-6;
     int repeat = 1;
     bool warm = false;
