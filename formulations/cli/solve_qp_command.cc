@@ -309,8 +309,8 @@ void AddSolveQpCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--solver", args->solver,
                   "sparse (interior point) | dense (Goldfarb-Idnani) | pdas (primal-dual active "
-                  "set, interior-point fallback) | ipopt | auto (picks per problem) (default: "
-                  "sparse)")
+                  "set, interior-point fallback) | ipopt | auto (picks per problem; the table's "
+                  "last column names the back-end that answered) (default: auto)")
       ->check(CLI::IsMember({"sparse", "dense", "pdas", "ipopt", "auto"}));
   cmd->add_option("--option", args->options,
                   "KEY=VALUE, a back-end option typed by its option table (repeatable), e.g. "
