@@ -163,13 +163,8 @@ Outcome Run(const Options& o, const scenario::Scenario& sc, const walk::Footstep
   ismpc::IsmpcController controller(s, sc.robot, nominal, solvers::MakeSolver(o.solver));
   const double t0 = nominal.steps[0].t_impact_s;
   if (constrained) AddConstraints(o, t0, &controller);
-  sim::SimulationConfig config;
-  config.robot = sc.robot;
+  sim::SimulationConfig config = sim::MakeSimulationConfig(sc, nominal);
   config.plant = scenario::PlantMode::kPhysical;
-  config.control_period_s = sc.timing.control_period_s;
-  config.ticks = sc.timing.ticks();
-  config.pushes = sim::ResolvePushes(sc, nominal);
-  config.verdict = sc.verdict;
   Outcome out;
   out.result = sim::Simulate(config, nominal, controller);
   const sim::SimulationLog& log = out.result.log;

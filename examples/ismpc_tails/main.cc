@@ -41,13 +41,7 @@ int main(int argc, char** argv) {
       s.formulation = ismpc::Formulation::kSparse;
       s.sampling_s = sc.timing.control_period_s;
       ismpc::IsmpcController controller(s, sc.robot, nominal, solvers::MakeSolver(solver));
-      sim::SimulationConfig config;
-      config.robot = sc.robot;
-      config.plant = sc.plant;
-      config.control_period_s = sc.timing.control_period_s;
-      config.ticks = sc.timing.ticks();
-      config.pushes = sim::ResolvePushes(sc, nominal);
-      config.verdict = sc.verdict;
+      const sim::SimulationConfig config = sim::MakeSimulationConfig(sc, nominal);
       const sim::SimulationResult r = sim::Simulate(config, nominal, controller);
       std::printf("%-13s %10d %13d %10d %11.2e  %s\n", ismpc::ToString(tail), r.qp_failures,
                   controller.num_region_exits(), r.fallback_ticks, r.max_zmp_violation_m,

@@ -222,6 +222,19 @@ std::vector<lip::TimedPush> ResolvePushes(const scenario::Scenario& s,
   return timed;
 }
 
+SimulationConfig MakeSimulationConfig(const scenario::Scenario& s,
+                                      const walk::FootstepPlan& nominal,
+                                      const SimulateOverrides& flags) {
+  SimulationConfig config;
+  config.robot = s.robot;
+  config.plant = s.plant;
+  config.control_period_s = s.timing.control_period_s;
+  config.ticks = s.timing.ticks();
+  config.pushes = ResolvePushes(s, nominal, flags);
+  config.verdict = s.verdict;
+  return config;
+}
+
 RunReport RunWithController(const scenario::Scenario& s, const walk::FootstepPlan& nominal,
                             Controller& controller, const SimulateOverrides& flags,
                             const ProgressFn& progress) {
@@ -233,13 +246,7 @@ RunReport RunWithController(const scenario::Scenario& s, const walk::FootstepPla
   report.solver = flags.solver ? flags.solver : SectionString(s, report.controller, "solver");
   report.plant = s.plant;
 
-  SimulationConfig config;
-  config.robot = s.robot;
-  config.plant = s.plant;
-  config.control_period_s = s.timing.control_period_s;
-  config.ticks = s.timing.ticks();
-  config.pushes = ResolvePushes(s, nominal, flags);
-  config.verdict = s.verdict;
+  SimulationConfig config = MakeSimulationConfig(s, nominal, flags);
   config.progress = progress;
 
   if (!s.pushes.empty()) {

@@ -68,6 +68,14 @@ std::vector<lip::TimedPush> ResolvePushes(const scenario::Scenario& scenario,
                                           const walk::FootstepPlan& nominal,
                                           const SimulateOverrides& flags = {});
 
+// The closed loop's configuration for the scenario: its robot, plant,
+// control period, run length, verdict settings and pushes (ResolvePushes,
+// same errors). What RunWithController simulates; for code that calls
+// sim::Simulate itself (examples, tests, a downstream project).
+SimulationConfig MakeSimulationConfig(const scenario::Scenario& scenario,
+                                      const walk::FootstepPlan& nominal,
+                                      const SimulateOverrides& flags = {});
+
 // "x", "y" or the angle from +x in degrees.
 std::string DirectionName(const Eigen::Vector2d& force_n);
 

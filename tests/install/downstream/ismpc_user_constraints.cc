@@ -59,13 +59,8 @@ int main(int argc, char** argv) {
                                      ismpc::Bound::Scaled(v, -Eigen::VectorXd::Ones(R)),
                                      ismpc::Bound::Scaled(v, Eigen::VectorXd::Ones(R)));
       controller.RestrictZmpRegion(kMarginM, kMarginM);
-      sim::SimulationConfig config;
-      config.robot = sc.robot;
+      sim::SimulationConfig config = sim::MakeSimulationConfig(sc, nominal);
       config.plant = scenario::PlantMode::kPhysical;
-      config.control_period_s = sc.timing.control_period_s;
-      config.ticks = sc.timing.ticks();
-      config.pushes = sim::ResolvePushes(sc, nominal);
-      config.verdict = sc.verdict;
       const sim::SimulationResult r = sim::Simulate(config, nominal, controller);
       double peak = 0;
       for (int k = 0; k < r.log.rows(); ++k) {
