@@ -541,9 +541,9 @@ HOW_TO_READ = """\
 * **Warm** = as in the closed loop: the previous tick's `model::Solution` is
   passed back in (the dense and pdas active-set solvers start from its active
   set, shifted by one sample as the controller does; Ipopt with
-  `warm_start = yes` from its primal and dual values) and the IS-MPC
+  `warm_start = 1` from its primal and dual values) and the IS-MPC
   initial guess is the previous solution shifted by one sample. **Cold** = a
-  fresh `Solution`, warm starts off (`warm_start = 0` / `no`) and zero ZMP
+  fresh `Solution`, warm starts off (`warm_start = 0`) and zero ZMP
   velocities as the initial guess. The sparse interior-point solver has no
   warm start, so it has a single (cold) column.
 * **Update vs solve.** *Update* is everything the controller does to turn a

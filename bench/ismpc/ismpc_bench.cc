@@ -16,7 +16,7 @@
 //      warm: the Solution of the previous tick of the window, shifted by
 //            one sample (ismpc::ShiftSolutionBySample), is passed in (its
 //            duals name the starting active set for dense, x/duals for ipopt
-//            with warm_start = yes), the dense solver is told the shift
+//            with warm_start = 1), the dense solver is told the shift
 //            (ismpc::SampleShiftMaps, model::Solver::SetWarmStartShift) and
 //            the initial guess is the previous solution's ZMP velocities
 //            (IsmpcProblem::ZmpVelocities) shifted by one sample: what
@@ -276,8 +276,9 @@ class Replay {
 };
 
 model::SolverOptions Options(const std::string& solver, bool warm) {
-  if (solver == "dense" || solver == "pdas") return {{"warm_start", warm ? 1 : 0}};
-  if (solver == "ipopt") return {{"warm_start", warm ? 1 : 0}};  // an int 0/1 everywhere
+  // warm_start: an int 0/1 in every back-end (sparse accepts it and starts from its own point).
+  if (solver == "dense" || solver == "pdas" || solver == "ipopt")
+    return {{"warm_start", warm ? 1 : 0}};
   return {};
 }
 

@@ -36,8 +36,9 @@ namespace steplab::bench {
 namespace {
 
 model::SolverOptions Options(const std::string& solver, bool warm) {
-  if (solver == "dense" || solver == "pdas") return {{"warm_start", warm ? 1 : 0}};
-  if (solver == "ipopt") return {{"warm_start", warm ? 1 : 0}};  // an int 0/1 everywhere
+  // warm_start: an int 0/1 in every back-end (sparse accepts it and starts from its own point).
+  if (solver == "dense" || solver == "pdas" || solver == "ipopt")
+    return {{"warm_start", warm ? 1 : 0}};
   return {};
 }
 
