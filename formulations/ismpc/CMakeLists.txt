@@ -1,6 +1,8 @@
 steplab_add_library(NAME ismpc ROOT formulations
   SOURCES ismpc_settings.cc horizon.cc tails.cc stability_constraint.cc
-          feasibility_region.cc step_timing_adaptation.cc step_reach.cc ismpc_problem.cc
+          feasibility_region.cc step_timing_adaptation.cc step_reach.cc
+          formulation_util.cc ismpc_formulation.cc zmp_velocity_formulation.cc
+          condensed_formulation.cc sparse_formulation.cc offset_formulation.cc ismpc_problem.cc
           support_frame.cc ismpc_controller.cc
           affine_expression.cc quantities.cc user_constraint.cc
   DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::sim Eigen3::Eigen)

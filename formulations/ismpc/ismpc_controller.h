@@ -50,39 +50,9 @@
 
 namespace steplab::ismpc {
 
-// The warm start of a tick's QP from the previous tick's solution, shifted
-// by one sample as the horizon moves on (the same shift as the initial
-// guess): the duals of sample i+1's rows and variables become sample i's
-// (zmp_box rows 2i, 2i+1; zmp_dynamics rows; the bounds of the ZMP velocity,
-// ZMP and ZMP offset blocks), the last sample keeps its own, and when the first
-// adaptable footstep moved on by slot_shift plan steps, slot s takes slot
-// s + slot_shift's kinematic rows and bound duals (zero past the end). The
-// stability rows keep theirs. A solution not sized for qp is left alone.
-// In place, no allocation.
-void ShiftSolutionBySample(const IsmpcProblem& qp, int slot_shift, model::Solution* solution);
-
-// A solution of qp re-expressed in another frame (support_frame.h), for the
-// warm start when the support foot changes: the footsteps and ZMP samples
-// (sparse) as points, the ZMP velocities as vectors, the duals of the rows
-// and bounds that come in x, y pairs (stability, zmp_dynamics sample i, the
-// footstep, ZMP velocity and ZMP bounds of one slot / sample) rotated like
-// vectors (y′ = R y keeps yᵀ(Ax − b)). The zmp_box and kinematic rows and
-// the offsets are in their own box / foot frames: unchanged. A solution not
-// sized for qp is left alone. In place, no allocation.
-void ChangeSolutionFrame(const IsmpcProblem& qp, const FrameChange& change,
-                         model::Solution* solution);
-
-// The same shift as maps, for a solver that keeps its own factorisation
-// across solves (model::Solver::SetWarmStartShift, which IsmpcController
-// calls every tick), in the lowered QP's indexing
-// (linear rows, then one bound row per variable): row i / variable j of this
-// tick continues row_from[i] / column_from[j] of the last (−1: none). The
-// last sample's rows and variables, and slots past the end, are new; the
-// first sample's and the slots left behind end. Rows of terms a user added
-// are new; a user's variables continue themselves. The vectors are resized
-// (no allocation after the first call).
-void SampleShiftMaps(const IsmpcProblem& qp, int slot_shift, std::vector<int>* row_from,
-                     std::vector<int>* column_from);
+// The warm start across ticks (ShiftSolutionBySample, ChangeSolutionFrame,
+// SampleShiftMaps) is the formulation's (ismpc_formulation.h; the free
+// functions over an IsmpcProblem are in ismpc_problem.h).
 
 class IsmpcController : public sim::Controller {
  public:

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ismpc/ismpc_problem.h"
+#include "ismpc/ismpc_formulation.h"
 
 namespace steplab::ismpc {
 
@@ -21,65 +21,25 @@ const char* ToString(Quantity::Kind kind) {
   return "?";
 }
 
-namespace {
-
-std::vector<int> Range(int first, int count) {
-  std::vector<int> v(count);
-  for (int k = 0; k < count; ++k) v[k] = first + k;
-  return v;
-}
-
-}  // namespace
-
-Quantities::Quantities(const IsmpcProblem& qp)
+Quantities::Quantities(const IsmpcFormulation& qp)
     : qp_(qp),
       C_(qp.config().control_samples),
       F_(qp.config().max_footsteps),
       delta_(qp.config().delta_s),
       eta_(qp.config().robot.eta()),
-      offset_(qp.config().formulation == Formulation::kOffset),
-      coefficients_vary_(offset_) {
+      bases_(C_, F_) {
   const model::Problem& p = qp.problem();
   const IsmpcBlocks& b = qp.blocks();
-  const int fx = p.block(b.footstep_x).offset, fy = p.block(b.footstep_y).offset;
-  bases_.resize(2 * (C_ + 1) + 2 * C_ + 2 * F_);
   for (int a = 0; a < 2; ++a) {
-    const int f0 = a == 0 ? fx : fy;
+    const int f0 = p.block(a == 0 ? b.footstep_x : b.footstep_y).offset;
     for (int s = 0; s < F_; ++s) {
-      Base& base = bases_[FootstepBase(s, a)];
-      base.e = AffineExpression({f0 + s});
-      base.e.mutable_coefficients()[0] = 1.0;
-    }
-    // Z_0 = the measured ZMP: a constant (Refresh), no column.
-    if (offset_) {
-      const int vx = p.block(b.zmp_offset_x).offset, vy = p.block(b.zmp_offset_y).offset;
-      if (!(vx + C_ <= vy && vy + C_ <= f0)) {
-        throw std::logic_error("Quantities: unexpected block order of the offset formulation");
-      }
-      for (int i = 1; i <= C_; ++i) {
-        std::vector<int> cols = {vx + i - 1, vy + i - 1};
-        for (int s = 0; s < F_; ++s) cols.push_back(f0 + s);
-        bases_[ZmpBase(i, a)].e = AffineExpression(std::move(cols));
-      }
-      continue;
-    }
-    const int u0 = p.block(a == 0 ? b.zmp_velocity_x : b.zmp_velocity_y).offset;
-    for (int l = 0; l < C_; ++l) {
-      Base& base = bases_[VelocityBase(l, a)];
-      base.e = AffineExpression({u0 + l});
-      base.e.mutable_coefficients()[0] = 1.0;
-    }
-    for (int i = 1; i <= C_; ++i) {
-      Base& base = bases_[ZmpBase(i, a)];
-      if (qp.config().formulation == Formulation::kSparse) {
-        base.e = AffineExpression({p.block(a == 0 ? b.zmp_x : b.zmp_y).offset + i - 1});
-        base.e.mutable_coefficients()[0] = 1.0;
-      } else {  // condensed: z_0 + δ Σ_{l<i} u_l
-        base.e = AffineExpression(Range(u0, i));
-        base.e.mutable_coefficients().setConstant(delta_);
-      }
+      AffineExpression& e = bases_.footstep(s, a);
+      e = AffineExpression({f0 + s});
+      e.mutable_coefficients()[0] = 1.0;
     }
   }
+  // Z_0 = the measured ZMP: a constant (Refresh), no column.
+  qp.SetUpQuantityBases(&bases_);
 }
 
 void Quantities::CheckIndex(const Quantity& q) const {
@@ -97,11 +57,11 @@ void Quantities::CheckIndex(const Quantity& q) const {
 }
 
 void Quantities::AddVelocity(int l, int a, double weight, std::vector<double>* per_base) const {
-  if (offset_) {  // u_l = (z_{l+1} − z_l)/δ
-    (*per_base)[ZmpBase(l + 1, a)] += weight / delta_;
-    (*per_base)[ZmpBase(l, a)] -= weight / delta_;
+  if (bases_.velocities_are_differences) {  // u_l = (z_{l+1} − z_l)/δ
+    (*per_base)[bases_.ZmpIndex(l + 1, a)] += weight / delta_;
+    (*per_base)[bases_.ZmpIndex(l, a)] -= weight / delta_;
   } else {
-    (*per_base)[VelocityBase(l, a)] += weight;
+    (*per_base)[bases_.VelocityIndex(l, a)] += weight;
   }
 }
 
@@ -113,9 +73,9 @@ const AffineExpression& Quantities::Get(const Quantity& q) {
   std::vector<double> per_base(bases_.size(), 0.0);
   double com_weight = 0.0, com_velocity_weight = 0.0;
   switch (q.kind) {
-    case Quantity::Kind::kZmp: per_base[ZmpBase(q.index, a)] = 1.0; break;
+    case Quantity::Kind::kZmp: per_base[bases_.ZmpIndex(q.index, a)] = 1.0; break;
     case Quantity::Kind::kZmpVelocity: AddVelocity(q.index, a, 1.0, &per_base); break;
-    case Quantity::Kind::kFootstep: per_base[FootstepBase(q.index, a)] = 1.0; break;
+    case Quantity::Kind::kFootstep: per_base[bases_.FootstepIndex(q.index, a)] = 1.0; break;
     default: {
       // The exact LIP over one sample with ż = u_l constant (c − z(t) is a
       // sum of cosh and sinh; z(t) = z_l + u_l t):
@@ -154,7 +114,7 @@ const AffineExpression& Quantities::Get(const Quantity& q) {
       com_weight = wc * ac + wv * av;
       com_velocity_weight = wc * bc + wv * bv;
       for (int l = 0; l < i; ++l) {
-        per_base[ZmpBase(l, a)] += wc * pc[l] + wv * pv[l];
+        per_base[bases_.ZmpIndex(l, a)] += wc * pc[l] + wv * pv[l];
         AddVelocity(l, a, wc * qc[l] + wv * qv[l], &per_base);
       }
     }
@@ -164,18 +124,18 @@ const AffineExpression& Quantities::Get(const Quantity& q) {
   entry->com_weight = com_weight;
   entry->com_velocity_weight = com_velocity_weight;
   std::vector<int> columns;
-  for (int t = 0; t < static_cast<int>(bases_.size()); ++t) {
+  for (int t = 0; t < bases_.size(); ++t) {
     if (per_base[t] == 0.0) continue;
     entry->bases.push_back(t);
     entry->weights.push_back(per_base[t]);
-    const std::vector<int>& c = bases_[t].e.columns();
+    const std::vector<int>& c = bases_[t].columns();
     columns.insert(columns.end(), c.begin(), c.end());
   }
   std::sort(columns.begin(), columns.end());
   columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
   entry->map_begin.push_back(0);
   for (const int t : entry->bases) {
-    for (const int col : bases_[t].e.columns()) {
+    for (const int col : bases_[t].columns()) {
       entry->map.push_back(static_cast<int>(
           std::lower_bound(columns.begin(), columns.end(), col) - columns.begin()));
     }
@@ -185,7 +145,7 @@ const AffineExpression& Quantities::Get(const Quantity& q) {
   // Constant coefficients (condensed, sparse): written once here.
   Eigen::VectorXd& coefficients = entry->e.mutable_coefficients();
   for (size_t t = 0; t < entry->bases.size(); ++t) {
-    const Eigen::VectorXd& bc = bases_[entry->bases[t]].e.coefficients();
+    const Eigen::VectorXd& bc = bases_[entry->bases[t]].coefficients();
     for (int k = 0; k < bc.size(); ++k)
       coefficients[entry->map[entry->map_begin[t] + k]] += entry->weights[t] * bc[k];
   }
@@ -193,41 +153,17 @@ const AffineExpression& Quantities::Get(const Quantity& q) {
   return entries_.back()->e;
 }
 
-void Quantities::RefreshBases(const IsmpcTick& tick) {
-  for (int a = 0; a < 2; ++a) bases_[ZmpBase(0, a)].e.set_constant(tick.zmp[a]);
-  if (!offset_) {
-    if (qp_.config().formulation == Formulation::kCondensed) {
-      for (int a = 0; a < 2; ++a)
-        for (int i = 1; i <= C_; ++i) bases_[ZmpBase(i, a)].e.set_constant(tick.zmp[a]);
-    }
-    return;
-  }
-  // z_i = c_i(f) + R(θ_i) v_i, sample k = i − 1 (ismpc_problem.h); columns
-  // (v_x,k, v_y,k, f_a,0..F−1).
-  for (int k = 0; k < C_; ++k) {
-    const double c = qp_.cos_[k], s = qp_.sin_[k];
-    for (int a = 0; a < 2; ++a) {
-      AffineExpression& e = bases_[ZmpBase(k + 1, a)].e;
-      Eigen::VectorXd& w = e.mutable_coefficients();
-      w[0] = a == 0 ? c : s;
-      w[1] = a == 0 ? -s : c;
-      for (int slot = 0; slot < F_; ++slot) w[2 + slot] = qp_.SlotWeight(slot, k);
-      e.set_constant(qp_.data_centre_(a, k));
-    }
-  }
-}
-
 void Quantities::RefreshEntry(Entry* entry, const IsmpcTick& tick) const {
   const int a = static_cast<int>(entry->q.axis);
   double constant =
       entry->com_weight * tick.com[a] + entry->com_velocity_weight * tick.com_velocity[a];
   Eigen::VectorXd& coefficients = entry->e.mutable_coefficients();
-  if (coefficients_vary_) coefficients.setZero();
+  if (bases_.coefficients_vary) coefficients.setZero();
   for (size_t t = 0; t < entry->bases.size(); ++t) {
-    const AffineExpression& base = bases_[entry->bases[t]].e;
+    const AffineExpression& base = bases_[entry->bases[t]];
     const double w = entry->weights[t];
     constant += w * base.constant();
-    if (!coefficients_vary_) continue;
+    if (!bases_.coefficients_vary) continue;
     const Eigen::VectorXd& bc = base.coefficients();
     const int* map = entry->map.data() + entry->map_begin[t];
     for (int k = 0; k < bc.size(); ++k) coefficients[map[k]] += w * bc[k];
@@ -237,7 +173,8 @@ void Quantities::RefreshEntry(Entry* entry, const IsmpcTick& tick) const {
 
 void Quantities::Refresh(const IsmpcTick& tick) {
   if (entries_.empty()) return;
-  RefreshBases(tick);
+  for (int a = 0; a < 2; ++a) bases_.zmp(0, a).set_constant(tick.zmp[a]);
+  qp_.RefreshQuantityBases(tick, &bases_);
   for (const auto& e : entries_) RefreshEntry(e.get(), tick);
 }
 
