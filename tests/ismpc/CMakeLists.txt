@@ -7,6 +7,8 @@ steplab_add_test(NAME test_ismpc_feasibility SOURCES feasibility_test.cc
 steplab_add_test(NAME test_ismpc_closed_loop SOURCES closed_loop_test.cc
   DEPS ${ISMPC_TEST_DEPS} LABELS slow)
 steplab_add_test(NAME test_ismpc_settings SOURCES settings_test.cc DEPS steplab::ismpc)
+steplab_add_test(NAME test_ismpc_formulation_classes SOURCES formulation_classes_test.cc
+  DEPS steplab::ismpc steplab::footsteps)
 steplab_add_test(NAME test_ismpc_offset SOURCES offset_formulation_test.cc DEPS ${ISMPC_TEST_DEPS})
 # Its own executable: it replaces the global operator new to count allocations.
 steplab_add_test(NAME test_ismpc_offset_allocations SOURCES offset_allocation_test.cc

@@ -183,7 +183,9 @@ TEST_P(SeedPushDefaults, RecoverWithReachableSteps) {
     EXPECT_EQ(r.qp_failures, 0) << reach;
     EXPECT_LE(r.max_zmp_violation_m, 1e-6) << reach;
     EXPECT_GT(needed.step, 2);
-    if (reach) EXPECT_LE(needed.speed_mps, scenario.robot.max_swing_speed_mps + 1e-6);
+    if (reach) {
+      EXPECT_LE(needed.speed_mps, scenario.robot.max_swing_speed_mps + 1e-6);
+    }
   }
 }
 

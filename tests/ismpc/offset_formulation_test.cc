@@ -268,7 +268,9 @@ TEST(IsmpcOffset, SameMinimiserWithTheReachActive) {
       const Minimiser m = Solve(t, Formulation::kOffset);
       const Eigen::Vector2d f0 = Rt * Eigen::Vector2d(m.fx[0], m.fy[0]);
       EXPECT_NEAR(f0.x(), t.reach.hi_m.x(), 1e-7) << i;  // the reach bound is active
-      if (collapse) EXPECT_NEAR(f0.y(), t.reach.lo_m.y(), 1e-9) << i;
+      if (collapse) {
+        EXPECT_NEAR(f0.y(), t.reach.lo_m.y(), 1e-9) << i;
+      }
       ++checked;
     }
   }
