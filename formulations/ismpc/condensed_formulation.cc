@@ -68,8 +68,7 @@ void CondensedFormulation::SetUpQuantityBases(QuantityBases* bases) const {
   }
 }
 
-void CondensedFormulation::RefreshQuantityBases(const IsmpcTick& tick,
-                                                QuantityBases* bases) const {
+void CondensedFormulation::RefreshQuantityBases(const IsmpcTick& tick, QuantityBases* bases) const {
   const int C = config_.control_samples;
   for (int a = 0; a < 2; ++a)
     for (int i = 1; i <= C; ++i) bases->zmp(i, a).set_constant(tick.zmp[a]);

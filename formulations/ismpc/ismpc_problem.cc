@@ -11,9 +11,12 @@ namespace steplab::ismpc {
 
 std::unique_ptr<IsmpcFormulation> MakeIsmpcFormulation(const IsmpcProblemConfig& config) {
   switch (config.formulation) {
-    case Formulation::kCondensed: return std::make_unique<CondensedFormulation>(config);
-    case Formulation::kSparse: return std::make_unique<SparseFormulation>(config);
-    case Formulation::kOffset: return std::make_unique<OffsetFormulation>(config);
+    case Formulation::kCondensed:
+      return std::make_unique<CondensedFormulation>(config);
+    case Formulation::kSparse:
+      return std::make_unique<SparseFormulation>(config);
+    case Formulation::kOffset:
+      return std::make_unique<OffsetFormulation>(config);
   }
   throw std::invalid_argument("MakeIsmpcFormulation: unknown formulation " +
                               std::to_string(static_cast<int>(config.formulation)));

@@ -23,8 +23,7 @@ using model::SparseMatrix;
 }  // namespace
 
 // Local columns [v_x | v_y | f_x | f_y] (C, C, F, F).
-OffsetFormulation::OffsetFormulation(const IsmpcProblemConfig& config)
-    : IsmpcFormulation(config) {
+OffsetFormulation::OffsetFormulation(const IsmpcProblemConfig& config) : IsmpcFormulation(config) {
   const int C = config_.control_samples, F = config_.max_footsteps;
   h_.resize(2, C);
   moves_.resize(C);
@@ -73,7 +72,7 @@ OffsetFormulation::OffsetFormulation(const IsmpcProblemConfig& config)
       }
     }
     effort_ = &p.AddQuadraticCost("zmp_velocity_effort", vf, FromPattern(n, n, t),
-                                         Eigen::VectorXd::Zero(n));
+                                  Eigen::VectorXd::Zero(n));
   }
   AddFootstepCost();
   AddKinematicRows();
@@ -167,15 +166,17 @@ void OffsetFormulation::UpdateTerms(const IsmpcTick& tick) {
   const Eigen::VectorXd& c = tick.stability->coefficients();
   const SampleBoxes& sb = boxes();
   for (int k = 0; k < C; ++k) {
-    h_.col(k) = sb.data_centre.col(k) - (k > 0 ? Eigen::Vector2d(sb.data_centre.col(k - 1)) : tick.zmp);
+    h_.col(k) =
+        sb.data_centre.col(k) - (k > 0 ? Eigen::Vector2d(sb.data_centre.col(k - 1)) : tick.zmp);
     moves_[k] = k == 0 || sb.slot_a[k] != sb.slot_a[k - 1] || sb.slot_b[k] != sb.slot_b[k - 1] ||
-                sb.wa[k] != sb.wa[k - 1] || sb.wb[k] != sb.wb[k - 1];  // else w_k = w_{k−1}: b_k = 0
+                sb.wa[k] != sb.wa[k - 1] ||
+                sb.wb[k] != sb.wb[k - 1];  // else w_k = w_{k−1}: b_k = 0
   }
   // One pass over the samples for everything of sample k (every sum runs
   // over k in increasing order).
-  bb_.setZero();                     // Σ_k b_k b_kᵀ
-  cb_.setZero();                     // Σ_k c_k b_k (stability)
-  q_effort_.tail(2 * F).setZero();   // Σ_k b_k h_kᵀ (f part of q, times κ below)
+  bb_.setZero();                    // Σ_k b_k b_kᵀ
+  cb_.setZero();                    // Σ_k c_k b_k (stability)
+  q_effort_.tail(2 * F).setZero();  // Σ_k b_k h_kᵀ (f part of q, times κ below)
   double constant = 0.0, known_x = 0.0, known_y = 0.0;  // κ/2 Σ‖h_k‖², Σ c_k h_k
   double* P = effort_->mutable_hessian_values();
   double* st = stability_->mutable_values();
@@ -206,8 +207,8 @@ void OffsetFormulation::UpdateTerms(const IsmpcTick& tick) {
     if (k + 1 < C && !same_pair) {
       const double c1 = sb.cos[k + 1], s1 = sb.sin[k + 1];
       auto coupling = [&](int a, int b) {
-        return -kappa * (RotT(ck, sk, a, 0) * RotT(c1, s1, b, 0) +
-                         RotT(ck, sk, a, 1) * RotT(c1, s1, b, 1));
+        return -kappa *
+               (RotT(ck, sk, a, 0) * RotT(c1, s1, b, 0) + RotT(ck, sk, a, 1) * RotT(c1, s1, b, 1));
       };
       P[vv_xx_[k]] = coupling(0, 0);
       P[vv_xy_[k]] = coupling(0, 1);
@@ -316,8 +317,9 @@ void OffsetFormulation::ReadZmpVelocities(const Eigen::VectorXd& x, const IsmpcT
   const double* fy = x.data() + problem_.block(blocks_.footstep_y).offset;
   Eigen::Vector2d previous = tick.zmp;
   for (int k = 0; k < C; ++k) {
-    const Eigen::Vector2d z = sb.Centre(k, fx, fy) + Eigen::Vector2d(sb.cos[k] * vx[k] - sb.sin[k] * vy[k],
-                                                                     sb.sin[k] * vx[k] + sb.cos[k] * vy[k]);
+    const Eigen::Vector2d z =
+        sb.Centre(k, fx, fy) + Eigen::Vector2d(sb.cos[k] * vx[k] - sb.sin[k] * vy[k],
+                                               sb.sin[k] * vx[k] + sb.cos[k] * vy[k]);
     (*ux)[k] = (z.x() - previous.x()) / config_.delta_s;
     (*uy)[k] = (z.y() - previous.y()) / config_.delta_s;
     previous = z;

@@ -88,10 +88,10 @@ class Quantities {
   struct Entry {
     Quantity q;
     AffineExpression e;
-    std::vector<int> bases;         // base indices
-    std::vector<double> weights;    // per base
-    std::vector<int> map;           // base t's column k → entry column (flattened)
-    std::vector<int> map_begin;     // base t: map[begin[t], begin[t + 1])
+    std::vector<int> bases;       // base indices
+    std::vector<double> weights;  // per base
+    std::vector<int> map;         // base t's column k → entry column (flattened)
+    std::vector<int> map_begin;   // base t: map[begin[t], begin[t + 1])
     double com_weight = 0.0, com_velocity_weight = 0.0;
   };
   void CheckIndex(const Quantity& q) const;

@@ -100,8 +100,7 @@ void ZmpVelocityFormulation::AddStability() {
 // Only the slots of sample k are nonzero; the ones written last are zeroed
 // first. A sample whose rotation, slots and weights are the ones last
 // written (most of them from tick to tick) is skipped.
-void ZmpVelocityFormulation::UpdateZmpBox(const IsmpcTick& tick,
-                                          const Eigen::Vector2d& known_zmp) {
+void ZmpVelocityFormulation::UpdateZmpBox(const IsmpcTick& tick, const Eigen::Vector2d& known_zmp) {
   const int C = config_.control_samples;
   const HorizonLayout& layout = *tick.layout;
   const SampleBoxes& b = boxes();

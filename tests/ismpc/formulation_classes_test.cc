@@ -163,8 +163,9 @@ TEST(IsmpcFormulations, AFrameChangeMovesPointsAndVectorsAndItsInverseRestores) 
     }
     for (int i = 0; i < C; ++i) {
       if (b.zmp_velocity_x >= 0) {
-        EXPECT_TRUE(pair(after.x, b.zmp_velocity_x, b.zmp_velocity_y, i)
-                        .isApprox(change.Vector(pair(before.x, b.zmp_velocity_x, b.zmp_velocity_y, i))));
+        EXPECT_TRUE(
+            pair(after.x, b.zmp_velocity_x, b.zmp_velocity_y, i)
+                .isApprox(change.Vector(pair(before.x, b.zmp_velocity_x, b.zmp_velocity_y, i))));
       }
       if (b.zmp_x >= 0) {
         EXPECT_TRUE(pair(after.x, b.zmp_x, b.zmp_y, i)
