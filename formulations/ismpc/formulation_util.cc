@@ -35,25 +35,4 @@ int FullColumnStart(const model::SparseMatrix& m, int col, int rows) {
   return start;
 }
 
-void ShiftGroups(Eigen::VectorXd* v, int offset, int stride, int count, int shift, bool pad_last) {
-  if (shift <= 0 || count <= 0) return;
-  double* d = v->data() + offset;
-  for (int i = 0; i < count; ++i) {
-    const int src = i + shift;
-    for (int r = 0; r < stride; ++r) {
-      if (src < count)
-        d[stride * i + r] = d[stride * src + r];
-      else
-        d[stride * i + r] = pad_last ? d[stride * (count - 1) + r] : 0.0;
-    }
-  }
-}
-
-void ShiftMap(std::vector<int>* map, int offset, int stride, int count, int by, int from_offset) {
-  for (int g = 0; g < count; ++g)
-    for (int r = 0; r < stride; ++r)
-      (*map)[offset + stride * g + r] =
-          g + by >= 0 && g + by < count ? from_offset + stride * (g + by) + r : -1;
-}
-
 }  // namespace steplab::ismpc::internal

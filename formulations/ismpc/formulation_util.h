@@ -53,12 +53,32 @@ inline double RotT(double c, double s, int a, int b) {
 
 // v[offset + stride·i + r] ← v[offset + stride·(i + shift) + r] for
 // i = 0..count−1 (r < stride); past the end: the last group (pad_last) or
-// zero. Nothing for shift ≤ 0.
-void ShiftGroups(Eigen::VectorXd* v, int offset, int stride, int count, int shift, bool pad_last);
+// zero. Nothing for shift ≤ 0. Inline: the callers' constant stride and
+// pad_last make it a plain copy loop (it runs every tick).
+inline void ShiftGroups(Eigen::VectorXd* v, int offset, int stride, int count, int shift,
+                        bool pad_last) {
+  if (shift <= 0 || count <= 0) return;
+  double* d = v->data() + offset;
+  for (int i = 0; i < count; ++i) {
+    const int src = i + shift;
+    for (int r = 0; r < stride; ++r) {
+      if (src < count)
+        d[stride * i + r] = d[stride * src + r];
+      else
+        d[stride * i + r] = pad_last ? d[stride * (count - 1) + r] : 0.0;
+    }
+  }
+}
 
 // The same shift as an index map: entry offset + stride·g + r continues
 // from_offset + stride·(g + by) + r, or −1 (new) past either end.
-void ShiftMap(std::vector<int>* map, int offset, int stride, int count, int by, int from_offset);
+inline void ShiftMap(std::vector<int>* map, int offset, int stride, int count, int by,
+                     int from_offset) {
+  for (int g = 0; g < count; ++g)
+    for (int r = 0; r < stride; ++r)
+      (*map)[offset + stride * g + r] =
+          g + by >= 0 && g + by < count ? from_offset + stride * (g + by) + r : -1;
+}
 
 // Pairs (v[x0 + i], v[y0 + i]), i < count, mapped by f (a 2-vector map).
 template <typename F>
