@@ -5,4 +5,8 @@ steplab_add_library(NAME ismpc ROOT formulations
           condensed_formulation.cc sparse_formulation.cc offset_formulation.cc ismpc_problem.cc
           support_frame.cc ismpc_controller.cc
           affine_expression.cc quantities.cc user_constraint.cc
-  DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::control Eigen3::Eigen)
+  DEPS steplab::model steplab::walk steplab::lip steplab::scenario steplab::control Eigen3::Eigen
+  # The three formulations' classes: made by MakeIsmpcFormulation, used
+  # through IsmpcFormulation (ismpc_formulation.h).
+  INTERNAL_HEADERS formulation_util.h zmp_velocity_formulation.h condensed_formulation.h
+                   sparse_formulation.h offset_formulation.h)
