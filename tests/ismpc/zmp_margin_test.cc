@@ -30,22 +30,27 @@ struct MarginRun {
   int failures = 0, timing_changes = 0;
 };
 
-MarginRun RunWithMargin(double margin_m, Formulation formulation) {
+// The seed sagittal push in the physical plant (the plant's feet are the
+// robot's). The controller restricts its ZMP by margin_m through
+// RestrictZmpRegion, or (believes_smaller_feet) is told feet 2·margin_m
+// smaller instead.
+MarginRun RunWithMargin(double margin_m, Formulation formulation,
+                        bool believes_smaller_feet = false) {
   const scenario::Scenario sc = SeedScenario("seed_push_sagittal");
   const walk::FootstepPlan nominal = footsteps::PlanScenario(sc).plan;
   IsmpcSettings s;
   s.solver = "auto";
   s.formulation = formulation;
   s.sampling_s = sc.timing.control_period_s;
-  IsmpcController c(s, sc.robot, nominal, solvers::MakeSolver("auto"));
-  if (margin_m > 0) c.RestrictZmpRegion(margin_m, margin_m);
-  sim::SimulationConfig config;
-  config.robot = sc.robot;
+  walk::RobotParams controller_robot = sc.robot;
+  if (believes_smaller_feet) {
+    controller_robot.d_zx_m -= 2 * margin_m;
+    controller_robot.d_zy_m -= 2 * margin_m;
+  }
+  IsmpcController c(s, controller_robot, nominal, solvers::MakeSolver("auto"));
+  if (margin_m > 0 && !believes_smaller_feet) c.RestrictZmpRegion(margin_m, margin_m);
+  sim::SimulationConfig config = sim::MakeSimulationConfig(sc, nominal);
   config.plant = scenario::PlantMode::kPhysical;
-  config.control_period_s = sc.timing.control_period_s;
-  config.ticks = sc.timing.ticks();
-  config.pushes = sim::ResolvePushes(sc, nominal);
-  config.verdict = sc.verdict;
   MarginRun out;
   out.result = sim::Simulate(config, nominal, c);
   out.box = c.zmp_box();
@@ -87,6 +92,30 @@ TEST(IsmpcZmpMargin, ReachesTheRegionAndTheTimingAndOneCentimetreRecovers) {
     // The region of the first tick (same state as the plain run) is narrower.
     EXPECT_LT(r.first_region_width_x, plain.first_region_width_x - 1e-4) << margin;
     EXPECT_LT(r.first_region_width_y, plain.first_region_width_y - 1e-4) << margin;
+  }
+}
+
+// The margin reaches everything in the controller that the foot size
+// does: a controller with the margin runs exactly as one told its feet are
+// 2·margin smaller (same plant), footstep for footstep — with 1 cm both
+// recover, with 2 cm both fall (measured: the issue's "smaller feet
+// recovered" does not hold on this tree; d_z = 4 cm falls too).
+TEST(IsmpcZmpMargin, IsTheSameAsAControllerToldItsFeetAreSmaller) {
+  for (const double margin : {0.01, 0.02}) {
+    const MarginRun restricted = RunWithMargin(margin, Formulation::kOffset);
+    const MarginRun smaller = RunWithMargin(margin, Formulation::kOffset, true);
+    EXPECT_EQ(restricted.result.verdict.fell, smaller.result.verdict.fell) << margin;
+    EXPECT_EQ(restricted.failures, smaller.failures) << margin;
+    EXPECT_EQ(restricted.timing_changes, smaller.timing_changes) << margin;
+    EXPECT_EQ(restricted.box, smaller.box) << margin;
+    const walk::FootstepPlan& a = restricted.result.executed;
+    const walk::FootstepPlan& b = smaller.result.executed;
+    ASSERT_EQ(a.size(), b.size()) << margin;
+    for (int j = 0; j < a.size(); ++j) {
+      EXPECT_NEAR((a.steps[j].position - b.steps[j].position).norm(), 0.0, 1e-9)
+          << margin << " " << j;
+      EXPECT_NEAR(a.steps[j].t_impact_s, b.steps[j].t_impact_s, 1e-9) << margin << " " << j;
+    }
   }
 }
 
