@@ -796,7 +796,8 @@ void AddCompareCommand(CLI::App& app) {
       "-y), in ideal and physical plant modes, IS-MPC with each tail, judged under every\n"
       "criterion (capture, vrp_feasible, reachable, strict); plus the largest recoverable push\n"
       "per controller, tail, direction and criterion, and which controller each criterion ranks\n"
-      "first. Writes DIR/comparison.md, DIR/runs/*/, DIR/capability/*/ and DIR/figures/*.png.");
+      "first. Writes DIR/comparison.md, DIR/runs/*/, DIR/capability/*/ and DIR/figures/*.png\n"
+      "(and a PDF of each).");
   cmd->add_option("scenarios", o->scenarios,
                   "Scenario files (default: examples/scenarios/seed_*.yaml, the seed's three "
                   "and seed_push_lateral_neg)");
