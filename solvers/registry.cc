@@ -128,8 +128,13 @@ class AutoSolver : public model::Solver {
     // A back-end may name more than itself ("pdas(sparse)": its fallback).
     if (solution->backend == nullptr || *solution->backend == '\0')
       solution->backend = backend.name();
-    model::FormatText(solution->selection, model::kSolutionSelectionSize, "%s -> %s: %s (%s)", why,
-                      solution->backend, model::ToString(status), solution->message);
+    // "<why> -> <back-end>: <status> (<message>)", without printf (every solve).
+    char* sel = solution->selection;
+    const int size = model::kSolutionSelectionSize;
+    sel[0] = '\0';
+    const char* const parts[] = {why, " -> ", solution->backend, ": ", model::ToString(status),
+                                 " (", solution->message, ")"};
+    for (const char* part : parts) model::AppendString(sel, size, part);
     return status;
   }
   // To the back-end of the last solve: the shift continues that problem.

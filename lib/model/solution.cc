@@ -1,5 +1,6 @@
 #include "model/solution.h"
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
@@ -37,6 +38,30 @@ void AppendText(char* buffer, int size, const char* format, ...) {
   va_start(args, format);
   std::vsnprintf(buffer + used, static_cast<size_t>(size - used), format, args);
   va_end(args);
+}
+
+void AppendString(char* buffer, int size, const char* text) {
+  if (size <= 0) return;
+  int used = static_cast<int>(strnlen(buffer, static_cast<size_t>(size)));
+  while (used < size - 1 && *text != '\0') buffer[used++] = *text++;
+  buffer[std::min(used, size - 1)] = '\0';
+}
+
+void AppendInt(char* buffer, int size, long value) {
+  char digits[24];
+  int n = 0;
+  unsigned long v = value < 0 ? 0ul - static_cast<unsigned long>(value)
+                              : static_cast<unsigned long>(value);
+  do {
+    digits[n++] = static_cast<char>('0' + v % 10);
+    v /= 10;
+  } while (v != 0);
+  char text[26];
+  int t = 0;
+  if (value < 0) text[t++] = '-';
+  while (n > 0) text[t++] = digits[--n];
+  text[t] = '\0';
+  AppendString(buffer, size, text);
 }
 
 }  // namespace steplab::model

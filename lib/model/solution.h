@@ -29,6 +29,10 @@ void FormatText(char* buffer, int size, const char* format, ...)
     __attribute__((format(printf, 3, 4)));
 void AppendText(char* buffer, int size, const char* format, ...)
     __attribute__((format(printf, 3, 4)));
+// The same for one string and one integer, without printf's parsing: the
+// messages every solve writes (a few tens of ns instead of a few hundred).
+void AppendString(char* buffer, int size, const char* text);
+void AppendInt(char* buffer, int size, long value);
 inline bool IsSuccess(SolveStatus s) {
   return s == SolveStatus::kSolved || s == SolveStatus::kSolvedInaccurate;
 }

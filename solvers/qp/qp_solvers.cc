@@ -182,11 +182,13 @@ class QpAdapter : public model::Solver {
                           BackendName(core_, name_) != name_ ? "time limit reached" : detail,
                           settings.time_limit_s);
         break;
-      default:
-        model::AppendText(msg, size, "%s after %d iterations",
-                          BackendName(core_, name_) != name_ ? model::ToString(result_.status)
-                                                             : detail,
-                          result_.iterations);
+      default:  // every successful solve: no printf
+        model::AppendString(
+            msg, size,
+            BackendName(core_, name_) != name_ ? model::ToString(result_.status) : detail);
+        model::AppendString(msg, size, " after ");
+        model::AppendInt(msg, size, result_.iterations);
+        model::AppendString(msg, size, " iterations");
         if (!result_.message.empty())
           model::AppendText(msg, size, ": %s", result_.message.c_str());
     }

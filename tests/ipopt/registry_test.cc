@@ -141,7 +141,9 @@ TEST(Registry, AutoPicksByProblemTypeAndSize) {
   EXPECT_NEAR(s.x[0], 1.0, 1e-2);
   EXPECT_TRUE(model::IsSuccess(solver->Solve(large, &s)));
   EXPECT_NEAR(s.x[0], -1.0, 1e-6);
-  if (have_qp) EXPECT_STREQ(s.backend, "pdas");
+  if (have_qp) {
+    EXPECT_STREQ(s.backend, "pdas");
+  }
 }
 
 // "auto" keeps the back-end's own name of what answered: pdas names its
