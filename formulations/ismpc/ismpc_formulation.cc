@@ -167,7 +167,7 @@ UserConstraint& IsmpcFormulation::AddLinearConstraint(const std::string& name,
 
 void IsmpcFormulation::SyncUserTerms() {
   if (!updated_) return;  // nothing to sync from yet: the rows stay unbounded
-  for (const auto& c : user_constraints_) c->Sync();
+  for (const auto& c : user_constraints_) c->Sync(/*coefficients=*/false);
 }
 
 // ---- per tick --------------------------------------------------------------
@@ -186,7 +186,7 @@ void IsmpcFormulation::Update(const IsmpcTick& tick) {
   UpdateFootstepCost(tick);
   UpdateTerms(tick);
   quantities_->Refresh(tick);
-  SyncUserTerms();
+  for (const auto& c : user_constraints_) c->Sync(/*coefficients=*/true);
 }
 
 void IsmpcFormulation::UpdateKinematic(const IsmpcTick& tick) {

@@ -193,9 +193,10 @@ class IsmpcFormulation {
                                       const UserConstraintOptions& options = {});
   int num_user_constraints() const { return static_cast<int>(user_constraints_.size()); }
   const UserConstraint& user_constraint(int i) const { return *user_constraints_[i]; }
-  // Re-syncs the user constraints from the quantities of the last Update and
-  // the parameters' values now (Update calls it; call it after changing a
-  // parameter between an Update and a solve). No allocation.
+  // Re-writes the user constraints' bounds from the quantities of the last
+  // Update and the parameters' values now (Update syncs them itself; call
+  // this after changing a parameter between an Update and a solve: the
+  // coefficients are still current). No allocation.
   void SyncUserTerms();
 
   // ---- for Quantities (quantities.h) -----------------------------------------

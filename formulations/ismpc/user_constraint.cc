@@ -140,8 +140,8 @@ double UserConstraint::RowValue(int r, const Eigen::Ref<const Eigen::VectorXd>& 
   return v;
 }
 
-void UserConstraint::Sync() {
-  const bool write = coefficients_vary_ || !synced_;
+void UserConstraint::Sync(bool coefficients) {
+  const bool write = !synced_ || (coefficients && coefficients_vary_);
   double* values = write ? term_->mutable_values() : nullptr;
   if (write) std::fill(values, values + term_->A().nonZeros(), 0.0);
   for (int r = 0; r < rows(); ++r) {

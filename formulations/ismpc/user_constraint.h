@@ -88,9 +88,13 @@ class UserConstraint {
   double lower(int r) const { return BoundValue(lower_, r); }
   double upper(int r) const { return BoundValue(upper_, r); }
 
-  // Writes A and the shifted bounds from the quantities' current values and
-  // the parameters'. Called by IsmpcProblem after every Update. No allocation.
-  void Sync();
+  // Writes the shifted bounds from the quantities' current constants and the
+  // parameters' values, and A from the quantities' coefficients when
+  // `coefficients` (the quantities were just refreshed) or it was never
+  // written. IsmpcProblem calls Sync(true) after every Update and
+  // Sync(false) from SyncUserTerms (a parameter changed: A is current). No
+  // allocation.
+  void Sync(bool coefficients);
 
  private:
   static double BoundValue(const Bound& b, int r) {
