@@ -1,5 +1,6 @@
 #include "solvers/registry.h"
 
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
@@ -118,10 +119,14 @@ class AutoSolver : public model::Solver {
   const char* name() const override { return "auto"; }
   bool Supports(model::ProblemType) const override { return true; }
   model::SolveStatus Solve(model::Problem& problem, model::Solution* solution) override {
-    char why[model::kSolutionSelectionSize];
-    why[0] = '\0';
-    const char* chosen = Choose(problem, why, sizeof why);
-    model::Solver& backend = *backends_[Index(chosen)];
+    // The rule reads the structure only: chosen once per structure.
+    if (&problem != chosen_for_ || problem.structure_version() != chosen_version_) {
+      why_[0] = '\0';
+      chosen_ = Index(Choose(problem, why_, sizeof why_));
+      chosen_for_ = &problem;
+      chosen_version_ = problem.structure_version();
+    }
+    model::Solver& backend = *backends_[chosen_];
     last_ = &backend;
     solution->backend = "";
     const model::SolveStatus status = backend.Solve(problem, solution);
@@ -132,7 +137,7 @@ class AutoSolver : public model::Solver {
     char* sel = solution->selection;
     const int size = model::kSolutionSelectionSize;
     sel[0] = '\0';
-    const char* const parts[] = {why, " -> ", solution->backend, ": ", model::ToString(status),
+    const char* const parts[] = {why_, " -> ", solution->backend, ": ", model::ToString(status),
                                  " (", solution->message, ")"};
     for (const char* part : parts) model::AppendString(sel, size, part);
     return status;
@@ -152,6 +157,12 @@ class AutoSolver : public model::Solver {
 
   std::vector<std::unique_ptr<model::Solver>> backends_;  // AutoCandidates() order
   model::Solver* last_ = nullptr;
+  // The back-end Choose picked (index into backends_) and why, for the
+  // structure of chosen_for_ at chosen_version_.
+  const model::Problem* chosen_for_ = nullptr;
+  std::uint64_t chosen_version_ = 0;
+  int chosen_ = 0;
+  char why_[model::kSolutionSelectionSize] = {};
 };
 
 }  // namespace
