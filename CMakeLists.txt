@@ -40,9 +40,10 @@ find_library(MATIO_LIBRARY matio REQUIRED)
 # folder's CMakeLists.txt defines steplab::<name>; lib/ depends on nothing
 # above it, formulations/cli (the application) is the only code that
 # depends on the formulations.
-foreach(dir lib/model lib/walk lib/control lib/lip lib/scenario lib/sim
+foreach(dir lib/model lib/walk lib/control lib/lip lib/scenario lib/sim lib/humanoid
             solvers/ipopt solvers/qp solvers
-            formulations/footsteps formulations/dcm formulations/ismpc formulations/cli)
+            formulations/footsteps formulations/dcm formulations/ismpc
+            formulations/wholebody formulations/cli formulations/python)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -24,7 +24,9 @@ packages=(
   libeigen3-dev coinor-libipopt-dev libsuitesparse-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libmatio-dev zlib1g-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-scipy python3-pil
+  libmujoco-dev
+  pybind11-dev python3-pybind11 python3-pytest python3-yaml
   clang libclang-rt-14-dev
   libopenmpi-dev openmpi-bin
 )
