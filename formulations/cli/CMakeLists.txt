@@ -57,10 +57,12 @@ file(GLOB STEPLAB_CLI_FACTORIES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*_controller_factory.cc)
 steplab_add_library(NAME cli ROOT formulations
   SOURCES cli_main.cc version.cc controller_registry.cc plan_provider.cc run_simulation.cc
+          multibody_simulation.cc
           ${STEPLAB_CLI_COMMANDS} ${STEPLAB_CLI_FACTORIES}
           ${CMAKE_CURRENT_BINARY_DIR}/builtins.cc
   DEPS steplab::sim steplab::control steplab::scenario steplab::lip steplab::walk steplab::model
-       steplab::footsteps steplab::dcm steplab::ismpc steplab::solvers steplab::ipopt
+       steplab::footsteps steplab::dcm steplab::ismpc steplab::wholebody steplab::humanoid
+       steplab::solvers steplab::ipopt
        nlohmann_json::nlohmann_json
   PRIVATE_DEPS steplab::qp steplab::mat_io
   INTERNAL_HEADERS builtins.h capability_search.h interrupt.h plot_script.h process_pool.h

@@ -812,7 +812,7 @@ void AddCompareCommand(CLI::App& app) {
                   "IS-MPC tails (default: truncated periodic anticipative)")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
   cmd->add_option("--plants", o->plants, "Plant modes (default: ideal physical)")
-      ->check(CLI::IsMember({"ideal", "physical"}));
+      ->check(CLI::IsMember({"ideal", "physical", "mujoco"}));
   cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
                   "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md; default: offset)")
       ->check(CLI::IsMember({"condensed", "sparse", "offset"}));

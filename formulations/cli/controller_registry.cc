@@ -1,5 +1,7 @@
 #include "cli/controller_registry.h"
 
+#include "cli/multibody_simulation.h"
+
 #include <map>
 #include <stdexcept>
 
@@ -41,6 +43,7 @@ BuiltController BuildController(const std::string& name, const scenario::Scenari
                                 const walk::FootstepPlan& nominal_plan,
                                 const SimulateOverrides& flags) {
   LinkBuiltins();
+  EnableMultibodyPlant();  // sim::Simulate can run PlantMode::kMujoco
   const auto it = Registry().find(name);
   if (it == Registry().end()) {
     std::string known;

@@ -59,6 +59,7 @@
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 #include "cli/controller_registry.h"
+#include "cli/multibody_simulation.h"
 #include "sim/output_files.h"
 #include "cli/plan_provider.h"
 #include "sim/qp_observer.h"
@@ -70,10 +71,12 @@ namespace {
 
 struct ExportOptions {
   std::string scenario, controller, tail, solver, formulation, timing_adaptation, ticks, out;
+  std::string plant;
   double horizon_s = 0, preview_s = 0;
   bool quiet = false;
   CLI::Option *o_tail = nullptr, *o_solver = nullptr, *o_formulation = nullptr,
-              *o_horizon = nullptr, *o_preview = nullptr, *o_timing = nullptr;
+              *o_horizon = nullptr, *o_preview = nullptr, *o_timing = nullptr,
+              *o_plant = nullptr;
 };
 
 struct TickRange {
@@ -146,6 +149,7 @@ sim::SimulateOverrides OverridesOf(const ExportOptions& o) {
   if (o.o_horizon->count() > 0) f.horizon_s = o.horizon_s;
   if (o.o_preview->count() > 0) f.preview_s = o.preview_s;
   if (o.o_timing->count() > 0) f.timing_adaptation = o.timing_adaptation == "on";
+  if (o.o_plant->count() > 0) f.plant = o.plant;
   return f;
 }
 
@@ -214,10 +218,11 @@ nlohmann::json SolutionJson(const ExportedQp& e, const std::string& controller,
 void RunExport(const ExportOptions& o) {
   // 1. Every input is checked before anything runs or is written; the
   // controller comes from the `steplab simulate` factory (flags checked there).
-  const scenario::Scenario s = scenario::LoadScenario(o.scenario);
-  const TickRange range = ParseTicks(o.ticks, s.timing.ticks());
+  const scenario::Scenario loaded = scenario::LoadScenario(o.scenario);
+  const TickRange range = ParseTicks(o.ticks, loaded.timing.ticks());
   CheckUtf8Path("command line: scenario", o.scenario);  // written into export.json
   const sim::SimulateOverrides flags = OverridesOf(o);
+  const scenario::Scenario s = ScenarioForPlant(loaded, flags);  // the robot's LIP on mujoco
   if (!HasControllerFactory(o.controller)) {
     BuildController(o.controller, s, walk::FootstepPlan(), flags);  // the InputError
   }
@@ -355,6 +360,10 @@ void AddExportQpCommand(CLI::App& app) {
   o->o_timing = cmd->add_option("--timing-adaptation", o->timing_adaptation,
                                 "IS-MPC step timing adaptation on|off")
                     ->check(CLI::IsMember({"on", "off"}));
+  o->o_plant = cmd->add_option("--plant", o->plant,
+                               "Plant of the run: ideal|physical (the LIP) or mujoco (the "
+                               "humanoid; the QPs are still the controller's)")
+                   ->check(CLI::IsMember({"ideal", "physical", "mujoco"}));
   cmd->add_option("--ticks", o->ticks,
                   "Ticks A:B to export, inclusive (tick 0 is the first control tick) [-]")
       ->required();

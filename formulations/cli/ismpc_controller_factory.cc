@@ -68,6 +68,11 @@ ismpc::IsmpcSettings IsmpcSettingsFromScenario(const scenario::Scenario& s,
   if (flags.preview_s) settings.preview_s = *flags.preview_s;
   if (flags.timing_adaptation) settings.timing_adaptation = *flags.timing_adaptation;
   if (flags.solver) settings.solver = *flags.solver;
+  if (settings.zmp_state == ismpc::ZmpState::kAuto) {
+    const bool multibody = flags.plant ? *flags.plant == "mujoco"
+                                       : s.plant == scenario::PlantMode::kMujoco;
+    settings.zmp_state = multibody ? ismpc::ZmpState::kCommanded : ismpc::ZmpState::kMeasured;
+  }
   ismpc::ValidateIsmpcSettings(settings, "command line / " + s.file + ": controller.ismpc");
   return settings;
 }

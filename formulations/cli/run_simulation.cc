@@ -3,6 +3,7 @@
 #include <string>
 
 #include "cli/controller_registry.h"
+#include "cli/multibody_simulation.h"
 #include "cli/plan_provider.h"
 #include "cli/version.h"
 #include "scenario/input_error.h"
@@ -44,10 +45,11 @@ sim::RunReport RunSimulation(const scenario::Scenario& s, const sim::SimulateOve
     }
     MakeController(f.controller, s, walk::FootstepPlan(), f);
   }
-  const walk::FootstepPlan nominal = NominalPlan(s);
-  sim::ResolvePushes(s, nominal, f);  // input errors before the controller is built
-  BuiltController built = BuildController(f.controller, s, nominal, f);
-  sim::RunReport report = sim::RunBuiltController(s, nominal, built, f, {}, {}, progress);
+  const scenario::Scenario sp = ScenarioForPlant(s, f);  // the robot's LIP on mujoco
+  const walk::FootstepPlan nominal = NominalPlan(sp);
+  sim::ResolvePushes(sp, nominal, f);  // input errors before the controller is built
+  BuiltController built = BuildController(f.controller, sp, nominal, f);
+  sim::RunReport report = sim::RunBuiltController(sp, nominal, built, f, {}, {}, progress);
   StampVersion(&report);
   return report;
 }

@@ -91,7 +91,8 @@ void RunSimulate(const SimulateOptions& o) {
     line("vrp_feasible", v.vrp_feasible, v.vrp_feasible_reason);
     line("reachable", v.reachable, v.reachable_reason);
     line("recovered_strict", v.recovered_strict, v.recovered_strict_reason);
-    std::cerr << "steplab simulate: wrote " << o.out << "/{log.csv,footsteps.csv,summary.json}\n";
+    std::cerr << "steplab simulate: wrote " << o.out << "/{log.csv,footsteps.csv,summary.json"
+              << (report.result.skeleton.rows > 0 ? ",skeleton.csv" : "") << "}\n";
   }
 }
 
@@ -118,8 +119,10 @@ void AddSimulateCommand(CLI::App& app) {
                                 "QP/NLP solver by name, e.g. ipopt (no unit)");
   o->o_plant = cmd->add_option("--plant", o->plant,
                                "Plant mode: ideal applies the commanded ZMP as is; physical "
-                               "projects it onto the support polygon")
-                   ->check(CLI::IsMember({"ideal", "physical"}));
+                               "projects it onto the support polygon (both the LIP); mujoco runs "
+                               "the humanoid (docs/humanoid.md) through the whole-body QP at 1 kHz "
+                               "and also writes skeleton.csv")
+                   ->check(CLI::IsMember({"ideal", "physical", "mujoco"}));
   o->o_horizon = cmd->add_option("--horizon", o->horizon_s,
                                  "IS-MPC control horizon T_c [s]");
   o->o_preview = cmd->add_option("--preview", o->preview_s,

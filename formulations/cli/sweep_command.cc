@@ -105,7 +105,7 @@ GridSpec BuildGrid(const SweepOptions& o, const std::string& scenario_text) {
       for (const std::string& f : formulations) g.configs.push_back({c, t, f});
     }
   }
-  g.plants = NameList("--plants", o.plants, {"ideal", "physical"});
+  g.plants = NameList("--plants", o.plants, {"ideal", "physical", "mujoco"});
   for (const std::string& s : o.sets) {
     sweep::SetAxis axis = sweep::ParseSetFlag(s);
     for (const sweep::SetAxis& other : g.sets) {

@@ -161,8 +161,10 @@ void IsmpcController::ApplyTiming(const TimingDecision& decision) {
 void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* command,
                            double* log_values) {
   state_ = state;
+  // The QP's initial ZMP (IsmpcSettings::zmp_state; kAuto is kMeasured here).
+  if (settings_.zmp_state == ZmpState::kCommanded && have_command_) state_.zmp = commanded_zmp_end_;
   UpdateFrame(state.t_s);
-  local_state_ = StateToLocal(frame_, state);
+  local_state_ = StateToLocal(frame_, state_);
   const sim::PlantState& local = local_state_;
   const Eigen::Vector2d x_u = local.dcm;
   PrepareTick();
@@ -261,7 +263,7 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   ++num_solves_;
 
-  command->zmp = state.zmp;
+  command->zmp = state_.zmp;
   command->status = status;
   command->solver_status = solution_.solver_status;
   command->solve_time_us = solve_us;
@@ -292,6 +294,9 @@ void IsmpcController::Step(const sim::PlantState& state, sim::ControlCommand* co
           frame_.VectorToWorld((target - local.zmp) / settings_.sampling_s);
     }
   }
+
+  commanded_zmp_end_ = command->zmp + settings_.sampling_s * command->zmp_velocity;
+  have_command_ = true;
 
   if (log_values) {
     double* v = log_values;

@@ -174,6 +174,9 @@ class IsmpcController : public sim::Controller {
   Eigen::VectorXd ux_, uy_;  // last successful solution, in frame_
   Eigen::VectorXd guess_x_, guess_y_;
   bool have_previous_ = false;
+  // End of the last command's ZMP segment (IsmpcSettings::zmp_state) [m, world].
+  Eigen::Vector2d commanded_zmp_end_ = Eigen::Vector2d::Zero();
+  bool have_command_ = false;
   int previous_first_adaptable_ = -1;  // the layout's, at the last solve
   int previous_age_ = 0;               // ticks since the last successful solve
 

@@ -103,6 +103,22 @@ void ValidateIsmpcSettings(const IsmpcSettings& s, const std::string& where) {
   }
 }
 
+const char* ToString(ZmpState z) {
+  switch (z) {
+    case ZmpState::kAuto: return "auto";
+    case ZmpState::kMeasured: return "measured";
+    case ZmpState::kCommanded: return "commanded";
+  }
+  return "?";
+}
+
+ZmpState ParseZmpState(const std::string& text) {
+  if (text == "auto") return ZmpState::kAuto;
+  if (text == "measured") return ZmpState::kMeasured;
+  if (text == "commanded") return ZmpState::kCommanded;
+  throw std::invalid_argument("zmp_state: expected auto|measured|commanded, got '" + text + "'");
+}
+
 IsmpcSettings ParseIsmpcSettings(scenario::YamlReader& r, const YAML::Node& section) {
   IsmpcSettings s;
   s.tail =
@@ -117,6 +133,8 @@ IsmpcSettings ParseIsmpcSettings(scenario::YamlReader& r, const YAML::Node& sect
   s.timing_adaptation = r.Bool("timing_adaptation", s.timing_adaptation);
   s.timing_margin_m = r.Double("timing_margin", s.timing_margin_m, 0.0, 0.5);
   s.swing_reach = r.Bool("swing_reach", s.swing_reach);
+  s.zmp_state = ParseZmpState(
+      r.String("zmp_state", ToString(s.zmp_state), {"auto", "measured", "commanded"}));
   s.solver = r.String("solver", s.solver);
   if (r.Has("solver_options")) {
     r.Child("solver_options");  // marks the key as read; the values follow

@@ -40,6 +40,10 @@ const char* FormulationChoices();
 const char* FormulationHelp();
 Residual ParseResidual(const std::string& text);
 
+enum class ZmpState { kAuto, kMeasured, kCommanded };
+const char* ToString(ZmpState z);
+ZmpState ParseZmpState(const std::string& text);  // throws std::invalid_argument
+
 struct IsmpcSettings {
   TailKind tail = TailKind::kAnticipative;
   double horizon_s = 1.6;    // T_c, control horizon
@@ -61,6 +65,15 @@ struct IsmpcSettings {
   // reach, and the timing adaptation does not shorten a step below the time
   // the swing foot needs. Not in [IS-MPC] (false = the paper's constraints).
   bool swing_reach = true;
+  // The ZMP the QP starts from (the ZMP is a state of the ZMP-velocity LIP):
+  //  kMeasured:  the plant's (on the LIP plants the applied ZMP, exact);
+  //  kCommanded: the end of the previous tick's command (the model's own
+  //              state), the measured one only at the first tick;
+  //  kAuto:      kCommanded on the multibody plant, whose measured centre of
+  //              pressure also carries the rate of change of the angular
+  //              momentum the LIP does not model (docs/humanoid.md), else
+  //              kMeasured; resolved by the controller factory.
+  ZmpState zmp_state = ZmpState::kAuto;
   std::string solver = "auto";          // solvers/registry.h name
   model::SolverOptions solver_options;  // passed to the solver as given
 
@@ -76,7 +89,7 @@ void ValidateIsmpcSettings(const IsmpcSettings& settings, const std::string& whe
 //   tail: truncated|periodic|anticipative   horizon: T_c [s]   preview: T_p [s]
 //   sampling_time: δ [s]   beta: β   formulation: condensed|sparse|offset
 //   residual: truncated|periodic   timing_adaptation: bool   timing_margin: [m]
-//   swing_reach: bool
+//   swing_reach: bool   zmp_state: auto|measured|commanded
 //   solver: name   solver_options: {name: value, ...}
 // `section` is the raw mapping the reader reads (for solver_options, whose
 // names belong to the solver and are checked by it). Calls reader.Finish().

@@ -118,11 +118,12 @@ ContactReading MujocoPlant::ReadContacts() const {
     // The force on the robot: the normal points from geom1 to geom2.
     if (c.geom2 == model_.floor_geom()) world = -world;
     r.total_force_n += world;
+    // Any geom of a foot's body is the foot (the corners are made to touch;
+    // a tilted foot may touch with its sole box too).
     int foot = -1;
-    for (int s = 0; s < 2 && foot < 0; ++s) {
-      const auto& corners = model_.foot(s == 0 ? walk::Foot::kLeft : walk::Foot::kRight).corner_geoms;
-      for (int g : corners) {
-        if (g == other) foot = s;
+    for (int s = 0; s < 2; ++s) {
+      if (m->geom_bodyid[other] == model_.foot(s == 0 ? walk::Foot::kLeft : walk::Foot::kRight).body) {
+        foot = s;
       }
     }
     if (foot < 0) {

@@ -29,7 +29,7 @@ struct ContactReading {
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();
   bool cop_valid = false;
   Eigen::Vector3d total_force_n = Eigen::Vector3d::Zero();  // all contacts, world
-  // A geom other than a sole corner touches the floor (a fall).
+  // A geom of a body other than the feet touches the floor (a fall).
   bool non_foot_contact = false;
   int non_foot_geom = -1;
 };

@@ -133,13 +133,22 @@ std::string Describe(const YAML::Node& n) {
 }  // namespace
 
 const char* ToString(PlantMode mode) {
-  return mode == PlantMode::kIdeal ? "ideal" : "physical";
+  switch (mode) {
+    case PlantMode::kIdeal: return "ideal";
+    case PlantMode::kPhysical: return "physical";
+    case PlantMode::kMujoco: return "mujoco";
+  }
+  return "?";
 }
+
+const char* PlantModeNames() { return "ideal|physical|mujoco"; }
 
 PlantMode ParsePlantMode(const std::string& text) {
   if (text == "ideal") return PlantMode::kIdeal;
   if (text == "physical") return PlantMode::kPhysical;
-  throw std::invalid_argument("plant mode: expected ideal|physical, got '" + text + "'");
+  if (text == "mujoco") return PlantMode::kMujoco;
+  throw std::invalid_argument(std::string("plant mode: expected ") + PlantModeNames() + ", got '" +
+                              text + "'");
 }
 
 int TimingSpec::ticks() const {
@@ -293,7 +302,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file_nam
   if (!top.Has("timing")) top.Fail("timing", "a mapping with duration_s", "nothing (missing)");
   s.timing = ReadTiming(top.Child("timing"));
   s.verdict = ReadVerdict(top.Child("verdict"));
-  s.plant = ParsePlantMode(top.String("plant", "ideal", {"ideal", "physical"}));
+  s.plant = ParsePlantMode(top.String("plant", "ideal", {"ideal", "physical", "mujoco"}));
 
   // planner: kept raw (a mapping or absent) for the planner module.
   top.Child("planner");  // checks it is a mapping

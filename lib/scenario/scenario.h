@@ -20,7 +20,12 @@ namespace steplab::scenario {
 
 // What the plant does with the commanded ZMP (formulations.md §3, issue 3):
 // kIdeal applies it as is; kPhysical projects it onto the support polygon.
-enum class PlantMode { kIdeal, kPhysical };
+// kMujoco is the multibody humanoid in MuJoCo driven through the whole-body
+// QP (docs/humanoid.md): the ZMP command becomes CoM-acceleration tasks and
+// the applied ZMP is the measured centre of pressure.
+enum class PlantMode { kIdeal, kPhysical, kMujoco };
+// "ideal|physical|mujoco" (for messages).
+const char* PlantModeNames();
 const char* ToString(PlantMode mode);
 PlantMode ParsePlantMode(const std::string& text);  // throws std::invalid_argument
 

@@ -130,6 +130,23 @@ void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
   rows(executed, "executed", true);
 }
 
+void WriteSkeletonCsv(std::ostream& out, const SimulationLog& log, const BodyTrack& track) {
+  out << 't';
+  for (const std::string& p : track.points) out << ',' << p << "_x," << p << "_y," << p << "_z";
+  out << '\n';
+  const int width = 3 * static_cast<int>(track.points.size());
+  // One row per log row (the state at the tick's start).
+  const int rows = std::min(track.rows, log.rows());
+  for (int r = 0; r < rows; ++r) {
+    PutNumber(out, log.value(r, SimulationLog::kT));
+    for (int i = 0; i < width; ++i) {
+      out << ',';
+      PutNumber(out, track.xyz[static_cast<size_t>(r) * width + i]);
+    }
+    out << '\n';
+  }
+}
+
 nlohmann::ordered_json SummaryJson(const RunReport& report) {
   const SimulationResult& r = report.result;
   nlohmann::ordered_json j;
@@ -176,6 +193,27 @@ nlohmann::ordered_json SummaryJson(const RunReport& report) {
   j["wall_time_s"] = r.wall_time_s;
   j["qp_failures"] = r.qp_failures;
   j["fallback_ticks"] = r.fallback_ticks;
+  if (r.multibody.present) {
+    const MultibodyStats& m = r.multibody;
+    nlohmann::ordered_json mb;
+    mb["model_file"] = m.model_file;
+    mb["physics_timestep_s"] = m.physics_timestep_s;
+    mb["fell_reason"] = m.fell_reason.empty() ? nlohmann::ordered_json(nullptr)
+                                              : nlohmann::ordered_json(m.fell_reason);
+    mb["wbc_solves"] = m.wbc_solves;
+    mb["wbc_failures"] = m.wbc_failures;
+    mb["first_wbc_failure"] = m.first_wbc_failure.empty()
+                                  ? nlohmann::ordered_json(nullptr)
+                                  : nlohmann::ordered_json(m.first_wbc_failure);
+    mb["wbc_time_us"] = {{"median", m.wbc_time.median_us}, {"p90", m.wbc_time.p90_us},
+                         {"p99", m.wbc_time.p99_us}, {"max", m.wbc_time.max_us}};
+    mb["max_torque_ratio"] = m.max_torque_ratio;
+    mb["max_torso_tilt_deg"] = m.max_torso_tilt_deg;
+    mb["max_foot_slip_m"] = m.max_foot_slip_m;
+    mb["max_touchdown_position_error_m"] = m.max_touchdown_position_error_m;
+    mb["max_touchdown_time_error_s"] = m.max_touchdown_time_error_s;
+    j["multibody"] = mb;
+  }
   const auto or_null = [](const std::string& v) {
     return v.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
   };
@@ -215,6 +253,11 @@ void WriteRunOutputs(const std::string& dir, const RunReport& report) {
                     report.result.landings);
   WriteFileAtomically(dir + "/log.csv", log.str());
   WriteFileAtomically(dir + "/footsteps.csv", steps.str());
+  if (report.result.skeleton.rows > 0) {
+    std::ostringstream skeleton;
+    WriteSkeletonCsv(skeleton, report.result.log, report.result.skeleton);
+    WriteFileAtomically(dir + "/skeleton.csv", skeleton.str());
+  }
   WriteFileAtomically(dir + "/summary.json", SummaryJson(report).dump(2) + "\n");
 }
 

@@ -1,5 +1,5 @@
 // The files `steplab simulate` writes (docs/file-formats.md): log.csv,
-// footsteps.csv and summary.json, each written to a temporary file in the
+// footsteps.csv and summary.json (and skeleton.csv for a multibody plant), each written to a temporary file in the
 // output directory and renamed into place.
 #ifndef STEPLAB_SIM_OUTPUT_FILES_H_
 #define STEPLAB_SIM_OUTPUT_FILES_H_
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/simulation.h"
 #include "sim/simulation_log.h"
 #include "sim/swing_foot.h"
 #include "walk/footstep_plan.h"
@@ -26,6 +27,9 @@ void WriteLogCsv(std::ostream& out, const SimulationLog& log);
 void WriteFootstepsCsv(std::ostream& out, const walk::FootstepPlan& nominal,
                        const walk::FootstepPlan& executed,
                        const std::vector<LandedFootstep>& landings = {});
+// skeleton.csv of a multibody run (docs/visualization.md): t, then x, y, z
+// of every point, one row per log row.
+void WriteSkeletonCsv(std::ostream& out, const SimulationLog& log, const BodyTrack& track);
 nlohmann::ordered_json SummaryJson(const RunReport& report);
 
 // Writes `content` to path.tmp.<pid> then renames it to path (atomic on one

@@ -79,8 +79,8 @@ std::string DirectionName(const Eigen::Vector2d& f) {
 
 void ApplyOverrides(const SimulateOverrides& flags, scenario::Scenario* s) {
   if (flags.plant) {
-    if (*flags.plant != "ideal" && *flags.plant != "physical") {
-      FlagError("--plant", "ideal|physical", "'" + *flags.plant + "'");
+    if (*flags.plant != "ideal" && *flags.plant != "physical" && *flags.plant != "mujoco") {
+      FlagError("--plant", scenario::PlantModeNames(), "'" + *flags.plant + "'");
     }
     s->plant = scenario::ParsePlantMode(*flags.plant);
   }

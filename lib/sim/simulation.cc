@@ -18,10 +18,26 @@ char SupportLetter(const walk::FootstepPlan& plan, const walk::SupportPhase& pha
   return walk::FootLetter(plan.steps[phase.stance].foot);
 }
 
+MultibodySimulator& RegisteredMultibodySimulator() {
+  static MultibodySimulator simulator = nullptr;
+  return simulator;
+}
+
 }  // namespace
+
+void RegisterMultibodySimulator(MultibodySimulator simulator) {
+  RegisteredMultibodySimulator() = simulator;
+}
 
 SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPlan& nominal,
                           Controller& controller) {
+  if (config.plant == scenario::PlantMode::kMujoco) {
+    if (RegisteredMultibodySimulator() == nullptr) {
+      throw std::invalid_argument(
+          "Simulate: plant 'mujoco' needs the multibody simulator (cli::EnableMultibodyPlant)");
+    }
+    return RegisteredMultibodySimulator()(config, nominal, controller);
+  }
   if (config.ticks < 0) throw std::invalid_argument("Simulate: negative number of ticks");
   if (nominal.size() < 2) throw std::invalid_argument("Simulate: the plan needs 2 footsteps");
   SimulationResult result;

@@ -15,6 +15,7 @@
 #define STEPLAB_SIM_SIMULATION_H_
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "lip/push.h"
@@ -43,6 +44,30 @@ struct SimulationConfig {
   int progress_every = 50;
 };
 
+// Points of the robot per control tick (skeleton.csv, multibody plants only;
+// docs/visualization.md): rows × (3 · points.size()) values, x y z per point.
+struct BodyTrack {
+  std::vector<std::string> points;
+  std::vector<double> xyz;  // row-major [m, world]
+  int rows = 0;
+};
+
+// What only a multibody plant measures (docs/humanoid.md).
+struct MultibodyStats {
+  bool present = false;
+  std::string model_file;
+  double physics_timestep_s = 0;
+  int wbc_solves = 0, wbc_failures = 0;  // whole-body QPs, every physics tick
+  std::string first_wbc_failure;         // its status and time, "" if none
+  SolveTimeStats wbc_time;
+  double max_torque_ratio = 0;     // max over ticks and joints of |τ| / τ_max
+  double max_torso_tilt_deg = 0;
+  double max_foot_slip_m = 0;      // largest stance-sole slide over a control tick
+  double max_touchdown_position_error_m = 0;  // |landed − commanded| over touch-downs
+  double max_touchdown_time_error_s = 0;      // |touch-down − plan's| over touch-downs
+  std::string fell_reason;  // "" when it did not fall
+};
+
 struct SimulationResult {
   SimulationLog log;
   // executed: the controller's final plan() with the footsteps that landed
@@ -61,13 +86,25 @@ struct SimulationResult {
   double vrp_tolerance_m = 0;       // of the vrp_feasible criterion
   walk::SwingLimits swing_limits;   // of the swing-foot model
   double wall_time_s = 0;           // of the loop
+  MultibodyStats multibody;         // present for PlantMode::kMujoco
+  BodyTrack skeleton;               // idem
 };
 
 // Starts at rest with the CoM and ZMP at the midpoint of the two initial
 // feet, at time nominal.steps[0].t_impact_s. Throws std::runtime_error if the
-// controller commands a non-finite ZMP.
+// controller commands a non-finite ZMP. A multibody plant (kMujoco) runs
+// the simulator registered for it (RegisterMultibodySimulator); without one
+// it throws std::invalid_argument.
 SimulationResult Simulate(const SimulationConfig& config, const walk::FootstepPlan& nominal,
                           Controller& controller);
+
+// The closed loop of the multibody plant lives above this library (it needs
+// the whole-body QP, formulations/wholebody); the application registers it
+// (cli::EnableMultibodyPlant).
+using MultibodySimulator = SimulationResult (*)(const SimulationConfig& config,
+                                                const walk::FootstepPlan& nominal,
+                                                Controller& controller);
+void RegisterMultibodySimulator(MultibodySimulator simulator);
 
 }  // namespace steplab::sim
 
