@@ -172,12 +172,12 @@ def read_summary(run_dir):
     return summary
 
 
-def read_skeleton(run_dir, log_t):
+def read_skeleton(run_dir, log_t, plant):
     """skeleton.csv as {point: (xs, ys, zs)}, checked against log.csv's ticks."""
     path = os.path.join(run_dir, "skeleton.csv")
     if not os.path.isfile(path):
-        raise InputError("%s: file missing (a multibody run writes it; this is a %s)"
-                         % (path, "run directory without one"))
+        raise InputError("%s: file missing (multibody runs write it; summary.json: plant '%s')"
+                         % (path, plant))
     with open(path, newline="") as f:
         try:
             header = [h.strip() for h in next(csv.reader(f))]
@@ -286,7 +286,7 @@ class Run:
         self.dir = run_dir
         self.summary = read_summary(run_dir)
         self.log = read_log(run_dir)
-        self.skeleton = read_skeleton(run_dir, self.log["t"])
+        self.skeleton = read_skeleton(run_dir, self.log["t"], self.summary["plant"])
         self.steps = read_footsteps(run_dir)
         self.t = self.log["t"]
         self.n = len(self.t)
