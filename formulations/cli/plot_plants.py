@@ -21,7 +21,7 @@ on stderr naming the file and column (or the option), exit status 2, no
 output written (both files are written to temporary names, then renamed).
 Needs matplotlib (Debian: python3-matplotlib).
 """
-import math
+import argparse
 import os
 import sys
 
@@ -186,9 +186,8 @@ def figure(runs, foot_size):
 
 
 def main(argv=None):
-    p = Parser(prog=PROG, description=__doc__.split("\n\n")[0],
-               epilog=__doc__.split("\n\n", 2)[2],
-               formatter_class=__import__("argparse").RawDescriptionHelpFormatter)
+    p = Parser(prog=PROG, description=__doc__,
+               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--run", action="append", metavar="LABEL=DIR", default=[],
                    help="a run directory and its legend label (repeat per plant)")
     p.add_argument("--out", required=True, metavar="FILE.png",

@@ -616,7 +616,7 @@ def parse_list(flag, text, count=None):
 
 
 def build_parser():
-    p = Parser(prog=PROG, description=__doc__.split("\n\n")[0],
+    p = Parser(prog=PROG, description=__doc__.split("\nUsage:")[0],
                epilog="Units: positions in m, times in s, forces in N. See "
                       "docs/visualization.md.",
                formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -110,6 +110,25 @@ def test_lateral_push_fallen_run_without_soles(tmp_path):
     assert times[-1] == pytest.approx(2.5)
 
 
+def test_without_a_push_key_frames_are_touch_downs(tmp_path):
+    d = make_run(tmp_path / "run", "--push-x", 0, "--steps", 9)
+    p = run(PLOT_ROBOT, d, "--out", tmp_path / "fig", "--only", "keyframes")
+    assert p.returncode == 0, p.stderr
+    log = log_columns(d)
+    t = [round(float(v), 2) for v in log["t"]]
+    s = log["support"]
+    touch = [t[i] for i in range(1, len(t)) if s[i - 1] in "LR" and s[i] != s[i - 1]]
+    assert len(touch) > 6
+    assert reported_key_times(p.stdout) == pytest.approx([t[0]] + touch[:6] + [t[-1]])
+
+
+def test_help_explains_units_and_outputs():
+    p = run(PLOT_ROBOT, "--help")
+    assert p.returncode == 0
+    for w in ("robot.gif", "keyframes.png", "keyframes.pdf", "[m", "[s]", "N"):
+        assert w in p.stdout
+
+
 # ------------------------------------------------------------------ bad input
 
 
