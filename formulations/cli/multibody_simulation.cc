@@ -1,7 +1,6 @@
 #include "cli/multibody_simulation.h"
 
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -75,14 +74,7 @@ std::vector<std::string> SkeletonPoints() {
 
 sim::SimulationResult Simulate(const sim::SimulationConfig& config,
                                const walk::FootstepPlan& nominal, control::Controller& controller) {
-  MultibodySettings s;
-  if (const char* e = std::getenv("WB_COM_W")) s.qp.com_weight = std::atof(e);
-  if (const char* e = std::getenv("WB_SWING_W")) s.qp.swing_weight = std::atof(e);
-  if (const char* e = std::getenv("WB_TORSO_W")) s.qp.torso_weight = std::atof(e);
-  if (const char* e = std::getenv("WB_POST_W")) s.qp.posture_weight = std::atof(e);
-  if (const char* e = std::getenv("WB_COM_KP")) s.walker.com_kp_per_s2 = std::atof(e);
-  if (const char* e = std::getenv("WB_COM_KD")) s.walker.com_kd_per_s = std::atof(e);
-  return SimulateMultibody(config, nominal, controller, s);
+  return SimulateMultibody(config, nominal, controller);
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ struct WholeBodyQpSettings {
   double stance_damping_per_s = 20;   // k_d of the stance-sole condition
   // Task weights (dimensionless relative weights of squared accelerations).
   double com_weight = 10.0;
-  double swing_weight = 10.0;
+  double swing_weight = 100.0;  // the landing is where the controller's footstep is
   double torso_weight = 1.0;
   double posture_weight = 0.01;
   double force_regularization = 1e-5;   // per N²

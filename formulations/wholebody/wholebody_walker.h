@@ -33,7 +33,9 @@ namespace steplab::wholebody {
 struct WalkerSettings {
   double com_kp_per_s2 = 100, com_kd_per_s = 20;        // on c_ref − c
   double height_kp_per_s2 = 100, height_kd_per_s = 20;  // on h − c_z
-  double swing_kp_per_s2 = 900, swing_kd_per_s = 60;
+  // Swing sole: critically damped at 50 rad/s (k_d = 2·50), so that its
+  // tracking error decays in ~20 ms, two control ticks.
+  double swing_kp_per_s2 = 2500, swing_kd_per_s = 100;
   double torso_kp_per_s2 = 400, torso_kd_per_s = 40;
   double posture_kp_per_s2 = 25, posture_kd_per_s = 10;
   double swing_apex_m = 0.06;            // swing-sole height at mid-swing
