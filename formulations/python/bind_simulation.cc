@@ -125,13 +125,15 @@ sim::SimulateOverrides MakeFlags(const std::string& controller, py::kwargs kwarg
   return f;
 }
 
-// cli::RunSimulation up to the controller (the same checks in the same order).
+// `steplab simulate` (simulate_command.cc: ApplyOverrides, then cli::RunSimulation)
+// up to the controller, with the same checks in the same order.
 std::unique_ptr<RunHandle> MakeRun(const scenario::Scenario& s, const std::string& controller,
                                    py::kwargs kwargs) {
   auto h = std::make_unique<RunHandle>();
   h->scenario = s;
   h->flags = MakeFlags(controller, std::move(kwargs));
   sim::SimulateOverrides& f = h->flags;
+  sim::ApplyOverrides(f, &h->scenario);  // as `steplab simulate` does before RunSimulation
   if (f.controller.empty()) f.controller = s.default_controller;
   if (f.controller.empty()) {
     throw scenario::InputError("simulate: controller: expected a controller name (or "

@@ -46,7 +46,7 @@ class SimulationResult:
 
     def __repr__(self):
         return "<steplab.SimulationResult %d ticks, recovered=%s>" % (
-            self.ticks, self.summary.get("verdict", {}).get("recovered"))
+            self.ticks, self.summary.get("recovered"))
 
 
 class Run:
