@@ -23,8 +23,10 @@ class SimulationResult:
         self._native = native
         self.summary = json.loads(native.summary_json)
         log = native.log
+        header = native.log_csv.split("\n", 1)[0].split(",")  # log.csv's order
         self.log = {}
-        for name, values in log.items():
+        for name in header:
+            values = log[name]
             if name in _STRING_COLUMNS:
                 self.log[name] = np.array(values, dtype=str)
             elif name == "fallback":
