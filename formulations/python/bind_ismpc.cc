@@ -44,6 +44,11 @@ Axis ParseAxis(const py::handle& a) {
 // A row: a Quantity, or a list of (coefficient, Quantity) pairs.
 ismpc::Row ParseRow(const py::handle& r, size_t index) {
   if (py::isinstance<Quantity>(r)) return ismpc::Row(r.cast<Quantity>());
+  const auto bad = [index] {
+    return py::type_error("rows[" + std::to_string(index) +
+                          "]: expected a Quantity or a list of (coefficient, Quantity) pairs");
+  };
+  if (!py::isinstance<py::sequence>(r) || py::isinstance<py::str>(r)) throw bad();
   std::vector<ismpc::QuantityTerm> terms;
   try {
     for (const py::handle t : r) {
@@ -52,8 +57,9 @@ ismpc::Row ParseRow(const py::handle& r, size_t index) {
       terms.push_back({pair[0].cast<double>(), pair[1].cast<Quantity>()});
     }
   } catch (const py::cast_error&) {
-    throw py::type_error("rows[" + std::to_string(index) +
-                         "]: expected a Quantity or a list of (coefficient, Quantity) pairs");
+    throw bad();
+  } catch (const py::error_already_set&) {
+    throw bad();
   }
   if (terms.empty())
     throw std::invalid_argument("rows[" + std::to_string(index) + "]: empty row");
