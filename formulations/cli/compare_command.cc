@@ -75,6 +75,7 @@ struct CapabilityOptions {
   std::string formulation;   // IS-MPC only; "" = scenario default
   std::string out_dir;
   std::string criterion = "all";  // a name of CapabilityCriteria() or "all"
+  std::string plant = "physical";  // physical | mujoco
   double max_force_n = 400;       // coarse sweep's upper end
   double coarse_step_n = 10;
   double resolution_n = 1;        // bisection stops at brackets this narrow
@@ -674,7 +675,7 @@ int RunCapability(const CapabilityOptions& o) {
     for (double force : forces) {
       Job j;
       const std::string name = "force_" + ForceName(force);
-      j.argv = {self, "simulate", scen, "--controller", o.controller, "--plant", "physical",
+      j.argv = {self, "simulate", scen, "--controller", o.controller, "--plant", o.plant,
                 "--solver", o.solver, "--push-force", Fixed(force, 3), "--push-direction",
                 o.direction, "--out", (out / "runs" / name).string(), "--quiet"};
       if (!o.tail.empty()) j.argv.insert(j.argv.end(), {"--tail", o.tail});
@@ -736,7 +737,7 @@ int RunCapability(const CapabilityOptions& o) {
       {"tail", o.tail},
       {"formulation", o.formulation},
       {"direction", o.direction},
-      {"plant", "physical"},
+      {"plant", o.plant},
       {"solver", o.solver},
       {"search",
        {{"method", "coarse sweep, then bisection per criterion inside its bracket"},
@@ -850,7 +851,7 @@ void AddCapabilityCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "capability",
       "Largest recoverable push force per criterion, for a push timed as the scenario's, in\n"
-      "physical plant mode: every force 0, step, 2 step, ... --max-force is run (in parallel),\n"
+      "physical plant mode (or on the humanoid, --plant mujoco): every force 0, step, 2 step, ... --max-force is run (in parallel),\n"
       "then each criterion's bracket (its largest force with every force below it recovered,\n"
       "its first failure) is bisected to --resolution. Does not assume recovery is monotone in\n"
       "the force: reports where it is not. Writes DIR/capability.json (docs/capability.md).");
@@ -872,6 +873,10 @@ void AddCapabilityCommand(CLI::App& app) {
                      "(default: all; every run records every criterion's verdict)");
   cmd->add_option("--max-force", o->max_force_n,
                   "Largest force tried, the coarse sweep's end [N] (default: 400)");
+  cmd->add_option("--plant", o->plant,
+                  "Plant of every run: physical (the LIP, default) | mujoco (the humanoid "
+                  "through the whole-body QP, docs/humanoid.md)")
+      ->check(CLI::IsMember({"physical", "mujoco"}));
   cmd->add_option("--coarse-step", o->coarse_step_n,
                   "Coarse sweep step [N], in (0, --max-force] (default: 10)");
   cmd->add_option("--resolution", o->resolution_n,

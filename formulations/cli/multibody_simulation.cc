@@ -1,6 +1,7 @@
 #include "cli/multibody_simulation.h"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 #include "humanoid/mujoco_plant.h"
 #include "lip/push.h"
 #include "scenario/input_error.h"
+#include "scenario/yaml_reader.h"
 #include "sim/verdict.h"
 #include "walk/support_polygon.h"
 #include "walk/swing_reach.h"
@@ -28,6 +30,7 @@ enum PlantColumn {
   kFootSlipM,
   kWbcTimeUs,
   kWbcFailures,
+  kComAccelerationErrorMps2,
   kNumPlantColumns
 };
 
@@ -74,7 +77,8 @@ std::vector<std::string> SkeletonPoints() {
 
 sim::SimulationResult Simulate(const sim::SimulationConfig& config,
                                const walk::FootstepPlan& nominal, control::Controller& controller) {
-  return SimulateMultibody(config, nominal, controller);
+  return SimulateMultibody(config, nominal, controller,
+                           ParseMultibodySettings(config.mujoco, config.scenario_file));
 }
 
 }  // namespace
@@ -82,8 +86,55 @@ sim::SimulationResult Simulate(const sim::SimulationConfig& config,
 const std::vector<std::string>& MultibodyLogColumns() {
   static const std::vector<std::string> names = {
       "cop_x", "cop_y", "contact_force_n", "torso_tilt_deg", "torque_ratio_max",
-      "foot_slip_m", "wbc_time_us", "wbc_failures"};
+      "foot_slip_m", "wbc_time_us", "wbc_failures", "com_acc_error_mps2"};
   return names;
+}
+
+MultibodySettings ParseMultibodySettings(const YAML::Node& section, const std::string& file) {
+  MultibodySettings m;
+  scenario::YamlReader r(section, file, "mujoco");
+  if (r.Has("model")) {
+    const std::string model = r.String("model", "");
+    const std::filesystem::path p(model);
+    m.model_file = p.is_absolute() || file.empty()
+                       ? model
+                       : (std::filesystem::path(file).parent_path() / p).string();
+  }
+  {
+    scenario::YamlReader q = r.Child("wbc");
+    wholebody::WholeBodyQpSettings& s = m.qp;
+    m.wbc_solver = q.String("solver", m.wbc_solver);
+    s.friction_coefficient = q.Double("friction", s.friction_coefficient, 0, 10, true);
+    s.stance_damping_per_s = q.Double("stance_damping", s.stance_damping_per_s, 0, 1e4);
+    s.com_weight = q.Double("com_weight", s.com_weight, 0, 1e8, true);
+    s.swing_weight = q.Double("swing_weight", s.swing_weight, 0, 1e8, true);
+    s.torso_weight = q.Double("torso_weight", s.torso_weight, 0, 1e8);
+    s.posture_weight = q.Double("posture_weight", s.posture_weight, 0, 1e8, true);
+    s.force_regularization = q.Double("force_regularization", s.force_regularization, 0, 1, true);
+    s.torque_regularization =
+        q.Double("torque_regularization", s.torque_regularization, 0, 1, true);
+    if (m.wbc_solver.empty()) q.Fail("solver", "a solver name", "''");
+    q.Finish();
+  }
+  {
+    scenario::YamlReader w = r.Child("walker");
+    wholebody::WalkerSettings& s = m.walker;
+    s.com_kp_per_s2 = w.Double("com_kp", s.com_kp_per_s2, 0, 1e6);
+    s.com_kd_per_s = w.Double("com_kd", s.com_kd_per_s, 0, 1e4);
+    s.height_kp_per_s2 = w.Double("height_kp", s.height_kp_per_s2, 0, 1e6);
+    s.height_kd_per_s = w.Double("height_kd", s.height_kd_per_s, 0, 1e4);
+    s.swing_kp_per_s2 = w.Double("swing_kp", s.swing_kp_per_s2, 0, 1e6);
+    s.swing_kd_per_s = w.Double("swing_kd", s.swing_kd_per_s, 0, 1e4);
+    s.torso_kp_per_s2 = w.Double("torso_kp", s.torso_kp_per_s2, 0, 1e6);
+    s.torso_kd_per_s = w.Double("torso_kd", s.torso_kd_per_s, 0, 1e4);
+    s.posture_kp_per_s2 = w.Double("posture_kp", s.posture_kp_per_s2, 0, 1e6);
+    s.posture_kd_per_s = w.Double("posture_kd", s.posture_kd_per_s, 0, 1e4);
+    s.swing_apex_m = w.Double("swing_apex", s.swing_apex_m, 0, 0.5, true);
+    s.late_descent_mps = w.Double("late_descent", s.late_descent_mps, 0, 5, true);
+    w.Finish();
+  }
+  r.Finish();
+  return m;
 }
 
 scenario::Scenario ScenarioForPlant(const scenario::Scenario& s,
@@ -92,7 +143,9 @@ scenario::Scenario ScenarioForPlant(const scenario::Scenario& s,
       flags.plant ? *flags.plant == "mujoco" : s.plant == scenario::PlantMode::kMujoco;
   if (!multibody) return s;
   scenario::Scenario out = s;
-  const humanoid::HumanoidModel model;
+  const MultibodySettings settings = ParseMultibodySettings(s.mujoco, s.file);  // input errors now
+  const humanoid::HumanoidModel model(settings.model_file.empty() ? humanoid::DefaultModelPath()
+                                                                  : settings.model_file);
   try {
     out.robot = model.LipParams(s.robot);
   } catch (const std::invalid_argument& e) {
@@ -194,7 +247,7 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
 
     // Physics ticks.
     Eigen::Vector2d push_sum = Eigen::Vector2d::Zero();
-    double wbc_time_sum = 0, torque_ratio = 0, slip = 0;
+    double wbc_time_sum = 0, torque_ratio = 0, slip = 0, com_acc_error = 0;
     int wbc_failures = 0;
     std::array<Eigen::Vector2d, 2> stance_start;
     const wholebody::ContactSet set_start = walker.contacts();
@@ -247,8 +300,13 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
       for (int j = 0; j < tau.size(); ++j) {
         torque_ratio = std::max(torque_ratio, std::abs(tau[j]) / tau_max[j]);
       }
+      const Eigen::Vector2d wanted = walker.targets().com_acceleration.head<2>();
       plant.Step(tau, push);
       contacts = plant.ReadContacts();
+      // What the CoM did over the step (Newton: the contact forces and the
+      // push over the mass) against what the whole-body QP was asked for.
+      com_acc_error +=
+          ((contacts.total_force_n.head<2>() + push) / lip.mass_kg - wanted).norm();
       if (contacts.non_foot_contact) {
         fell_at = plant.t_s();
         mb.fell_reason = std::string("'") +
@@ -302,6 +360,7 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
     extra[kFootSlipM] = slip;
     extra[kWbcTimeUs] = wbc_time_sum / substeps;
     extra[kWbcFailures] = wbc_failures;
+    extra[kComAccelerationErrorMps2] = com_acc_error / substeps;
     result.log.SetRowLabels(result.log.rows() - 1, SupportLetter(plan, phase),
                             model::ToString(command.status), command.solver_status,
                             command.fallback);

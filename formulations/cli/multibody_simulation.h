@@ -38,6 +38,15 @@ struct MultibodySettings {
   wholebody::WholeBodyQpSettings qp;
 };
 
+// Reads a scenario's `mujoco:` section (all keys optional; docs/humanoid.md):
+//   model: MJCF file (relative to the scenario file; default hrp4_class.xml)
+//   wbc: {solver, friction, stance_damping, com_weight, swing_weight,
+//         torso_weight, posture_weight, force_regularization, torque_regularization}
+//   walker: {com_kp, com_kd, height_kp, height_kd, swing_kp, swing_kd,
+//            torso_kp, torso_kd, posture_kp, posture_kd, swing_apex, late_descent}
+// Throws scenario::InputError ("<file>: mujoco.<key>: expected ...").
+MultibodySettings ParseMultibodySettings(const YAML::Node& section, const std::string& file);
+
 // The loop itself. Throws std::invalid_argument when the control period is
 // not a whole number of physics steps, scenario::InputError for a bad model
 // file, std::runtime_error for a non-finite command.

@@ -307,6 +307,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file_nam
   // planner: kept raw (a mapping or absent) for the planner module.
   top.Child("planner");  // checks it is a mapping
   s.planner = top.Raw("planner");
+  top.Child("mujoco");  // checks it is a mapping; its keys are the multibody plant's
+  s.mujoco = top.Raw("mujoco");
 
   // controller: `name:` plus one raw mapping per known controller.
   {

@@ -64,6 +64,10 @@ struct Scenario {
   std::string default_controller;                // `controller.name:`, "" if absent
   std::vector<lip::Push> pushes;
   PlantMode plant = PlantMode::kIdeal;
+  // Raw `mujoco:` section: the multibody plant's settings (model file, the
+  // whole-body QP's weights, the walking tasks' gains; docs/humanoid.md),
+  // read by the multibody simulator. May be null.
+  YAML::Node mujoco;
   TimingSpec timing;
   VerdictSpec verdict;
 

@@ -232,6 +232,8 @@ SimulationConfig MakeSimulationConfig(const scenario::Scenario& s,
   config.ticks = s.timing.ticks();
   config.pushes = ResolvePushes(s, nominal, flags);
   config.verdict = s.verdict;
+  config.mujoco = s.mujoco;
+  config.scenario_file = s.file;
   return config;
 }
 

@@ -39,6 +39,10 @@ struct SimulationConfig {
   int ticks = 0;
   std::vector<lip::TimedPush> pushes;  // absolute times
   scenario::VerdictSpec verdict;
+  // The multibody plant's settings (scenario `mujoco:`, raw; may be null)
+  // and the scenario file they come from (for error messages).
+  YAML::Node mujoco;
+  std::string scenario_file;
   // Called every progress_every ticks with (t, t_end) when set.
   std::function<void(double, double)> progress;
   int progress_every = 50;
