@@ -71,7 +71,7 @@ namespace {
 
 struct ExportOptions {
   std::string scenario, controller, tail, solver, formulation, timing_adaptation, ticks, out;
-  std::string plant;
+  std::string plant, qp = "controller";
   double horizon_s = 0, preview_s = 0;
   bool quiet = false;
   CLI::Option *o_tail = nullptr, *o_solver = nullptr, *o_formulation = nullptr,
@@ -109,6 +109,8 @@ TickRange ParseTicks(const std::string& text, int num_ticks) {
 // One exported QP.
 struct ExportedQp {
   int tick = 0;
+  int substep = -1;            // physics step within the tick (whole-body QPs), else -1
+  const char* contacts = "";   // whole-body QPs: the contact set
   double t_s = 0;
   model::QpData qp;
   model::Solution solution;   // the run's
@@ -228,26 +230,36 @@ void RunExport(const ExportOptions& o) {
   }
   const walk::FootstepPlan nominal = NominalPlan(s);
   control::BuiltController built = BuildController(o.controller, s, nominal, flags);
-  if (!built.qp.available()) {
-    if (o.controller == "dcm") {
-      throw scenario::InputError(
-          s.file + ": controller.dcm.step_adapter.enabled: expected true for export-qp "
-                   "(without the step adapter the DCM controller solves no QP)");
+  const bool wholebody = o.qp == "wholebody";
+  if (wholebody && s.plant != scenario::PlantMode::kMujoco &&
+      !(flags.plant && *flags.plant == "mujoco")) {
+    throw scenario::InputError(
+        "command line: --qp: expected controller unless the plant is mujoco (the whole-body QP "
+        "runs only on the humanoid: add --plant mujoco), got 'wholebody'");
+  }
+  if (!wholebody) {
+    if (!built.qp.available()) {
+      if (o.controller == "dcm") {
+        throw scenario::InputError(
+            s.file + ": controller.dcm.step_adapter.enabled: expected true for export-qp "
+                     "(without the step adapter the DCM controller solves no QP)");
+      }
+      throw scenario::InputError("command line: --controller: expected a controller that shows "
+                                 "its QP (control::BuiltController::qp), got '" + o.controller +
+                                 "', which shows none");
     }
-    throw scenario::InputError("command line: --controller: expected a controller that shows "
-                               "its QP (control::BuiltController::qp), got '" + o.controller +
-                               "', which shows none");
+    if (built.qp.solver == nullptr) {
+      throw scenario::InputError("command line: --controller: expected a controller that names "
+                                 "its solver (BuiltController::qp.solver), got '" + o.controller +
+                                 "'");
+    }
+    if (!built.qp.solver->Supports(model::ProblemType::kQP)) {
+      throw scenario::InputError(std::string("command line: --solver: expected a QP solver, got '") +
+                                 built.qp.solver->name() + "'");
+    }
   }
-  if (built.qp.solver == nullptr) {
-    throw scenario::InputError("command line: --controller: expected a controller that names "
-                               "its solver (BuiltController::qp.solver), got '" + o.controller +
-                               "'");
-  }
-  if (!built.qp.solver->Supports(model::ProblemType::kQP)) {
-    throw scenario::InputError(std::string("command line: --solver: expected a QP solver, got '") +
-                               built.qp.solver->name() + "'");
-  }
-  const std::string solver_name = built.qp.solver->name();
+  const std::string solver_name =
+      wholebody ? ParseMultibodySettings(s.mujoco, s.file).wbc_solver : built.qp.solver->name();
   // Taking the output directory is the first write (result_set.h).
   ResultSet set(o.out, {"--out", "export-qp", {"export.json"}, {}});
 
@@ -256,16 +268,30 @@ void RunExport(const ExportOptions& o) {
   std::vector<std::string> backends;  // that answered the exported QPs, sorted
   int ticks_run = 0;
   bool fell = false;
+  const auto add_backend = [&](const model::Solution& solution) {
+    const std::string b = solution.backend == nullptr ? "" : solution.backend;
+    if (!b.empty() && std::find(backends.begin(), backends.end(), b) == backends.end())
+      backends.push_back(b);
+  };
+  // The whole-body QPs of ticks A..B, every physics step (--qp wholebody).
+  const ScopedWholeBodyQpObserver observe_wholebody(
+      !wholebody ? WholeBodyQpObserver()
+                 : [&](int tick, int substep, double t_s, wholebody::ContactSet contacts,
+                       model::Problem& problem, const model::Solution& solution) {
+                     if (tick < range.first || tick > range.last) return;
+                     ExportedQp e{tick, substep, wholebody::ToString(contacts), t_s,
+                                  problem.LowerToQp(), solution, {}, false};
+                     exported.push_back(std::move(e));
+                     add_backend(solution);
+                   });
   try {
     const sim::RunReport report = sim::RunBuiltController(
         s, nominal, built, flags,
         [&](int tick, const sim::PlantState& state, model::Problem& problem,
             const model::Solution& solution) {
-          if (tick < range.first || tick > range.last) return;
-          exported.push_back({tick, state.t_s, problem.LowerToQp(), solution, {}, false});
-          const std::string b = solution.backend == nullptr ? "" : solution.backend;
-          if (!b.empty() && std::find(backends.begin(), backends.end(), b) == backends.end())
-            backends.push_back(b);
+          if (wholebody || tick < range.first || tick > range.last) return;
+          exported.push_back({tick, -1, "", state.t_s, problem.LowerToQp(), solution, {}, false});
+          add_backend(solution);
         },
         [&](int tick, const sim::PlantState&) {
           if (tick > range.last) throw StopAfterRange{};
@@ -290,6 +316,8 @@ void RunExport(const ExportOptions& o) {
   manifest["scenario"] = o.scenario;
   manifest["scenario_name"] = std::filesystem::path(o.scenario).stem().string();
   manifest["controller"] = o.controller;
+  manifest["qp"] = o.qp;  // controller | wholebody
+  manifest["plant"] = scenario::ToString(flags.plant ? scenario::ParsePlantMode(*flags.plant) : s.plant);
   manifest["solver"] = solver_name;
   manifest["solver_backends"] = backends;
   manifest["tail"] = built.tail ? nlohmann::json(*built.tail) : nlohmann::json(nullptr);
@@ -310,17 +338,26 @@ void RunExport(const ExportOptions& o) {
   manifest["fell"] = fell;
   manifest["layout"] = "Maros-Meszaros MAT (P full symmetric, q, r, A, l, u, n, m)";
   for (const ExportedQp& e : exported) {
-    char base[32];
-    std::snprintf(base, sizeof(base), "tick_%06d", e.tick);
+    char base[40];
+    if (e.substep >= 0) {
+      std::snprintf(base, sizeof(base), "tick_%06d_%02d", e.tick, e.substep);
+    } else {
+      std::snprintf(base, sizeof(base), "tick_%06d", e.tick);
+    }
     const std::filesystem::path dir = set.dir();
     qp::WriteQpMat((dir / (std::string(base) + ".mat")).string(), e.qp);
     sim::WriteFileAtomically((dir / (std::string(base) + ".solution.json")).string(),
                              JsonText(SolutionJson(e, o.controller, solver_name, o.scenario)));
-    manifest["files"].push_back({{"tick", e.tick},
+    nlohmann::json entry = {{"tick", e.tick},
                                  {"qp", std::string(base) + ".mat"},
                                  {"solution", std::string(base) + ".solution.json"},
                                  {"status", model::ToString(e.reference.status)},
-                                 {"reference", e.resolved ? "resolved" : "run"}});
+                                 {"reference", e.resolved ? "resolved" : "run"}};
+    if (e.substep >= 0) {
+      entry["substep"] = e.substep;
+      entry["contacts"] = e.contacts;
+    }
+    manifest["files"].push_back(entry);
   }
   sim::WriteFileAtomically((set.dir() / "export.json").string(), JsonText(manifest));
   set.Commit();
@@ -364,6 +401,11 @@ void AddExportQpCommand(CLI::App& app) {
                                "Plant of the run: ideal|physical (the LIP) or mujoco (the "
                                "humanoid; the QPs are still the controller's)")
                    ->check(CLI::IsMember({"ideal", "physical", "mujoco"}));
+  cmd->add_option("--qp", o->qp,
+                  "Which QPs: controller (the controller's, once per control tick; default) | "
+                  "wholebody (the whole-body QP of every physics step, DIR/tick_NNNNNN_SS.mat; "
+                  "needs --plant mujoco)")
+      ->check(CLI::IsMember({"controller", "wholebody"}));
   cmd->add_option("--ticks", o->ticks,
                   "Ticks A:B to export, inclusive (tick 0 is the first control tick) [-]")
       ->required();

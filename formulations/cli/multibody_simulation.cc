@@ -81,7 +81,18 @@ sim::SimulationResult Simulate(const sim::SimulationConfig& config,
                            ParseMultibodySettings(config.mujoco, config.scenario_file));
 }
 
+thread_local WholeBodyQpObserver wholebody_observer;
+
 }  // namespace
+
+ScopedWholeBodyQpObserver::ScopedWholeBodyQpObserver(WholeBodyQpObserver observer)
+    : previous_(std::move(wholebody_observer)) {
+  wholebody_observer = std::move(observer);
+}
+
+ScopedWholeBodyQpObserver::~ScopedWholeBodyQpObserver() {
+  wholebody_observer = std::move(previous_);
+}
 
 const std::vector<std::string>& MultibodyLogColumns() {
   static const std::vector<std::string> names = {
@@ -257,6 +268,10 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
     }
     for (int i = 0; i < substeps; ++i) {
       const wholebody::PhysicsTick tick = walker.Tick(plant, controller.plan(), contacts);
+      if (wholebody_observer) {
+        wholebody_observer(k, i, plant.t_s(), tick.contacts, walker.last_problem(),
+                           walker.last_solution());
+      }
       ++mb.wbc_solves;
       wbc_times_us.push_back(tick.solve_time_us);
       wbc_time_sum += tick.solve_time_us;

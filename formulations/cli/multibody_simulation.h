@@ -15,6 +15,7 @@
 #ifndef STEPLAB_CLI_MULTIBODY_SIMULATION_H_
 #define STEPLAB_CLI_MULTIBODY_SIMULATION_H_
 
+#include <functional>
 #include <string>
 
 #include "control/controller.h"
@@ -66,6 +67,23 @@ void EnableMultibodyPlant();
 // scenario::InputError for a model that does not load.
 scenario::Scenario ScenarioForPlant(const scenario::Scenario& s,
                                     const sim::SimulateOverrides& flags);
+
+// Sees every whole-body QP the multibody loop solves (`steplab export-qp
+// --qp wholebody`): control tick, physics step within it, time, contact set.
+using WholeBodyQpObserver =
+    std::function<void(int tick, int substep, double t_s, wholebody::ContactSet contacts,
+                       model::Problem& problem, const model::Solution& solution)>;
+// Installs `observer` for the runs of this thread while alive.
+class ScopedWholeBodyQpObserver {
+ public:
+  explicit ScopedWholeBodyQpObserver(WholeBodyQpObserver observer);
+  ~ScopedWholeBodyQpObserver();
+  ScopedWholeBodyQpObserver(const ScopedWholeBodyQpObserver&) = delete;
+  ScopedWholeBodyQpObserver& operator=(const ScopedWholeBodyQpObserver&) = delete;
+
+ private:
+  WholeBodyQpObserver previous_;
+};
 
 // The log columns the multibody plant adds after the controller's.
 const std::vector<std::string>& MultibodyLogColumns();

@@ -46,9 +46,12 @@ struct WholeBodyQpSettings {
   double friction_coefficient = 0.7;  // μ of the pyramid (the floor's is 1.0)
   double stance_damping_per_s = 20;   // k_d of the stance-sole condition
   // Task weights (dimensionless relative weights of squared accelerations).
-  double com_weight = 10.0;
-  double swing_weight = 100.0;  // the landing is where the controller's footstep is
-  double torso_weight = 1.0;
+  // Chosen on the seed's nominal walk, both controllers, for tracking:
+  // the CoM acceleration error and the landing error, over com {10, 100} ×
+  // swing {10, 100} × torso {1, 10, 100} (docs/humanoid.md, "Task weights").
+  double com_weight = 100.0;
+  double swing_weight = 100.0;
+  double torso_weight = 10.0;
   double posture_weight = 0.01;
   double force_regularization = 1e-5;   // per N²
   double torque_regularization = 1e-6;  // per (N·m)²

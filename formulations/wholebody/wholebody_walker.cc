@@ -153,6 +153,8 @@ PhysicsTick WholeBodyWalker::Tick(const humanoid::MujocoPlant& plant,
   ComputeTargets(plant, plan, t);
   out.contacts = this->contacts();
   const model::Solution& sol = qp_.Solve(plant, out.contacts, targets_);
+  last_contacts_ = out.contacts;
+  last_solution_ = &sol;
   out.status = sol.status;
   out.solve_time_us = 1e6 * sol.timing.total_s;
   t_last_tick_s_ = t;

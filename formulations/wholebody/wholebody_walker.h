@@ -80,6 +80,9 @@ class WholeBodyWalker {
                    const humanoid::ContactReading& contacts);
 
   const Eigen::VectorXd& torques() const { return qp_.torques(); }
+  // The whole-body QP of the last Tick and its solution (export-qp).
+  model::Problem& last_problem() { return qp_.problem(last_contacts_); }
+  const model::Solution& last_solution() const { return *last_solution_; }
   WholeBodyQp& qp() { return qp_; }
   const WholeBodyTargets& targets() const { return targets_; }
   ContactSet contacts() const;
@@ -108,6 +111,8 @@ class WholeBodyWalker {
   WholeBodyTargets targets_;
   std::array<FootMode, 2> feet_;
   Eigen::VectorXd q_nominal_;  // joint positions of the walking keyframe
+  ContactSet last_contacts_ = ContactSet::kBoth;
+  const model::Solution* last_solution_ = nullptr;
   // The LIP reference of this control tick.
   Eigen::Vector2d c_ref_ = Eigen::Vector2d::Zero(), cdot_ref_ = Eigen::Vector2d::Zero();
   control::ControlCommand command_;
