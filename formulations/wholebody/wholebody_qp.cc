@@ -107,6 +107,7 @@ WholeBodyQp::WholeBodyQp(const humanoid::HumanoidModel& model, const WholeBodyQp
   nu_ = model.nu();
   mass_.setZero(nv_, nv_);
   bias_.setZero(nv_);
+  neg_bias_.setZero(nv_);
   qvel_.setZero(nv_);
   jac_com_.setZero(3, nv_);
   jac_com_prev_.setZero(3, nv_);
@@ -269,10 +270,18 @@ void WholeBodyQp::ComputeKinematics(const humanoid::MujocoPlant& plant) {
   // J̇ q̇ by a backward difference of the Jacobians over the last step.
   const double dt = plant.t_s() - prev_time_s_;
   if (have_prev_ && dt > 0) {
-    com_bias_.noalias() = (jac_com_ - jac_com_prev_) * qvel_ / dt;
-    torso_bias_.noalias() = (jac_torso_ - jac_torso_prev_) * qvel_ / dt;
+    // (J − J_prev) q̇ as two products: a difference of dynamic matrices
+    // would be evaluated into a heap temporary.
+    com_bias_.noalias() = jac_com_ * qvel_;
+    com_bias_.noalias() -= jac_com_prev_ * qvel_;
+    com_bias_ /= dt;
+    torso_bias_.noalias() = jac_torso_ * qvel_;
+    torso_bias_.noalias() -= jac_torso_prev_ * qvel_;
+    torso_bias_ /= dt;
     for (int f = 0; f < 2; ++f) {
-      sole_bias_[f].noalias() = (jac_sole_[f] - jac_sole_prev_[f]) * qvel_ / dt;
+      sole_bias_[f].noalias() = jac_sole_[f] * qvel_;
+      sole_bias_[f].noalias() -= jac_sole_prev_[f] * qvel_;
+      sole_bias_[f] /= dt;
     }
   }
   if (!have_prev_ || dt > 0) {
@@ -312,7 +321,8 @@ model::Problem& WholeBodyQp::Update(const humanoid::MujocoPlant& plant, ContactS
         }
       }
     }
-    ph.dynamics->SetBounds(-bias_, -bias_);
+    neg_bias_ = -bias_;
+    ph.dynamics->SetBounds(neg_bias_, neg_bias_);
   }
   for (int f : ph.feet) {
     model::LinearConstraint& c = *ph.stance[f];

@@ -107,6 +107,7 @@ class WholeBodyQp {
   int nv_, nu_;
   Eigen::MatrixXd mass_;  // M (nv × nv)
   Eigen::VectorXd bias_;  // h − passive forces
+  Eigen::VectorXd neg_bias_;  // −bias_, the dynamics rows' bounds
   Eigen::VectorXd qvel_;
   // Jacobians: CoM (3 × nv), soles (6 × nv: linear; angular), torso angular
   // (3 × nv), corners (3 × nv each), and their previous values.

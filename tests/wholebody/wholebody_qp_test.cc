@@ -354,15 +354,11 @@ TEST(WholeBodyQpAllocation, NativeBackendsNoneAfterTheFirstSolve) {
   }
 }
 
-// The same for WholeBodyQp::Update + Solve, the walker's tick. DISABLED:
-// WholeBodyQp allocates (measured 2026-12-22, the same with every back-end:
-// 2 per Update, 8 more at two of the right-support ticks; the back-ends
-// alone allocate nothing, test above), which formulations/wholebody must
-// fix. The 2: wholebody_qp.cc passes the expression
-// `-bias_` to LinearConstraint::SetBounds, whose Eigen::Ref<const VectorXd>
-// parameters evaluate it into two heap temporaries. Run with
-// --gtest_also_run_disabled_tests.
-TEST(WholeBodyQpAllocation, DISABLED_UpdateAndSolveNoneAfterTheFirstTick) {
+// The same for WholeBodyQp::Update + Solve, the walker's tick: nothing
+// allocates once each contact set has been solved once (Update writes every
+// value into preallocated storage; the Jacobian rates are two products, not
+// a product of a temporary difference).
+TEST(WholeBodyQpAllocation, UpdateAndSolveNoneAfterTheFirstTick) {
   const Recording& r = TheRecording();
   const mjModel* m = r.model->mj();
   humanoid::MujocoPlant plant(*r.model);
