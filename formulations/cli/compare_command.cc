@@ -239,6 +239,7 @@ std::string DirectionLabel(const std::string& direction) {
 
 struct Cap {
   std::string controller, tail, direction, dir;
+  std::string plant = "physical";  // physical (the LIP) | mujoco (the humanoid)
   int exit_code = -1;
   json result;  // capability.json, once run
 };
@@ -263,17 +264,29 @@ std::vector<Run> PlanRuns(const CompareOptions& o) {
   return runs;
 }
 
+// The plants of the capability searches: always the physical LIP (the
+// comparison's reference), and the humanoid when --plants has mujoco.
+std::vector<std::string> CapabilityPlants(const CompareOptions& o) {
+  std::vector<std::string> plants{"physical"};
+  if (std::find(o.plants.begin(), o.plants.end(), "mujoco") != o.plants.end())
+    plants.push_back("mujoco");
+  return plants;
+}
+
 std::vector<Cap> PlanCaps(const CompareOptions& o) {
   std::vector<Cap> caps;
   if (!o.capability) return caps;
-  for (const auto& c : o.controllers) {
-    const std::vector<std::string> tails =
-        c == "ismpc" ? o.capability_tails : std::vector<std::string>{""};
-    for (const auto& t : tails)
-      for (const auto& d : o.capability_directions)
-        caps.push_back(
-            {c, t, d, "capability/" + c + (t.empty() ? "" : "-" + t) + "__" + d, -1, json()});
-  }
+  for (const auto& plant : CapabilityPlants(o))
+    for (const auto& c : o.controllers) {
+      const std::vector<std::string> tails =
+          c == "ismpc" ? o.capability_tails : std::vector<std::string>{""};
+      for (const auto& t : tails)
+        for (const auto& d : o.capability_directions)
+          caps.push_back({c, t, d,
+                          "capability/" + c + (t.empty() ? "" : "-" + t) + "__" + d +
+                              (plant == "physical" ? "" : "__" + plant),
+                          plant, -1, json()});
+    }
   return caps;
 }
 
@@ -295,7 +308,7 @@ Job CapabilityJob(const CompareOptions& o, const fs::path& out, const std::strin
   Job j;
   j.argv = {self, "capability", o.capability_scenario, "--controller", c.controller,
             "--direction", c.direction, "--solver", o.solver, "--criterion", o.criterion,
-            "--max-force", Fixed(o.capability_max_force_n, 1), "--jobs", "1",
+            "--max-force", Fixed(o.capability_max_force_n, 1), "--jobs", "1", "--plant", c.plant,
             "--out", (out / c.dir).string(), "--quiet"};
   if (!c.tail.empty())
     j.argv.insert(j.argv.end(), {"--tail", c.tail, "--formulation", o.ismpc_formulation});
@@ -364,11 +377,13 @@ std::string JoinCriteria(const std::vector<std::string>& names) {
 
 // The capability table; returns how many searches failed.
 int WriteCapabilityTable(std::ostream& md, const std::vector<Cap>& caps,
-                         const CompareOptions& o, const std::vector<std::string>& criteria) {
+                         const CompareOptions& o, const std::vector<std::string>& criteria,
+                         const std::string& plant = "physical") {
   const json search =
       caps.empty() || !CapOk(caps[0]) ? json() : caps[0].result.value("search", json());
-  md << "\n## Largest recoverable push (physical plant, push timed as in "
-     << Stem(o.capability_scenario) << ")\n\n"
+  md << "\n## Largest recoverable push ("
+     << (plant == "mujoco" ? "the humanoid in MuJoCo, docs/humanoid.md" : "physical plant")
+     << ", push timed as in " << Stem(o.capability_scenario) << ")\n\n"
      << "Found by `steplab capability`: every force 0, " << NumberOr(search, "coarse_step_n", 0)
      << ", … " << NumberOr(search, "max_force_n", 0) << " N is run, then each criterion's "
      << "bracket is bisected to " << NumberOr(search, "resolution_n", 0)
@@ -422,8 +437,9 @@ int WriteCapabilityTable(std::ostream& md, const std::vector<Cap>& caps,
 // For each direction and criterion, which controller is more robust, and a
 // sentence when the criteria rank them differently.
 void WriteRankings(std::ostream& md, const std::vector<Cap>& caps, const CompareOptions& o,
-                   const std::vector<std::string>& criteria) {
-  md << "\n## Rankings\n\n"
+                   const std::vector<std::string>& criteria,
+                   const std::string& plant = "physical") {
+  md << (plant == "mujoco" ? "\n## Rankings on the humanoid\n\n" : "\n## Rankings\n\n")
      << "Generated from the table above. \"A > B\": A recovered every force tried up to one at "
         "which B had already failed; \"≈\": their brackets overlap at the search's resolution. "
         "Stated about the forces tried (docs/capability.md).\n";
@@ -572,7 +588,8 @@ int RunCompare(const CompareOptions& in) {
   index["capability"] = json::array();
   for (const auto& c : caps)
     index["capability"].push_back({{"controller", c.controller}, {"tail", c.tail},
-                                   {"direction", c.direction}, {"dir", c.dir},
+                                   {"direction", c.direction}, {"plant", c.plant},
+                                   {"dir", c.dir},
                                    {"exit_code", c.exit_code}});
   sim::WriteFileAtomically((out / "runs.json").string(), JsonText(index));
 
@@ -586,8 +603,13 @@ int RunCompare(const CompareOptions& in) {
         "strict — all three.\n\n";
   int failures = WriteRunTable(md, runs, out, criteria);
   if (o.capability) {
-    failures += WriteCapabilityTable(md, caps, o, criteria);
-    WriteRankings(md, caps, o, criteria);
+    for (const auto& plant : CapabilityPlants(o)) {
+      std::vector<Cap> of_plant;
+      for (const auto& c : caps)
+        if (c.plant == plant) of_plant.push_back(c);
+      failures += WriteCapabilityTable(md, of_plant, o, criteria, plant);
+      WriteRankings(md, of_plant, o, criteria, plant);
+    }
   }
   sim::WriteFileAtomically((out / "comparison.md").string(), md.str());
   if (o.figures) failures += MakeFigures(o, out);
@@ -812,7 +834,9 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--tails", o->tails,
                   "IS-MPC tails (default: truncated periodic anticipative)")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
-  cmd->add_option("--plants", o->plants, "Plant modes (default: ideal physical)")
+  cmd->add_option("--plants", o->plants,
+                  "Plant modes: ideal, physical (the LIP), mujoco (the humanoid, docs/humanoid.md: "
+                  "its runs and capability searches beside the LIP ones) (default: ideal physical)")
       ->check(CLI::IsMember({"ideal", "physical", "mujoco"}));
   cmd->add_option("--ismpc-formulation", o->ismpc_formulation,
                   "IS-MPC QP formulation: condensed|sparse|offset (same minimiser; docs/ismpc.md; default: offset)")
