@@ -78,7 +78,7 @@ add_executable(steplab main.cc)
 target_compile_options(steplab PRIVATE ${STEPLAB_WARNINGS})
 target_link_libraries(steplab PRIVATE steplab::cli)
 install(TARGETS steplab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES plot_compare.py plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
+install(FILES plot_compare.py plot_sweep.py plot_robot.py plot_plants.py DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/steplab)
 
 # `mpirun -n K steplab sweep ...` runs one shard per rank (cli/sweep_mpi.h,

@@ -414,7 +414,13 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
   result.verdict = judge.Judge(result.log, result.executed, fell_at, result.landings,
                                result.ticks > 0 ? &end : nullptr);
   if (result.verdict.fell && !mb.fell_reason.empty()) {
-    result.verdict.detail = "fell: " + mb.fell_reason;
+    // The robot's reason, not the LIP judge's (which knows only the DCM).
+    sim::Verdict& v = result.verdict;
+    v.detail = "fell: " + mb.fell_reason;
+    for (std::string* reason : {&v.capture_reason, &v.vrp_feasible_reason, &v.reachable_reason,
+                                &v.recovered_strict_reason}) {
+      *reason = v.detail;
+    }
   }
   result.plan_change = sim::ComparePlans(nominal, result.executed);
   result.solve_time = sim::ComputeSolveTimeStats(solve_times_us);

@@ -14,6 +14,7 @@
 #include "scenario/input_error.h"
 #include "scenario/scenario.h"
 #include "cli/controller_registry.h"
+#include "cli/plot_script.h"
 #include "sim/output_files.h"
 #include "cli/run_simulation.h"
 #include "sim/run.h"
@@ -27,6 +28,7 @@ struct SimulateOptions {
   double horizon_s = 0, preview_s = 0, push_force_n = 0, push_offset_s = 0, push_duration_s = 0;
   int push_step = 0;
   bool quiet = false;
+  bool figures = false;
   CLI::Option *o_tail = nullptr, *o_solver = nullptr, *o_plant = nullptr, *o_horizon = nullptr,
               *o_preview = nullptr, *o_formulation = nullptr, *o_timing = nullptr,
               *o_force = nullptr, *o_direction = nullptr, *o_step = nullptr, *o_offset = nullptr,
@@ -61,6 +63,12 @@ void RunSimulate(const SimulateOptions& o) {
   scenario::Scenario s = scenario::LoadScenario(o.scenario);
   const sim::SimulateOverrides flags = Overrides(o);
   sim::ApplyOverrides(flags, &s);
+  if (o.figures && s.plant != scenario::PlantMode::kMujoco) {
+    throw scenario::InputError(
+        "command line: --figures: expected the multibody plant (--plant mujoco or plant: mujoco "
+        "in the scenario; the stick figures need skeleton.csv), got plant '" +
+        std::string(scenario::ToString(s.plant)) + "'");
+  }
   // The output directory last: taking it is the first write (result_set.h).
   ResultSet set(o.out, {"--out", "simulate", {"summary.json"}, {}});
   // 2. The run (nominal plan, controller, closed loop).
@@ -76,6 +84,23 @@ void RunSimulate(const SimulateOptions& o) {
   if (show_progress) std::fprintf(stderr, "\n");
   // 3. Outputs: the three files into the temporary directory, swapped in as one.
   sim::WriteRunOutputs(set.dir().string(), report);
+  // The robot's figures (docs/visualization.md), into the same result set.
+  int figures_status = 0;
+  if (o.figures) {
+    if (!MatplotlibFound()) {
+      std::fprintf(stderr, "steplab simulate: matplotlib not found, no figures (apt-get install "
+                           "python3-matplotlib python3-pil)\n");
+      figures_status = 1;
+    } else {
+      figures_status = RunChild({"/usr/bin/python3", PlotScriptPath("plot_robot.py"), ".",
+                                 "--out", "figures"},
+                                (set.dir() / "figures.txt").string(), set.dir().string());
+      if (figures_status != 0) {
+        std::fprintf(stderr, "steplab simulate: the figure script failed (exit %d), see %s/figures.txt\n",
+                     figures_status, o.out.c_str());
+      }
+    }
+  }
   set.Commit();
   if (!o.quiet) {
     std::cerr << "steplab simulate: " << report.controller << ", " << report.result.ticks
@@ -92,8 +117,10 @@ void RunSimulate(const SimulateOptions& o) {
     line("reachable", v.reachable, v.reachable_reason);
     line("recovered_strict", v.recovered_strict, v.recovered_strict_reason);
     std::cerr << "steplab simulate: wrote " << o.out << "/{log.csv,footsteps.csv,summary.json"
-              << (report.result.skeleton.rows > 0 ? ",skeleton.csv" : "") << "}\n";
+              << (report.result.skeleton.rows > 0 ? ",skeleton.csv" : "") << "}"
+              << (o.figures && figures_status == 0 ? " and figures/" : "") << "\n";
   }
+  if (figures_status != 0) throw ExitStatus(1, "");
 }
 
 void AddSimulateCommand(CLI::App& app) {
@@ -148,6 +175,10 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output directory DIR (created or replaced as a whole, docs/file-formats.md)")
       ->required();
   cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary on stderr");
+  cmd->add_flag("--figures", o->figures,
+                "Also draw the robot (multibody plant only): DIR/figures/robot.gif (side and top "
+                "view, stick figure, push arrow) and keyframes.png/.pdf (formulations/cli/"
+                "plot_robot.py; docs/visualization.md)");
   cmd->callback([o] { RunSimulate(*o); });
 }
 
