@@ -476,6 +476,41 @@ void WriteRankings(std::ostream& md, const std::vector<Cap>& caps, const Compare
   md << "\n";
 }
 
+// With the humanoid among the plants: per scenario and controller, the LIP
+// runs and the robot's overlaid
+// (plot_plants.py), figures/plants_<scenario>__<controller>.png and .pdf;
+// IS-MPC with the last of --tails (anticipative by default).
+// Returns how many figures failed.
+int MakePlantOverlays(const CompareOptions& o, const std::vector<Run>& runs, const fs::path& out) {
+  if (std::find(o.plants.begin(), o.plants.end(), "mujoco") == o.plants.end()) return 0;
+  int failures = 0;
+  std::map<std::string, std::vector<const Run*>> groups;  // scenario__controller → runs
+  for (const Run& r : runs) {
+    if (r.exit_code != 0) continue;
+    if (r.controller == "ismpc" && !o.tails.empty() && r.tail != o.tails.back()) continue;
+    groups[r.scenario + "__" + r.controller].push_back(&r);
+  }
+  for (const auto& [name, group] : groups) {
+    if (group.size() < 2) continue;
+    std::vector<std::string> argv = {"/usr/bin/python3", PlotScriptPath("plot_plants.py")};
+    for (const Run* r : group) {
+      argv.push_back("--run");
+      argv.push_back(r->plant + "=" + r->dir);
+    }
+    argv.push_back("--out");
+    argv.push_back("figures/plants_" + name + ".png");
+    fs::create_directories(out / "figures");
+    if (RunChild(argv, (out / ("figures/plants_" + name + ".txt")).string(), out.string()) != 0) {
+      std::fprintf(stderr, "steplab compare: the plant overlay of %s failed, see figures/plants_%s.txt\n",
+                   name.c_str(), name.c_str());
+      ++failures;
+    } else {
+      fs::remove(out / ("figures/plants_" + name + ".txt"));
+    }
+  }
+  return failures;
+}
+
 // Runs the figure script; returns 1 when it failed.
 int MakeFigures(const CompareOptions& o, const fs::path& out) {
   if (!MatplotlibFound()) {
@@ -613,6 +648,7 @@ int RunCompare(const CompareOptions& in) {
   }
   sim::WriteFileAtomically((out / "comparison.md").string(), md.str());
   if (o.figures) failures += MakeFigures(o, out);
+  if (o.figures && MatplotlibFound()) failures += MakePlantOverlays(o, runs, out);
   // Runs that failed are errors in the tables: the set is complete, so it
   // replaces the previous one (exit 1 says that some run failed).
   set.Commit();

@@ -8,7 +8,6 @@ namespace {
 int FootIndex(walk::Foot f) { return f == walk::Foot::kLeft ? 0 : 1; }
 walk::Foot FootOf(int i) { return i == 0 ? walk::Foot::kLeft : walk::Foot::kRight; }
 
-
 Eigen::Matrix3d Yaw(double yaw) {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
@@ -136,13 +135,7 @@ PhysicsTick WholeBodyWalker::Tick(const humanoid::MujocoPlant& plant,
     if (!m.swing) continue;
     const double total = std::max(planned_touchdown_s_ - m.t_lift_s, 1e-3);
     const double s = (t - m.t_lift_s) / total;
-    // A contact is the touch-down once the swing's reference height (by the
-    // current timing) is down to kTouchdownHeight_m; earlier, it is the foot
-    // grazing the floor (a swing the controller re-timed or re-targeted late)
-    // and the swing goes on.
-    double z_ref, dz, d2z;
-    SwingHeight(s, settings_.swing_apex_m, &z_ref, &dz, &d2z);
-    if (s > 0.5 && z_ref <= kTouchdownHeight_m && contacts.in_contact[f]) {
+    if (s > 0.5 && contacts.in_contact[f]) {
       const humanoid::FootPose pose = plant.foot_pose(FootOf(f));
       out.touchdown.happened = true;
       out.touchdown.step = m.target;

@@ -12,9 +12,8 @@
 //  * torso upright with the feet's mean yaw; posture towards the walking
 //    keyframe (low weight).
 // A foot lifts off when the plan's single support begins and becomes stance
-// when MuJoCo reports its contact (humanoid::kContactForceThreshold_n) once
-// the swing reference has come down to kTouchdownHeight_m (past the apex):
-// touch-downs are the robot's, not the plan's.
+// when MuJoCo reports its contact (humanoid::kContactForceThreshold_n) after
+// the apex: touch-downs are the robot's, not the plan's.
 #ifndef STEPLAB_WHOLEBODY_WHOLEBODY_WALKER_H_
 #define STEPLAB_WHOLEBODY_WHOLEBODY_WALKER_H_
 
@@ -30,9 +29,6 @@
 #include "wholebody/wholebody_qp.h"
 
 namespace steplab::wholebody {
-
-// Height of the swing reference below which a contact is the touch-down [m].
-inline constexpr double kTouchdownHeight_m = 0.001;
 
 struct WalkerSettings {
   double com_kp_per_s2 = 100, com_kd_per_s = 20;        // on c_ref − c
