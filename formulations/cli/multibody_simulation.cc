@@ -11,6 +11,7 @@
 #include "lip/push.h"
 #include "scenario/input_error.h"
 #include "scenario/yaml_reader.h"
+#include "sim/solve_stats.h"
 #include "sim/verdict.h"
 #include "walk/support_polygon.h"
 #include "walk/swing_reach.h"
@@ -194,9 +195,10 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
   const int n_controller = static_cast<int>(columns.size());
   for (const auto& c : MultibodyLogColumns()) columns.push_back(c);
   result.log = sim::SimulationLog(config.ticks, columns);
-  std::vector<double> solve_times_us, wbc_times_us;
+  std::vector<double> solve_times_us, wbc_times_us, com_acc_errors;
   solve_times_us.reserve(config.ticks);
   wbc_times_us.reserve(static_cast<size_t>(config.ticks) * substeps);
+  com_acc_errors.reserve(static_cast<size_t>(config.ticks) * substeps);
   result.skeleton.points = SkeletonPoints();
   result.skeleton.xyz.reserve(static_cast<size_t>(config.ticks + 1) * 3 *
                               result.skeleton.points.size());
@@ -320,8 +322,10 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
       contacts = plant.ReadContacts();
       // What the CoM did over the step (Newton: the contact forces and the
       // push over the mass) against what the whole-body QP was asked for.
-      com_acc_error +=
+      const double acc_error =
           ((contacts.total_force_n.head<2>() + push) / lip.mass_kg - wanted).norm();
+      com_acc_error += acc_error;
+      com_acc_errors.push_back(acc_error);
       if (contacts.non_foot_contact) {
         fell_at = plant.t_s();
         mb.fell_reason = std::string("'") +
@@ -425,6 +429,9 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
   result.plan_change = sim::ComparePlans(nominal, result.executed);
   result.solve_time = sim::ComputeSolveTimeStats(solve_times_us);
   mb.wbc_time = sim::ComputeSolveTimeStats(wbc_times_us);
+  mb.com_acc_error_median_mps2 = sim::Percentile(com_acc_errors, 50);
+  mb.com_acc_error_p90_mps2 = sim::Percentile(com_acc_errors, 90);
+  mb.com_acc_error_max_mps2 = sim::Percentile(com_acc_errors, 100);
   (void)last_support;
   return result;
 }

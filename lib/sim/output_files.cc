@@ -210,6 +210,9 @@ nlohmann::ordered_json SummaryJson(const RunReport& report) {
     mb["max_torque_ratio"] = m.max_torque_ratio;
     mb["max_torso_tilt_deg"] = m.max_torso_tilt_deg;
     mb["max_foot_slip_m"] = m.max_foot_slip_m;
+    mb["com_acceleration_error_mps2"] = {{"median", m.com_acc_error_median_mps2},
+                                         {"p90", m.com_acc_error_p90_mps2},
+                                         {"max", m.com_acc_error_max_mps2}};
     mb["max_touchdown_position_error_m"] = m.max_touchdown_position_error_m;
     mb["max_touchdown_time_error_s"] = m.max_touchdown_time_error_s;
     j["multibody"] = mb;

@@ -67,6 +67,10 @@ struct MultibodyStats {
   double max_torque_ratio = 0;     // max over ticks and joints of |τ| / τ_max
   double max_torso_tilt_deg = 0;
   double max_foot_slip_m = 0;      // largest stance-sole slide over a control tick
+  // |c̈ − c̈*| per physics step, c̈ from Newton (contact forces and push over
+  // the mass), c̈* the whole-body QP's CoM task: how well the robot realised
+  // the LIP's CoM acceleration [m/s²].
+  double com_acc_error_median_mps2 = 0, com_acc_error_p90_mps2 = 0, com_acc_error_max_mps2 = 0;
   double max_touchdown_position_error_m = 0;  // |landed − commanded| over touch-downs
   double max_touchdown_time_error_s = 0;      // |touch-down − plan's| over touch-downs
   std::string fell_reason;  // "" when it did not fall
