@@ -224,7 +224,9 @@ void RunExport(const ExportOptions& o) {
   const TickRange range = ParseTicks(o.ticks, loaded.timing.ticks());
   CheckUtf8Path("command line: scenario", o.scenario);  // written into export.json
   const sim::SimulateOverrides flags = OverridesOf(o);
-  const scenario::Scenario s = ScenarioForPlant(loaded, flags);  // the robot's LIP on mujoco
+  scenario::Scenario applied = loaded;
+  sim::ApplyOverrides(flags, &applied);                            // --plant
+  const scenario::Scenario s = ScenarioForPlant(applied, flags);  // the robot's LIP on mujoco
   if (!HasControllerFactory(o.controller)) {
     BuildController(o.controller, s, walk::FootstepPlan(), flags);  // the InputError
   }

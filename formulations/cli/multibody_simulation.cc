@@ -111,6 +111,10 @@ MultibodySettings ParseMultibodySettings(const YAML::Node& section, const std::s
     m.model_file = p.is_absolute() || file.empty()
                        ? model
                        : (std::filesystem::path(file).parent_path() / p).string();
+    if (!std::filesystem::is_regular_file(m.model_file)) {
+      r.Fail("model", "an MJCF file (absolute, or relative to the scenario file)",
+             "'" + model + "' (no such file: " + m.model_file + ")");
+    }
   }
   {
     scenario::YamlReader q = r.Child("wbc");

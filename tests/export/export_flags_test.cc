@@ -48,6 +48,8 @@ TEST_F(ExportFlags, BadInputExitsTwoAndWritesNothing) {
       {"--controller ismpc --tail zigzag --ticks 0:5", "--tail"},
       {"--controller ismpc --horizon 0.015 --ticks 0:5", "horizon"},  // not a multiple of δ
       {"--controller ismpc --preview 1.0 --ticks 0:5", "preview"},    // T_p < T_c
+      {"--controller ismpc --qp wholebody --ticks 0:5", "--qp"},      // the LIP has none
+      {"--controller ismpc --qp nosuch --ticks 0:5", "--qp"},
   };
   for (const Case& c : cases) {
     const auto r = RunSteplab("export-qp " + sagittal + " " + c.args + " --out " + out_);

@@ -179,4 +179,42 @@ TEST_F(ExportRoundTrip, DefaultSolverIsAutoAndItsPointIsExported) {
   }
 }
 
+// The whole-body QPs of the humanoid (docs/humanoid.md): one file per physics
+// step of the exported ticks, each with its contact set, and solve-qp
+// reproducing the reference objective.
+TEST_F(ExportRoundTrip, WholeBodyQpsOfTheRobot) {
+  const std::string out = (dir_ / "wbc").string();
+  const auto e = RunSteplab("export-qp " + Scenario("seed_nominal.yaml") +
+                            " --controller ismpc --plant mujoco --qp wholebody --ticks 60:60 "
+                            "--out " + out);
+  ASSERT_EQ(e.status, 0) << e.output;
+  const std::vector<std::string> files = steplab::qp::ListQpFiles(out);
+  ASSERT_EQ(files.size(), 10u) << e.output;  // ten 1 ms physics steps per 10 ms tick
+  const nlohmann::json manifest = ReadJson(fs::path(out) / "export.json");
+  EXPECT_EQ(manifest["qp"], "wholebody");
+  EXPECT_EQ(manifest["plant"], "mujoco");
+  ASSERT_EQ(manifest["files"].size(), 10u);
+  for (int s = 0; s < 10; ++s) {
+    const nlohmann::json& f = manifest["files"][s];
+    EXPECT_EQ(f["tick"], 60);
+    EXPECT_EQ(f["substep"], s);
+    EXPECT_EQ(f["contacts"], "left");  // t = 0.60 s: single support on the left foot
+    EXPECT_EQ(f["status"], "solved");
+  }
+  const std::string json = (dir_ / "solve.json").string();
+  const auto s = RunSteplab("solve-qp " + out + " --solver dense --json " + json);
+  ASSERT_EQ(s.status, 0) << s.output;
+  const nlohmann::json results = ReadJson(json);
+  ASSERT_EQ(results["problems"].size(), 10u);
+  for (const auto& p : results["problems"]) {
+    const std::string name = p["name"];
+    SCOPED_TRACE(name);
+    EXPECT_EQ(name.size(), std::string("tick_000060_00").size());
+    const nlohmann::json sol = ReadJson(fs::path(out) / (name + ".solution.json"));
+    const double f_ref = sol["objective"];
+    EXPECT_EQ(p["status"], "solved");
+    EXPECT_LE(std::abs(p["objective"].get<double>() - f_ref), 1e-6 * std::max(1.0, std::abs(f_ref)));
+  }
+}
+
 }  // namespace
