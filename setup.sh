@@ -4,7 +4,8 @@
 #
 #   ./setup.sh          install missing packages only
 #   ./setup.sh build    ... and build (Release, in build/)
-#   ./setup.sh main     ... and run the main job (the push-recovery comparison)
+#   ./setup.sh main     ... and run the main job (the push-recovery comparison,
+#                       on the LIP plants and the humanoid)
 #   ./setup.sh test     ... and run the whole test suite: in Release (build/),
 #                       under ASan+UBSan+LeakSanitizer (build-asan/: a Debug
 #                       build with Eigen's assertions, at -O1 with line tables
@@ -74,7 +75,7 @@ case "${1:-}" in
   main)
     build build
     shift
-    exec ./build/formulations/cli/steplab compare --out results "$@"
+    exec ./build/formulations/cli/steplab compare --plants ideal physical mujoco --out results "$@"
     ;;
   test)
     build build

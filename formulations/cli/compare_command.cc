@@ -870,7 +870,7 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--tails", o->tails,
                   "IS-MPC tails (default: truncated periodic anticipative)")
       ->check(CLI::IsMember({"truncated", "periodic", "anticipative"}));
-  cmd->add_option("--plants", o->plants,
+  cmd->add_option("--plants,--plant", o->plants,
                   "Plant modes: ideal, physical (the LIP), mujoco (the humanoid, docs/humanoid.md: "
                   "its runs and capability searches beside the LIP ones) (default: ideal physical)")
       ->check(CLI::IsMember({"ideal", "physical", "mujoco"}));

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "cli/multibody_simulation.h"
 #include "cli/controller_registry.h"
 #include "cli/plan_provider.h"
 #include "cli/run_simulation.h"
@@ -134,6 +135,7 @@ std::unique_ptr<RunHandle> MakeRun(const scenario::Scenario& s, const std::strin
   h->flags = MakeFlags(controller, std::move(kwargs));
   sim::SimulateOverrides& f = h->flags;
   sim::ApplyOverrides(f, &h->scenario);  // as `steplab simulate` does before RunSimulation
+  h->scenario = cli::ScenarioForPlant(h->scenario, f);  // the robot's LIP on mujoco (as RunSimulation)
   if (f.controller.empty()) f.controller = s.default_controller;
   if (f.controller.empty()) {
     throw scenario::InputError("simulate: controller: expected a controller name (or "

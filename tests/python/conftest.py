@@ -28,11 +28,15 @@ def cli(exe, *args):
 
 
 def without_timing(summary):
-    return {k: v for k, v in summary.items() if k not in TIMING_KEYS}
+    out = {k: v for k, v in summary.items() if k not in TIMING_KEYS}
+    if "multibody" in out:  # the humanoid's whole-body QP times
+        out["multibody"] = {k: v for k, v in out["multibody"].items() if k != "wbc_time_us"}
+    return out
 
 
 def log_without_timing(csv_text):
-    """log.csv's lines without the solve_time_us column."""
+    """log.csv's lines without its time columns (solve_time_us; wbc_time_us on the humanoid)."""
     lines = csv_text.strip().split("\n")
-    j = lines[0].split(",").index("solve_time_us")
-    return [",".join(c for i, c in enumerate(line.split(",")) if i != j) for line in lines]
+    header = lines[0].split(",")
+    drop = {i for i, name in enumerate(header) if name in ("solve_time_us", "wbc_time_us")}
+    return [",".join(c for i, c in enumerate(line.split(",")) if i not in drop) for line in lines]

@@ -16,6 +16,7 @@ CASES = [
     (SAGITTAL, {"controller": "dcm", "plant": "physical"}),
     (LATERAL, {"controller": "ismpc", "tail": "periodic", "solver": "dense",
                "formulation": "condensed", "plant": "physical"}),
+    (SAGITTAL, {"controller": "dcm", "plant": "mujoco"}),  # the humanoid (docs/humanoid.md)
 ]
 
 
