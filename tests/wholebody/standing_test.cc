@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
 
 #include "humanoid/humanoid_model.h"
 #include "humanoid/mujoco_plant.h"
@@ -49,13 +49,6 @@ TEST(WholeBodyStanding, StandsFiveSecondsOnMujocoContacts) {
     const PhysicsTick tick = walker.Tick(plant, plan, contacts);
     EXPECT_EQ(tick.contacts, ContactSet::kBoth);
     if (!model::IsSuccess(tick.status)) ++failures;
-    if (std::getenv("WB_DEBUG") && k % 50 == 0) {
-      const Eigen::Vector3d c = plant.com();
-      std::printf("t %.3f st %s c %.4f %.4f %.4f tilt %.3f fz %.1f %.1f cop %.3f %.3f tau0 %.1f %.1f %.1f\n", plant.t_s(),
-                  model::ToString(tick.status), c.x(), c.y(), c.z(), plant.torso_tilt_rad(),
-                  contacts.normal_force_n[0], contacts.normal_force_n[1], contacts.cop.x(), contacts.cop.y(),
-                  walker.torques()[2], walker.torques()[3], walker.torques()[4]);
-    }
     plant.Step(walker.torques(), Eigen::Vector2d::Zero());
     max_tilt = std::max(max_tilt, plant.torso_tilt_rad());
     if (k > 500) {
