@@ -40,12 +40,7 @@ char SupportLetter(const walk::FootstepPlan& plan, const walk::SupportPhase& pha
   return walk::FootLetter(plan.steps[phase.stance].foot);
 }
 
-// The skeleton's points (docs/visualization.md).
-struct SkeletonPoint {
-  const char* name;
-  int site;  // -1: computed
-};
-
+// The skeleton's points (docs/visualization.md), in SkeletonPoints() order.
 void RecordSkeleton(const MujocoPlant& plant, sim::BodyTrack* track) {
   const humanoid::HumanoidModel& m = plant.model();
   const auto put = [&](const Eigen::Vector3d& p) {
@@ -231,7 +226,6 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
   result.landings.reserve(std::max(nominal.size(), controller.plan().size()) + 8);
 
   double fell_at = std::numeric_limits<double>::quiet_NaN();
-  walk::ConvexPolygon last_support;
   ContactReading contacts = plant.ReadContacts();
   const auto wall_start = std::chrono::steady_clock::now();
   control::ControlCommand command;
@@ -269,7 +263,7 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
     std::array<Eigen::Vector2d, 2> stance_start;
     const wholebody::ContactSet set_start = walker.contacts();
     for (int f = 0; f < 2; ++f) {
-      stance_start[f] = plant.foot_pose(f == 0 ? walk::Foot::kLeft : walk::Foot::kRight)
+      stance_start[f] = plant.foot_pose(humanoid::FootOfIndex(f))
                             .position.head<2>();
     }
     for (int i = 0; i < substeps; ++i) {
@@ -347,7 +341,7 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
     // Slip: how far a sole that stood through the whole tick moved.
     const wholebody::ContactSet set_end = walker.contacts();
     for (int f = 0; f < 2; ++f) {
-      const walk::Foot foot = f == 0 ? walk::Foot::kLeft : walk::Foot::kRight;
+      const walk::Foot foot = humanoid::FootOfIndex(f);
       if (wholebody::InContact(set_start, foot) && wholebody::InContact(set_end, foot)) {
         slip = std::max(slip, (plant.foot_pose(foot).position.head<2>() - stance_start[f]).norm());
       }
@@ -398,7 +392,6 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
     mb.max_torque_ratio = std::max(mb.max_torque_ratio, torque_ratio);
     mb.max_torso_tilt_deg = std::max(mb.max_torso_tilt_deg, tilt_deg);
     mb.max_foot_slip_m = std::max(mb.max_foot_slip_m, slip);
-    last_support = support;
     if (config.progress && (k + 1) % std::max(1, config.progress_every) == 0) {
       config.progress(plant.t_s(), t_end);
     }
@@ -436,7 +429,6 @@ sim::SimulationResult SimulateMultibody(const sim::SimulationConfig& config,
   mb.com_acc_error_median_mps2 = sim::Percentile(com_acc_errors, 50);
   mb.com_acc_error_p90_mps2 = sim::Percentile(com_acc_errors, 90);
   mb.com_acc_error_max_mps2 = sim::Percentile(com_acc_errors, 100);
-  (void)last_support;
   return result;
 }
 

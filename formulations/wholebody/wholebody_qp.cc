@@ -8,13 +8,14 @@
 namespace steplab::wholebody {
 namespace {
 
+using humanoid::FootIndex;
+using humanoid::FootOfIndex;
+
 using humanoid::kCornersPerFoot;
 using model::SparseMatrix;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kForcesPerFoot = 3 * kCornersPerFoot;
 
-int FootIndex(walk::Foot f) { return f == walk::Foot::kLeft ? 0 : 1; }
-walk::Foot FootOf(int i) { return i == 0 ? walk::Foot::kLeft : walk::Foot::kRight; }
 
 // The dofs that move `body` (its own and its ancestors'), ascending.
 std::vector<int> DofsMoving(const mjModel* m, int body) {
@@ -139,7 +140,7 @@ void WholeBodyQp::BuildPhase(ContactSet set) {
   Phase& ph = *phase;
   ph.set = set;
   for (int f = 0; f < 2; ++f) {
-    if (InContact(set, FootOf(f))) {
+    if (InContact(set, FootOfIndex(f))) {
       ph.feet.push_back(f);
     } else {
       ph.swing_foot = f;
@@ -162,7 +163,7 @@ void WholeBodyQp::BuildPhase(ContactSet set) {
     }
   }
   for (int k = 0; k < static_cast<int>(ph.feet.size()); ++k) {
-    const auto& dofs = model_.foot(FootOf(ph.feet[k])).dofs;
+    const auto& dofs = model_.foot(FootOfIndex(ph.feet[k])).dofs;
     for (int c = 0; c < kForcesPerFoot; ++c) {
       for (int d : dofs) t.emplace_back(d, nv_ + kForcesPerFoot * k + c, 1.0);
     }
@@ -176,7 +177,7 @@ void WholeBodyQp::BuildPhase(ContactSet set) {
   for (int f : ph.feet) {
     std::vector<Eigen::Triplet<double>> ts;
     for (int r = 0; r < 6; ++r) {
-      for (int d : model_.foot(FootOf(f)).dofs) ts.emplace_back(r, d, 1.0);
+      for (int d : model_.foot(FootOfIndex(f)).dofs) ts.emplace_back(r, d, 1.0);
     }
     ph.stance[f] = &p.AddLinearConstraint(f == 0 ? "stance_left" : "stance_right", {ph.qdd},
                                           FromTriplets(6, nv_, ts), Eigen::VectorXd::Zero(6),
@@ -206,7 +207,7 @@ void WholeBodyQp::BuildPhase(ContactSet set) {
   ph.com = &p.AddQuadraticCost("com_task", {ph.qdd}, UpperPattern(nv_, all), Eigen::VectorXd::Zero(nv_));
   if (ph.swing_foot >= 0) {
     ph.swing = &p.AddQuadraticCost("swing_task", {ph.qdd},
-                                   UpperPattern(nv_, model_.foot(FootOf(ph.swing_foot)).dofs),
+                                   UpperPattern(nv_, model_.foot(FootOfIndex(ph.swing_foot)).dofs),
                                    Eigen::VectorXd::Zero(nv_));
   }
   ph.torso = &p.AddQuadraticCost("torso_task", {ph.qdd},
@@ -256,13 +257,13 @@ void WholeBodyQp::ComputeKinematics(const humanoid::MujocoPlant& plant) {
   mj_jacBody(m, d, nullptr, mj_jacr_.data(), model_.torso_body());
   jac_torso_ = mj_jacr_;
   for (int f = 0; f < 2; ++f) {
-    const humanoid::FootIndices& fi = model_.foot(FootOf(f));
+    const humanoid::FootIndices& fi = model_.foot(FootOfIndex(f));
     mj_jacSite(m, d, mj_jacp_.data(), mj_jacr_.data(), fi.sole_site);
     jac_sole_[f].topRows<3>() = mj_jacp_;
     jac_sole_[f].bottomRows<3>() = mj_jacr_;
     sole_velocity_[f].noalias() = jac_sole_[f] * qvel_;
     for (int c = 0; c < kCornersPerFoot; ++c) {
-      const Eigen::Vector3d p = plant.corner_position(FootOf(f), c);
+      const Eigen::Vector3d p = plant.corner_position(FootOfIndex(f), c);
       mj_jac(m, d, mj_jacp_.data(), nullptr, p.data(), fi.body);
       jac_corner_[f][c] = mj_jacp_;
     }

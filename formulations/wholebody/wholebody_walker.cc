@@ -5,8 +5,9 @@
 namespace steplab::wholebody {
 namespace {
 
-int FootIndex(walk::Foot f) { return f == walk::Foot::kLeft ? 0 : 1; }
-walk::Foot FootOf(int i) { return i == 0 ? walk::Foot::kLeft : walk::Foot::kRight; }
+using humanoid::FootIndex;
+using humanoid::FootOfIndex;
+
 
 Eigen::Matrix3d Yaw(double yaw) {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -59,12 +60,10 @@ void WholeBodyWalker::SetCommand(const humanoid::MujocoPlant& plant,
   const Eigen::Vector3d c = plant.com(), v = plant.com_velocity();
   c_ref_ = c.head<2>();
   cdot_ref_ = v.head<2>();
-  Retarget(plant, plan, plant.t_s());
+  Retarget(plan, plant.t_s());
 }
 
-void WholeBodyWalker::Retarget(const humanoid::MujocoPlant& plant, const walk::FootstepPlan& plan,
-                               double t_s) {
-  (void)plant;
+void WholeBodyWalker::Retarget(const walk::FootstepPlan& plan, double t_s) {
   for (int f = 0; f < 2; ++f) {
     FootMode& m = feet_[f];
     if (!m.swing || m.target >= plan.size()) continue;
@@ -91,8 +90,8 @@ control::SwingFootState WholeBodyWalker::SwingState(const humanoid::MujocoPlant&
     if (!feet_[f].swing) continue;
     s.active = true;
     s.target_step = feet_[f].target;
-    s.position = plant.foot_pose(FootOf(f)).position.head<2>();
-    s.velocity = plant.foot_velocity(FootOf(f)).head<2>();
+    s.position = plant.foot_pose(FootOfIndex(f)).position.head<2>();
+    s.velocity = plant.foot_velocity(FootOfIndex(f)).head<2>();
   }
   return s;
 }
@@ -116,7 +115,7 @@ PhysicsTick WholeBodyWalker::Tick(const humanoid::MujocoPlant& plant,
     const int sf = FootIndex(walk::Other(plan.steps[j].foot));
     FootMode& m = feet_[sf];
     if (!m.swing && m.landed_step < j + 1 && !feet_[1 - sf].swing) {
-      const humanoid::FootPose pose = plant.foot_pose(FootOf(sf));
+      const humanoid::FootPose pose = plant.foot_pose(FootOfIndex(sf));
       m.swing = true;
       m.target = j + 1;
       m.t_lift_s = t;
@@ -126,7 +125,7 @@ PhysicsTick WholeBodyWalker::Tick(const humanoid::MujocoPlant& plant,
       swing_ref_ = pose.position;
       swing_ref_v_.setZero();
       swing_ref_a_.setZero();
-      Retarget(plant, plan, t);
+      Retarget(plan, t);
     }
   }
   // Touch-down: contact after the apex.
@@ -136,7 +135,7 @@ PhysicsTick WholeBodyWalker::Tick(const humanoid::MujocoPlant& plant,
     const double total = std::max(planned_touchdown_s_ - m.t_lift_s, 1e-3);
     const double s = (t - m.t_lift_s) / total;
     if (s > 0.5 && contacts.in_contact[f]) {
-      const humanoid::FootPose pose = plant.foot_pose(FootOf(f));
+      const humanoid::FootPose pose = plant.foot_pose(FootOfIndex(f));
       out.touchdown.happened = true;
       out.touchdown.step = m.target;
       out.touchdown.position = pose.position.head<2>();
@@ -209,8 +208,8 @@ void WholeBodyWalker::ComputeTargets(const humanoid::MujocoPlant& plant,
     MinimumJerk(s, &b, &db, &d2b);
     const double yaw = fm.lift_yaw + b * (target_yaw - fm.lift_yaw);
     const double yaw_rate = s < 1.0 ? (target_yaw - fm.lift_yaw) * db / total : 0.0;
-    const humanoid::FootPose pose = plant.foot_pose(FootOf(f));
-    const Eigen::Matrix<double, 6, 1> vel = plant.foot_velocity(FootOf(f));
+    const humanoid::FootPose pose = plant.foot_pose(FootOfIndex(f));
+    const Eigen::Matrix<double, 6, 1> vel = plant.foot_velocity(FootOfIndex(f));
     const Eigen::Vector3d v_ref(vxy.x(), vxy.y(), vz), a_ref(axy.x(), axy.y(), az);
     targets_.swing_acceleration.head<3>() = a_ref + k.swing_kp_per_s2 * (swing_ref_ - pose.position) +
                                             k.swing_kd_per_s * (v_ref - vel.head<3>());

@@ -100,7 +100,7 @@ class WholeBodyWalker {
     Eigen::Vector3d lift_position = Eigen::Vector3d::Zero();
     double lift_yaw = 0;
   };
-  void Retarget(const humanoid::MujocoPlant& plant, const walk::FootstepPlan& plan, double t_s);
+  void Retarget(const walk::FootstepPlan& plan, double t_s);
   void ComputeTargets(const humanoid::MujocoPlant& plant, const walk::FootstepPlan& plan,
                       double t_s);
 

@@ -21,6 +21,11 @@ namespace steplab::humanoid {
 // Sole corners per foot: the four contact spheres (hrp4_class.xml).
 inline constexpr int kCornersPerFoot = 4;
 
+// The feet as array indices (0 left, 1 right), as ContactReading and the
+// whole-body QP store them.
+inline int FootIndex(walk::Foot f) { return f == walk::Foot::kLeft ? 0 : 1; }
+inline walk::Foot FootOfIndex(int i) { return i == 0 ? walk::Foot::kLeft : walk::Foot::kRight; }
+
 // The model file of the source tree (or, installed, of share/steplab/models).
 std::string DefaultModelPath();
 
@@ -51,7 +56,7 @@ class HumanoidModel {
   int nu() const { return model_->nu; }
   double timestep_s() const { return model_->opt.timestep; }
 
-  const FootIndices& foot(walk::Foot f) const { return feet_[f == walk::Foot::kLeft ? 0 : 1]; }
+  const FootIndices& foot(walk::Foot f) const { return feet_[FootIndex(f)]; }
   int pelvis_body() const { return pelvis_body_; }
   int torso_body() const { return torso_body_; }
   int head_site() const { return head_site_; }
