@@ -1,6 +1,7 @@
 #include "humanoid/mujoco_plant.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace steplab::humanoid {
@@ -14,13 +15,13 @@ double FootPose::yaw_rad() const { return std::atan2(rotation(1, 0), rotation(0,
 
 MujocoPlant::MujocoPlant(const HumanoidModel& model)
     : model_(model), data_(mj_makeData(model.mj())) {
-  jac_com_ = new double[3 * model.nv()];
+  if (model.mj()->opt.integrator != mjINT_EULER) {
+    throw std::invalid_argument(model.path() + ": option integrator: expected Euler (the plant "
+                                "steps with mj_Euler)");
+  }
 }
 
-MujocoPlant::~MujocoPlant() {
-  delete[] jac_com_;
-  mj_deleteData(data_);
-}
+MujocoPlant::~MujocoPlant() { mj_deleteData(data_); }
 
 void MujocoPlant::Reset(double t_s, const walk::Footstep& left, const walk::Footstep& right) {
   const mjModel* m = model_.mj();
@@ -63,9 +64,13 @@ void MujocoPlant::Step(const Eigen::VectorXd& torques_nm, const Eigen::Vector2d&
     f[i] = force[i];
     f[3 + i] = moment[i];
   }
-  mj_step(m, data_);
-  // mj_step leaves positions integrated past the last forward pass: refresh
-  // kinematics so every reading is of the new state.
+  // mj_step without its position and velocity stages, which the forward pass
+  // at the end of the last step (or Reset) computed for this same state:
+  // only the new torques and push change, so actuation, acceleration and
+  // constraint forces are recomputed, then integrated. Then the forward pass
+  // at the new state, so that every reading (and the next step) is of it.
+  mj_forwardSkip(m, data_, mjSTAGE_VEL, 0);
+  mj_Euler(m, data_);
   mj_forward(m, data_);
   mj_subtreeVel(m, data_);
 }
@@ -122,7 +127,7 @@ ContactReading MujocoPlant::ReadContacts() const {
     // a tilted foot may touch with its sole box too).
     int foot = -1;
     for (int s = 0; s < 2; ++s) {
-      if (m->geom_bodyid[other] == model_.foot(s == 0 ? walk::Foot::kLeft : walk::Foot::kRight).body) {
+      if (m->geom_bodyid[other] == model_.foot(FootOfIndex(s)).body) {
         foot = s;
       }
     }

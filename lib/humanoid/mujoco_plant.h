@@ -43,6 +43,7 @@ struct FootPose {
 
 class MujocoPlant {
  public:
+  // Throws std::invalid_argument unless the model integrates with Euler.
   explicit MujocoPlant(const HumanoidModel& model);
   ~MujocoPlant();
   MujocoPlant(const MujocoPlant&) = delete;
@@ -56,7 +57,9 @@ class MujocoPlant {
   // clamped by MuJoCo to the ctrlrange: the whole-body QP's bounds keep them
   // inside) and a horizontal push applied at the CoM [N]: the torso carries
   // it (xfrc_applied) with the moment that puts its line of action through
-  // the whole-body CoM.
+  // the whole-body CoM. Reuses the position and velocity stages of the
+  // current state, which Reset and Step leave computed: after writing qpos
+  // or qvel through data(), call mj_forward first.
   void Step(const Eigen::VectorXd& torques_nm, const Eigen::Vector2d& push_n);
 
   const HumanoidModel& model() const { return model_; }
@@ -79,7 +82,6 @@ class MujocoPlant {
  private:
   const HumanoidModel& model_;
   mjData* data_;
-  double* jac_com_;  // 3 × nv scratch
 };
 
 }  // namespace steplab::humanoid
